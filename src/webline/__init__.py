@@ -1,0 +1,29 @@
+"""webline: simulation of roll-to-roll web lines, with slip between web and rollers.
+
+The specification is "Modeling slip between a web and a roller" (Oklahoma State
+University, Euclid Web Line). A line is an ordered path of rollers and spans
+(:class:`Line`); a :class:`Scenario` says how it is run; :func:`simulate` runs it
+on the compiled fixed-step RK4 engine and returns a :class:`Result`.
+
+>>> from webline.examples.ewl import ewl_line, ewl_startup_scenario
+>>> result = simulate(ewl_line(), ewl_startup_scenario())          # doctest: +SKIP
+>>> result.to_pandas()["tension span 8 [N]"].describe()             # doctest: +SKIP
+"""
+
+from .control import DancerTrim, IdealSpeed, SpeedLoop, TorqueControl
+from .elements import Bearing, Dancer, DrivenRoller, Idler, Motor, Rewind, Span, Unwind, Web
+from .errors import LineDefinitionError, SimulationError, WeblineError
+from .line import Line
+from .profile import SpeedProfile
+from .result import Result
+from .scenario import Scenario, TorqueDisturbance
+from .simulate import simulate
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Bearing", "Dancer", "DancerTrim", "DrivenRoller", "Idler", "IdealSpeed", "Line",
+    "LineDefinitionError", "Motor", "Result", "Rewind", "Scenario", "SimulationError",
+    "Span", "SpeedLoop", "SpeedProfile", "TorqueControl", "TorqueDisturbance", "Unwind",
+    "Web", "WeblineError", "simulate",
+]

@@ -1,0 +1,266 @@
+"""Flatten a line and a scenario into the arrays the compiled kernel reads.
+
+This is the only place that knows both the element objects and the array layout
+(:mod:`webline.kernel.layout`). The state vector is packed densely: every roller
+has an angular speed; wound rolls add a radius; speed loops add an integrator; a
+dancer trim adds one more; a dancer adds its angle and rate; spans add their
+tensions; two quadratures count the unstretched web paid out and taken up.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .control import DancerTrim, IdealSpeed, SpeedLoop, TorqueControl
+from .elements import STANDARD_GRAVITY, Dancer, DrivenRoller, Idler, Rewind, Unwind, WoundRoll
+from .errors import LineDefinitionError
+from .kernel import layout as K
+from .line import Line
+from .scenario import Scenario
+
+_KIND_CODE = {
+    Unwind: K.KIND_UNWIND, Idler: K.KIND_IDLER, Dancer: K.KIND_DANCER,
+    DrivenRoller: K.KIND_DRIVEN, Rewind: K.KIND_REWIND,
+}
+
+#: Strain above which a tension is declared a runaway: no web is elastic at 5 %.
+RUNAWAY_STRAIN = 0.05
+
+
+@dataclass
+class CompiledLine:
+    """A line and scenario as flat arrays, plus the map back to element names.
+
+    Attributes
+    ----------
+    ri, rp : ndarray
+        Roller integer and float parameters, one row per roller.
+    si, sp : ndarray
+        Span integer and float parameters, one row per span.
+    gp : ndarray
+        Global parameters.
+    knot_t, knot_v : ndarray
+        Line-speed profile corners.
+    di, df : ndarray
+        Torque disturbances.
+    y0 : ndarray
+        Initial state.
+    state_names : list of (element name, quantity)
+        Owner of each state, for messages and results.
+    """
+
+    line: Line
+    scenario: Scenario
+    ri: np.ndarray
+    rp: np.ndarray
+    si: np.ndarray
+    sp: np.ndarray
+    gp: np.ndarray
+    knot_t: np.ndarray
+    knot_v: np.ndarray
+    di: np.ndarray
+    df: np.ndarray
+    y0: np.ndarray
+    state_names: list[tuple[str, str]] = field(default_factory=list)
+
+    @property
+    def roller_names(self) -> list[str]:
+        return [r.name for r in self.line.rollers]
+
+    @property
+    def span_names(self) -> list[str]:
+        return [s.name for s in self.line.spans]
+
+    def kernel_args(self) -> tuple:
+        """The parameter arrays in the order the kernel functions take them."""
+        return (self.ri, self.rp, self.si, self.sp, self.gp, self.knot_t, self.knot_v, self.di, self.df)
+
+
+def default_initial_tension(line: Line, scenario: Scenario) -> float:
+    """Tension at rest: given, else the dancer's static tension, else the exit tension [N]."""
+    if scenario.initial_tension is not None:
+        return scenario.initial_tension
+    for roller in line.rollers:
+        if isinstance(roller, Dancer):
+            return roller.static_tension
+    return scenario.exit_tension
+
+
+def _controller_for(roller, scenario: Scenario):
+    controller = scenario.control.get(roller.name)
+    motorised = isinstance(roller, (WoundRoll, DrivenRoller))
+    if controller is None:
+        if motorised:
+            raise LineDefinitionError(
+                roller.name, "control",
+                "a driven roller needs a controller in the scenario "
+                "(SpeedLoop, IdealSpeed, DancerTrim or TorqueControl)",
+            )
+        return None
+    if not motorised:
+        raise LineDefinitionError(
+            roller.name, "control", f"a {roller.kind} has no motor to control", type(controller).__name__
+        )
+    allowed = {
+        Unwind: (DancerTrim, TorqueControl, SpeedLoop),
+        Rewind: (TorqueControl, SpeedLoop),
+        DrivenRoller: (SpeedLoop, IdealSpeed),
+    }[type(roller)]
+    if not isinstance(controller, allowed):
+        names = ", ".join(c.__name__ for c in allowed)
+        raise LineDefinitionError(
+            roller.name, "control", f"must be one of {names} for a {roller.kind}", type(controller).__name__
+        )
+    if isinstance(controller, (SpeedLoop, DancerTrim, TorqueControl)) and getattr(roller, "motor", None) is None:
+        raise LineDefinitionError(roller.name, "motor", f"{type(controller).__name__} needs a motor")
+    return controller
+
+
+def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
+    """Build the kernel's arrays and the initial state (line at rest or at v_line(0))."""
+    for name in scenario.control:
+        line.element(name)  # unknown names raise with suggestions
+    rollers, spans = line.rollers, line.spans
+    n_r, n_s = len(rollers), len(spans)
+    ri = np.full((n_r, K.N_RI), -1, dtype=np.int64)
+    rp = np.zeros((n_r, K.N_RP))
+    si = np.full((n_s, K.N_SI), -1, dtype=np.int64)
+    sp = np.zeros((n_s, K.N_SP))
+    names: list[tuple[str, str]] = []
+    y0: list[float] = []
+
+    def new_state(owner: str, quantity: str, value: float) -> int:
+        names.append((owner, quantity))
+        y0.append(float(value))
+        return len(y0) - 1
+
+    tension0 = default_initial_tension(line, scenario)
+    v_line0 = float(scenario.profile(0.0)[0])
+    exit_tension = 0.0 if isinstance(rollers[-1], Rewind) else scenario.exit_tension
+
+    for i, roller in enumerate(rollers):
+        controller = _controller_for(roller, scenario)
+        ri[i, K.RI_KIND] = _KIND_CODE[type(roller)]
+        rp[i, K.RP_RADIUS] = roller.radius
+        bearing = roller.bearing
+        rp[i, K.RP_COULOMB] = bearing.coulomb
+        rp[i, K.RP_STATIC] = bearing.breakaway
+        ri[i, K.RI_HAS_COULOMB] = int(bearing.breakaway > 0.0)
+        viscous = bearing.viscous
+        motor = getattr(roller, "motor", None)
+        if isinstance(roller, WoundRoll):
+            rp[i, K.RP_INERTIA] = roller.core_inertia + motor.reflected_inertia
+            rp[i, K.RP_WOUND_COEF] = 0.5 * math.pi * line.web.density * line.web.width
+            rp[i, K.RP_CORE_RADIUS] = roller.core_radius
+            rp[i, K.RP_RADIUS_RATE] = line.web.thickness / (2.0 * math.pi)
+        elif isinstance(roller, DrivenRoller):
+            rp[i, K.RP_INERTIA] = roller.total_inertia
+        else:
+            rp[i, K.RP_INERTIA] = roller.inertia
+        if motor is not None:
+            viscous += motor.damping
+            rp[i, K.RP_TORQUE_PER_AMP] = motor.torque_constant / motor.gear_ratio
+            rp[i, K.RP_CURRENT_LIMIT] = motor.current_limit
+        rp[i, K.RP_VISCOUS] = viscous
+        rp[i, K.RP_INV_INERTIA] = 1.0 / rp[i, K.RP_INERTIA]
+        if rp[i, K.RP_TORQUE_PER_AMP] > 0:
+            rp[i, K.RP_INV_TORQUE_PER_AMP] = 1.0 / rp[i, K.RP_TORQUE_PER_AMP]
+        rp[i, K.RP_SPEED_RATIO] = 1.0
+
+        ratio = getattr(controller, "speed_ratio", 1.0)
+        ri[i, K.RI_OMEGA] = new_state(roller.name, "angular speed", ratio * v_line0 / roller.radius)
+        if isinstance(roller, WoundRoll):
+            ri[i, K.RI_RADIUS] = new_state(roller.name, "radius", roller.radius)
+
+        t_in = tension0 if i > 0 else 0.0
+        t_out = tension0 if i < n_s else exit_tension
+        holding_torque = -roller.radius * (t_out - t_in)
+        if isinstance(controller, IdealSpeed):
+            ri[i, K.RI_CONTROL] = K.CTRL_IDEAL
+            rp[i, K.RP_SPEED_RATIO] = controller.speed_ratio
+        elif isinstance(controller, (SpeedLoop, DancerTrim)):
+            ri[i, K.RI_CONTROL] = K.CTRL_SPEED_PI if isinstance(controller, SpeedLoop) else K.CTRL_DANCER_TRIM
+            rp[i, K.RP_KP] = controller.kp
+            rp[i, K.RP_KI] = controller.ki
+            rp[i, K.RP_FEEDFORWARD] = float(controller.inertia_feedforward)
+            rp[i, K.RP_SPEED_RATIO] = getattr(controller, "speed_ratio", 1.0)
+            # Start the integrator at the current that holds the line at rest in equilibrium.
+            ri[i, K.RI_SPEED_INT] = new_state(
+                roller.name, "speed loop integrator", holding_torque / rp[i, K.RP_TORQUE_PER_AMP]
+            )
+            if isinstance(controller, DancerTrim):
+                dancer = line.element(controller.dancer)
+                if not isinstance(dancer, Dancer):
+                    raise LineDefinitionError(
+                        roller.name, "control.dancer", "must name a dancer", controller.dancer
+                    )
+                ri[i, K.RI_TRIM_DANCER] = rollers.index(dancer)
+                rp[i, K.RP_TRIM_KP] = controller.kp_trim
+                rp[i, K.RP_TRIM_KI] = controller.ki_trim
+                rp[i, K.RP_TRIM_SETPOINT] = controller.setpoint
+                ri[i, K.RI_TRIM_INT] = new_state(roller.name, "dancer trim integrator", 0.0)
+        elif isinstance(controller, TorqueControl):
+            ri[i, K.RI_CONTROL] = K.CTRL_TORQUE
+            rp[i, K.RP_HOLD_TENSION] = controller.tension
+        else:
+            ri[i, K.RI_CONTROL] = K.CTRL_NONE
+
+        if isinstance(roller, Dancer):
+            rp[i, K.RP_ARM_IN] = roller.moment_arm_in
+            rp[i, K.RP_ARM_OUT] = roller.moment_arm_out
+            rp[i, K.RP_ARM_INERTIA] = roller.arm_inertia
+            rp[i, K.RP_PIVOT_DAMPING] = roller.pivot_damping
+            rp[i, K.RP_SPRING] = roller.spring
+            rp[i, K.RP_LOADING] = roller.loading_torque
+            rp[i, K.RP_GRAVITY] = roller.mass * STANDARD_GRAVITY * roller.cg_distance
+            rp[i, K.RP_ANGLE_LIMIT] = roller.angle_limit
+            ri[i, K.RI_GAMMA] = new_state(roller.name, "arm angle", roller.initial_angle)
+            ri[i, K.RI_GAMMA_RATE] = new_state(roller.name, "arm rate", 0.0)
+
+    for k, span in enumerate(spans):
+        sp[k, K.SP_LENGTH] = span.length
+        sp[k, K.SP_EA] = line.span_EA(span)
+        sp[k, K.SP_INV_EA] = 1.0 / sp[k, K.SP_EA]
+        sp[k, K.SP_INV_LENGTH] = 1.0 / span.length
+        si[k, K.SI_TENSION] = new_state(span.name, "tension", tension0)
+        si[k, K.SI_DANCER_UP] = k if isinstance(rollers[k], Dancer) else -1
+        si[k, K.SI_DANCER_DOWN] = k + 1 if isinstance(rollers[k + 1], Dancer) else -1
+        for i in (k, k + 1):
+            if isinstance(rollers[i], Dancer):
+                arm = rollers[i].moment_arm_out if i == k else rollers[i].moment_arm_in
+                if span.length - abs(arm) * math.sin(rollers[i].angle_limit) <= 0:
+                    raise LineDefinitionError(
+                        span.name, "length",
+                        f"is too short for dancer '{rollers[i].name}': at its angle limit the span "
+                        "would vanish; lengthen the span or reduce angle_limit", span.length,
+                    )
+
+    gp = np.zeros(K.N_GP)
+    gp[K.GP_ROUNDING] = scenario.profile.rounding
+    gp[K.GP_EXIT_TENSION] = exit_tension
+    unwind = rollers[0]
+    wound_in = getattr(unwind, "wound_in_tension", None)
+    wound_in = tension0 if wound_in is None else wound_in
+    gp[K.GP_WOUND_STRAIN] = wound_in / sp[0, K.SP_EA]
+    gp[K.GP_TENSION_RUNAWAY] = RUNAWAY_STRAIN * float(sp[:, K.SP_EA].min())
+    top = max(scenario.profile.top_speed, abs(v_line0))
+    gp[K.GP_SPEED_RUNAWAY] = 10.0 * top + 10.0
+    gp[K.GP_INFLOW] = new_state(rollers[0].name, "web paid out", 0.0)
+    gp[K.GP_OUTFLOW] = new_state(rollers[-1].name, "web taken up", 0.0)
+
+    di = np.zeros((len(scenario.disturbances), K.N_DI), dtype=np.int64)
+    df = np.zeros((len(scenario.disturbances), K.N_DF))
+    for d, disturbance in enumerate(scenario.disturbances):
+        di[d, K.DI_ROLLER] = line.roller_index(disturbance.element)
+        df[d, K.DF_TORQUE] = disturbance.torque
+        df[d, K.DF_START] = disturbance.start
+        df[d, K.DF_END] = disturbance.end if math.isfinite(disturbance.end) else 1e300
+
+    return CompiledLine(
+        line=line, scenario=scenario, ri=ri, rp=rp, si=si, sp=sp, gp=gp,
+        knot_t=scenario.profile.knot_times, knot_v=scenario.profile.knot_speeds,
+        di=di, df=df, y0=np.array(y0), state_names=names,
+    )

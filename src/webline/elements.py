@@ -1,0 +1,444 @@
+"""The machine elements of a web line, as readable Python objects.
+
+Every quantity is SI (m, kg, s, N, rad). Conversions from shop-floor units happen at
+the file boundary (:mod:`webline.units`), never here. Indexing follows the paper
+(physics-notes section 1): roller ``n`` has incoming span ``n-1`` and outgoing span
+``n``; web travels from the unwind (roller 1) downstream.
+
+Each element validates itself on construction and raises
+:class:`~webline.errors.LineDefinitionError` naming the element and the field.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from .errors import LineDefinitionError
+
+STANDARD_GRAVITY = 9.80665  # m/s^2, ISO 80000-3
+
+
+def _positive(owner: str, name: str, value: float) -> None:
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+        raise LineDefinitionError(owner, name, "must be a positive finite number", value)
+
+
+def _non_negative(owner: str, name: str, value: float) -> None:
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
+        raise LineDefinitionError(owner, name, "must be a finite number >= 0", value)
+
+
+def _finite(owner: str, name: str, value: float) -> None:
+    if not (isinstance(value, (int, float)) and math.isfinite(value)):
+        raise LineDefinitionError(owner, name, "must be a finite number", value)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Web:
+    """The web material, uniform along the line.
+
+    Parameters
+    ----------
+    modulus : float
+        Young's modulus E [Pa].
+    width : float
+        Web width [m].
+    thickness : float
+        Web thickness h [m]; sets the unwind/rewind radius rate (physics-notes 2).
+    density : float
+        Material density [kg/m^3]; sets the wound roll's inertia.
+    roughness : float
+        RMS surface roughness Rq [m], used by air entrainment (physics-notes 4).
+    """
+
+    modulus: float
+    width: float
+    thickness: float
+    density: float = 1390.0
+    roughness: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("modulus", "width", "thickness", "density"):
+            _positive("web", name, getattr(self, name))
+        _non_negative("web", "roughness", self.roughness)
+
+    @property
+    def EA(self) -> float:
+        """Axial stiffness E * width * thickness [N]."""
+        return self.modulus * self.width * self.thickness
+
+
+@dataclass(frozen=True, kw_only=True)
+class Bearing:
+    """Bearing friction on a roller shaft (physics-notes section 5).
+
+    Torque opposing rotation: ``viscous * omega + coulomb * sgn(omega)``. A stopped
+    roller stays stopped while the net driving torque is at most ``static`` (true
+    stiction; ``static`` defaults to ``coulomb``).
+
+    Parameters
+    ----------
+    viscous : float
+        Viscous coefficient B [N m s/rad].
+    coulomb : float
+        Coulomb (running) friction torque M_c [N m].
+    static : float, optional
+        Breakaway torque M_s >= M_c [N m]; defaults to ``coulomb``.
+    """
+
+    viscous: float = 0.0
+    coulomb: float = 0.0
+    static: float | None = None
+
+    def __post_init__(self) -> None:
+        _non_negative("bearing", "viscous", self.viscous)
+        _non_negative("bearing", "coulomb", self.coulomb)
+        if self.static is not None:
+            _non_negative("bearing", "static", self.static)
+            if self.static < self.coulomb:
+                raise LineDefinitionError(
+                    "bearing", "static", f"must be >= coulomb ({self.coulomb} N m)", self.static
+                )
+
+    @property
+    def breakaway(self) -> float:
+        """Static (breakaway) torque [N m]."""
+        return self.coulomb if self.static is None else self.static
+
+
+@dataclass(frozen=True, kw_only=True)
+class Motor:
+    """A drive motor with gearbox (paper {3}, {4}, {7}).
+
+    Parameters
+    ----------
+    torque_constant : float
+        K_m [N m/A] at the motor shaft.
+    inertia : float
+        Motor rotor inertia J_m [kg m^2]; reflects onto the roller shaft as
+        ``J_m / gear_ratio**2``.
+    gear_ratio : float
+        GR = shaft rotations per motor rotation; shaft torque = K_m u / GR.
+    damping : float
+        Motor damping C_m reflected to the roller shaft [N m s/rad].
+    current_limit : float
+        Largest current magnitude the drive delivers [A].
+    """
+
+    torque_constant: float
+    inertia: float = 0.0
+    gear_ratio: float = 1.0
+    damping: float = 0.0
+    current_limit: float = math.inf
+
+    def __post_init__(self) -> None:
+        _positive("motor", "torque_constant", self.torque_constant)
+        _non_negative("motor", "inertia", self.inertia)
+        _positive("motor", "gear_ratio", self.gear_ratio)
+        _non_negative("motor", "damping", self.damping)
+        if not self.current_limit > 0:
+            raise LineDefinitionError("motor", "current_limit", "must be > 0", self.current_limit)
+
+    @property
+    def reflected_inertia(self) -> float:
+        """Motor inertia seen at the roller shaft, J_m / GR^2 [kg m^2]."""
+        return self.inertia / self.gear_ratio**2
+
+
+@dataclass(frozen=True, kw_only=True)
+class Roller:
+    """What every roller has: a name, a radius, a wrap and a bearing.
+
+    Parameters
+    ----------
+    name : str
+        Unique element name, used in results (``"speed idler 9 [m/s]"``).
+    radius : float
+        Roller radius R [m] (for wound rolls, the initial radius).
+    wrap : float, optional
+        Wrap angle theta_w [rad], in (0, 2 pi). Needed on rollers with spans on
+        both sides; ignored at a wound roll.
+    angle_in, angle_out : float
+        Entry and exit span angles theta_in, theta_on [rad] (paper appendix {21}),
+        used for the normal force under slip.
+    bearing : Bearing
+        Bearing friction model.
+    cof : float, optional
+        Web-roller coefficient of friction (static); used by the slip models.
+    kinetic_cof : float, optional
+        Kinetic coefficient of friction (defaults to ``cof``).
+    roughness : float
+        RMS roughness Rq of the roller face [m] (air entrainment).
+    """
+
+    name: str
+    radius: float
+    wrap: float | None = None
+    angle_in: float = 0.0
+    angle_out: float = 0.0
+    bearing: Bearing = field(default_factory=Bearing)
+    cof: float | None = None
+    kinetic_cof: float | None = None
+    roughness: float = 0.0
+
+    kind = "roller"
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.name, str) or not self.name.strip():
+            raise LineDefinitionError(f"{self.kind}", "name", "must be a non-empty string", self.name)
+        _positive(self.name, "radius", self.radius)
+        if self.wrap is not None and not (
+            math.isfinite(self.wrap) and 0.0 < self.wrap < 2.0 * math.pi
+        ):
+            raise LineDefinitionError(
+                self.name, "wrap", "must be an angle in (0, 2 pi) rad, i.e. (0, 360) deg", self.wrap
+            )
+        _finite(self.name, "angle_in", self.angle_in)
+        _finite(self.name, "angle_out", self.angle_out)
+        if self.cof is not None:
+            _positive(self.name, "cof", self.cof)
+        if self.kinetic_cof is not None:
+            _positive(self.name, "kinetic_cof", self.kinetic_cof)
+            if self.cof is not None and self.kinetic_cof > self.cof:
+                raise LineDefinitionError(
+                    self.name, "kinetic_cof", f"must be <= cof ({self.cof})", self.kinetic_cof
+                )
+        _non_negative(self.name, "roughness", self.roughness)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Idler(Roller):
+    """An undriven roller (paper {6}) with a bearing.
+
+    Parameters
+    ----------
+    inertia : float
+        Rotational inertia J about the shaft [kg m^2].
+    """
+
+    inertia: float
+
+    kind = "idler"
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        _positive(self.name, "inertia", self.inertia)
+
+
+@dataclass(frozen=True, kw_only=True)
+class DrivenRoller(Roller):
+    """A motor-driven roller such as the lead S-wrap roller (paper {7}).
+
+    Parameters
+    ----------
+    inertia : float
+        Roller shaft inertia J_s [kg m^2] (the motor's is added through its gear).
+    motor : Motor
+        The drive. A scenario may instead prescribe the speed exactly
+        (:class:`~webline.control.IdealSpeed`), then the motor is not used.
+    """
+
+    inertia: float
+    motor: Motor | None = None
+
+    kind = "driven"
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        _positive(self.name, "inertia", self.inertia)
+
+    @property
+    def total_inertia(self) -> float:
+        """Shaft inertia plus reflected motor inertia [kg m^2]."""
+        return self.inertia + (self.motor.reflected_inertia if self.motor else 0.0)
+
+
+@dataclass(frozen=True, kw_only=True)
+class WoundRoll(Roller):
+    """Common part of the unwind and the rewind: a roll whose radius is a state.
+
+    Inertia ``J(R) = core_inertia + J_m/GR^2 + (pi/2) rho w (R^4 - R_core^4)``
+    (physics-notes section 2). Radius rate ``dR/dt = -/+ h v / (2 pi R)``.
+
+    Parameters
+    ----------
+    core_radius : float
+        Radius of the core [m]; the run stops with an error if the unwind reaches it.
+    core_inertia : float
+        Core plus spindle inertia [kg m^2].
+    motor : Motor
+        The roll's drive.
+    """
+
+    core_radius: float
+    core_inertia: float
+    motor: Motor
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        _positive(self.name, "core_radius", self.core_radius)
+        _positive(self.name, "core_inertia", self.core_inertia)
+        if not isinstance(self.motor, Motor):
+            raise LineDefinitionError(self.name, "motor", "must be a Motor", self.motor)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Unwind(WoundRoll):
+    """The unwind roll and its motor (paper {3}, radius as a state).
+
+    Parameters
+    ----------
+    wound_in_tension : float, optional
+        Tension the web was wound with [N]; the web leaves the roll at this strain
+        (physics-notes 2). Defaults to the initial tension of span 1.
+    """
+
+    wound_in_tension: float | None = None
+
+    kind = "unwind"
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.radius <= self.core_radius:
+            raise LineDefinitionError(
+                self.name, "radius", f"must exceed core_radius ({self.core_radius} m)", self.radius
+            )
+        if self.wound_in_tension is not None:
+            _non_negative(self.name, "wound_in_tension", self.wound_in_tension)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Rewind(WoundRoll):
+    """The rewind roll and its motor (paper {4}, radius as a state)."""
+
+    kind = "rewind"
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.radius < self.core_radius:
+            raise LineDefinitionError(
+                self.name, "radius", f"must be >= core_radius ({self.core_radius} m)", self.radius
+            )
+
+
+@dataclass(frozen=True, kw_only=True)
+class Dancer(Roller):
+    """A pendulum dancer: a roller on a pivoted arm (paper {8}, {9}, {10}).
+
+    The arm angle gamma lengthens the incoming span by ``arm_in * sin(gamma)`` and the
+    outgoing span by ``arm_out * sin(gamma)``; each tension acts on the arm with the
+    moment arm ``dL/dgamma = arm * cos(gamma)``, which keeps the model
+    energy-consistent (physics-notes 2; the paper's {8} is the small-angle form).
+
+    Parameters
+    ----------
+    inertia : float
+        Dancer roller inertia about its own shaft [kg m^2].
+    arm_length : float
+        L_arm, pivot to roller centre [m].
+    arm_inertia : float
+        J_p, arm plus roller about the pivot [kg m^2].
+    pivot_damping : float
+        C_p [N m s/rad].
+    spring : float
+        K_p torsional spring [N m/rad].
+    loading_torque : float
+        f_q, the loading torque about the pivot [N m]; sets the tension
+        ``f_q / (arm_in + arm_out)`` = ``f_q / (2 L_arm)`` at gamma = 0.
+    mass : float
+        m_p [kg].
+    cg_distance : float
+        l_cg, pivot to centre of gravity [m]; torque ``+m_p g l_cg sin(gamma)`` as in {8}.
+    arm_in, arm_out : float, optional
+        dL/dgamma of the incoming and outgoing spans at gamma = 0 [m]; default
+        ``L_arm + R`` and ``L_arm - R`` (parallel spans, 180 deg wrap).
+    initial_angle : float
+        gamma at t = 0 [rad].
+    angle_limit : float
+        The arm's mechanical stops, +/- [rad]; reaching one stops the run.
+    """
+
+    inertia: float
+    arm_length: float
+    arm_inertia: float
+    pivot_damping: float = 0.0
+    spring: float = 0.0
+    loading_torque: float
+    mass: float = 0.0
+    cg_distance: float = 0.0
+    arm_in: float | None = None
+    arm_out: float | None = None
+    initial_angle: float = 0.0
+    angle_limit: float = math.radians(30.0)
+
+    kind = "dancer"
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        _positive(self.name, "inertia", self.inertia)
+        _positive(self.name, "arm_length", self.arm_length)
+        if self.arm_length <= self.radius:
+            raise LineDefinitionError(
+                self.name, "arm_length", f"must exceed the roller radius ({self.radius} m)", self.arm_length
+            )
+        _positive(self.name, "arm_inertia", self.arm_inertia)
+        for name in ("pivot_damping", "spring", "loading_torque", "mass", "cg_distance"):
+            _non_negative(self.name, name, getattr(self, name))
+        for name in ("arm_in", "arm_out"):
+            value = getattr(self, name)
+            if value is not None:
+                _finite(self.name, name, value)
+        _positive(self.name, "angle_limit", self.angle_limit)
+        if not abs(self.initial_angle) < self.angle_limit:
+            raise LineDefinitionError(
+                self.name, "initial_angle", f"must lie within +/- angle_limit ({self.angle_limit} rad)",
+                self.initial_angle,
+            )
+
+    @property
+    def moment_arm_in(self) -> float:
+        """dL/dgamma of the incoming span at gamma = 0 [m]."""
+        return self.arm_length + self.radius if self.arm_in is None else self.arm_in
+
+    @property
+    def moment_arm_out(self) -> float:
+        """dL/dgamma of the outgoing span at gamma = 0 [m]."""
+        return self.arm_length - self.radius if self.arm_out is None else self.arm_out
+
+    @property
+    def static_tension(self) -> float:
+        """Tension that balances the loading torque at gamma = 0 [N] (physics-notes 7)."""
+        return self.loading_torque / (self.moment_arm_in + self.moment_arm_out)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Span:
+    """A free span of web between two rollers (paper {5}; {9}, {10} at a dancer).
+
+    Parameters
+    ----------
+    name : str
+        Unique element name (``"span 8"``).
+    length : float
+        Free length L [m] (at dancer angle 0 for a dancer's spans).
+    EA : float, optional
+        Axial stiffness [N]; defaults to the web's E * width * thickness.
+    """
+
+    name: str
+    length: float
+    EA: float | None = None
+
+    kind = "span"
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.name, str) or not self.name.strip():
+            raise LineDefinitionError("span", "name", "must be a non-empty string", self.name)
+        _positive(self.name, "length", self.length)
+        if self.EA is not None:
+            _positive(self.name, "EA", self.EA)
+
+
+ROLLER_KINDS = {cls.kind: cls for cls in (Unwind, Idler, Dancer, DrivenRoller, Rewind)}
+ELEMENT_KINDS = {**ROLLER_KINDS, "span": Span}

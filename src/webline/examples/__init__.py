@@ -1,0 +1,1 @@
+"""Shipped example lines with their parameters' provenance."""

@@ -1,0 +1,123 @@
+"""Column indices of the flat arrays the kernel reads and writes.
+
+A compiled line is a handful of 2-D arrays, one row per roller or span, with the
+columns named here. numba treats these module-level integers as compile-time
+constants, so naming them costs nothing in the hot loop.
+"""
+
+# --- roller kinds ------------------------------------------------------------
+KIND_UNWIND = 0
+KIND_IDLER = 1
+KIND_DANCER = 2
+KIND_DRIVEN = 3
+KIND_REWIND = 4
+
+# --- roller control modes ----------------------------------------------------
+CTRL_NONE = 0  # undriven (idler, dancer roller)
+CTRL_SPEED_PI = 1  # PI speed loop on the roller's surface speed
+CTRL_IDEAL = 2  # surface speed prescribed exactly
+CTRL_DANCER_TRIM = 3  # speed PI with a dancer-position PI trim on its reference
+CTRL_TORQUE = 4  # open-loop torque holding a tension: |torque| = tension * R
+CTRL_CURRENT = 5  # constant motor current
+
+# --- roller integer columns (ri) ---------------------------------------------
+RI_KIND = 0
+RI_CONTROL = 1
+RI_OMEGA = 2  # state index of the angular speed
+RI_RADIUS = 3  # state index of the radius (wound rolls), else -1
+RI_SPEED_INT = 4  # state index of the speed-loop integrator, else -1
+RI_TRIM_INT = 5  # state index of the dancer-trim integrator, else -1
+RI_GAMMA = 6  # state index of the dancer angle, else -1
+RI_GAMMA_RATE = 7  # state index of the dancer angular rate, else -1
+RI_TRIM_DANCER = 8  # roller index of the dancer the trim watches, else -1
+RI_HAS_COULOMB = 9  # 1 if the roller has Coulomb/static friction (stiction logic)
+N_RI = 10
+
+# --- roller float columns (rp) -----------------------------------------------
+RP_RADIUS = 0  # fixed radius, or initial radius of a wound roll [m]
+RP_INERTIA = 1  # constant part of the inertia [kg m^2]
+RP_WOUND_COEF = 2  # (pi/2) rho w, wound-material inertia coefficient [kg/m^3 * m]
+RP_CORE_RADIUS = 3  # [m]
+RP_RADIUS_RATE = 4  # h / (2 pi), times -v/R (unwind) or +v/R (rewind) [m]
+RP_VISCOUS = 5  # bearing B plus motor damping C_m [N m s/rad]
+RP_COULOMB = 6  # running Coulomb torque [N m]
+RP_STATIC = 7  # breakaway torque [N m]
+RP_TORQUE_PER_AMP = 8  # K_m / GR [N m/A] at the roller shaft
+RP_CURRENT_LIMIT = 9  # [A]
+RP_KP = 10  # speed loop proportional gain [A/(m/s)]
+RP_KI = 11  # speed loop integral gain [A/m]
+RP_FEEDFORWARD = 12  # 1.0: add inertia feed-forward J a / R
+RP_SPEED_RATIO = 13  # surface speed reference / line speed (draw)
+RP_TRIM_KP = 14  # dancer trim [m/s per rad]
+RP_TRIM_KI = 15  # dancer trim [m/s per rad s]
+RP_TRIM_SETPOINT = 16  # dancer angle set point [rad]
+RP_HOLD_TENSION = 17  # open-loop torque: tension to hold [N]; constant current: [A]
+RP_ARM_IN = 18  # dancer: dL/dgamma of incoming span at gamma = 0 [m]
+RP_ARM_OUT = 19  # dancer: dL/dgamma of outgoing span at gamma = 0 [m]
+RP_ARM_INERTIA = 20  # J_p [kg m^2]
+RP_PIVOT_DAMPING = 21  # C_p [N m s/rad]
+RP_SPRING = 22  # K_p [N m/rad]
+RP_LOADING = 23  # f_q [N m]
+RP_GRAVITY = 24  # m_p g l_cg [N m]
+RP_ANGLE_LIMIT = 25  # [rad]
+RP_INV_INERTIA = 26  # 1 / RP_INERTIA, for rollers of constant inertia
+RP_INV_TORQUE_PER_AMP = 27  # 1 / RP_TORQUE_PER_AMP (0 if no motor)
+N_RP = 28
+
+# --- span integer columns (si) -----------------------------------------------
+SI_TENSION = 0  # state index of the tension
+SI_DANCER_UP = 1  # roller index of the upstream roller if it is a dancer, else -1
+SI_DANCER_DOWN = 2  # roller index of the downstream roller if it is a dancer, else -1
+N_SI = 3
+
+# --- span float columns (sp) -------------------------------------------------
+SP_LENGTH = 0  # free length at dancer angle 0 [m]
+SP_EA = 1  # axial stiffness [N]
+SP_INV_EA = 2  # 1 / EA [1/N]
+SP_INV_LENGTH = 3  # 1 / free length at dancer angle 0 [1/m]
+N_SP = 4
+
+# --- global parameters (gp) --------------------------------------------------
+GP_ROUNDING = 0  # profile corner duration [s]
+GP_EXIT_TENSION = 1  # tension downstream of the last roller [N]
+GP_WOUND_STRAIN = 2  # strain of the web in the unwind roll
+GP_TENSION_RUNAWAY = 3  # tension above which the run is declared divergent [N]
+GP_SPEED_RUNAWAY = 4  # speed above which the run is declared divergent [m/s]
+GP_INFLOW = 5  # state index of the unstretched length paid out by roller 1
+GP_OUTFLOW = 6  # state index of the unstretched length taken up by the last roller
+N_GP = 7
+
+# --- disturbances: one row each -----------------------------------------------
+DI_ROLLER = 0
+N_DI = 1
+DF_TORQUE = 0  # [N m], positive in the direction of web travel
+DF_START = 1  # [s]
+DF_END = 2  # [s]
+N_DF = 3
+
+# --- per-roller outputs recorded at each save (ro) ---------------------------
+RO_SPEED = 0  # surface speed [m/s]
+RO_CURRENT = 1  # motor current [A]
+RO_WEB_SPEED = 2  # web speed on the roller (entry) [m/s]
+RO_RADIUS = 3  # [m]
+RO_TORQUE = 4  # net torque on the roller excluding Coulomb friction [N m]
+RO_STUCK = 5  # 1 while held by stiction
+RO_SPEED_REF = 6  # speed-loop reference [m/s] (driven rollers)
+RO_SIN_GAMMA = 7  # dancer: sin of the arm angle
+RO_COS_GAMMA = 8  # dancer: cos of the arm angle
+N_RO = 9
+
+# --- per-span outputs (so) ----------------------------------------------------
+SO_LENGTH = 0  # [m]
+SO_LENGTH_RATE = 1  # [m/s]
+SO_STRAIN = 2  # t / EA
+N_SO = 3
+
+# --- run status codes ----------------------------------------------------------
+STATUS_OK = 0
+STATUS_NOT_FINITE = 1
+STATUS_RUNAWAY_TENSION = 2
+STATUS_RUNAWAY_SPEED = 3
+STATUS_SLACK = 4
+STATUS_CORE_REACHED = 5
+STATUS_DANCER_STOP = 6

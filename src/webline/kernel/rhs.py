@@ -1,0 +1,234 @@
+"""Right-hand side of the line's equations of motion (adhesion model).
+
+Paper equations {3}-{10} with the settlements of physics-notes sections 1, 2 and 5.
+The span equations are written with the unstretched web flux ``q`` through each
+roller (physics-notes 7): ``L de_k/dt = q_{k+1} - q_k + (1 - e_k) dL_k/dt``. For an
+adhering roller ``q_n = v_n (1 - e_{n-1})``, which turns this into the paper's
+{5} / {9} / {10} exactly; slip models replace ``q_n`` of a slipping roller without
+touching the rest (that is why the flux is carried explicitly).
+
+This function is the hot loop: reciprocals of constant parameters are precomputed
+(divisions dominate its cost otherwise) and each strain is computed once.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+
+from .layout import (
+    CTRL_CURRENT, CTRL_DANCER_TRIM, CTRL_IDEAL, CTRL_NONE, CTRL_SPEED_PI, CTRL_TORQUE,
+    DF_END, DF_START, DF_TORQUE, DI_ROLLER,
+    GP_EXIT_TENSION, GP_INFLOW, GP_OUTFLOW, GP_ROUNDING, GP_WOUND_STRAIN,
+    KIND_DANCER, KIND_REWIND, KIND_UNWIND,
+    RI_CONTROL, RI_GAMMA, RI_GAMMA_RATE, RI_KIND, RI_OMEGA, RI_RADIUS, RI_SPEED_INT,
+    RI_TRIM_DANCER, RI_TRIM_INT,
+    RO_COS_GAMMA, RO_CURRENT, RO_RADIUS, RO_SIN_GAMMA, RO_SPEED, RO_SPEED_REF, RO_STUCK,
+    RO_TORQUE, RO_WEB_SPEED,
+    RP_ARM_IN, RP_ARM_INERTIA, RP_ARM_OUT, RP_CORE_RADIUS, RP_COULOMB, RP_CURRENT_LIMIT,
+    RP_FEEDFORWARD, RP_GRAVITY, RP_HOLD_TENSION, RP_INERTIA, RP_INV_INERTIA,
+    RP_INV_TORQUE_PER_AMP, RP_KI, RP_KP, RP_LOADING, RP_PIVOT_DAMPING, RP_RADIUS,
+    RP_RADIUS_RATE, RP_SPEED_RATIO, RP_SPRING, RP_TORQUE_PER_AMP, RP_TRIM_KI, RP_TRIM_KP,
+    RP_TRIM_SETPOINT, RP_VISCOUS, RP_WOUND_COEF,
+    SI_DANCER_DOWN, SI_DANCER_UP, SI_TENSION, SO_LENGTH, SO_LENGTH_RATE, SO_STRAIN,
+    SP_EA, SP_INV_EA, SP_INV_LENGTH, SP_LENGTH,
+)
+from .profile import profile_speed_accel
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def roller_inverse_inertia(i, radius, rp):
+    """1 / J(R), J(R) = J_const + (pi/2) rho w (R^4 - R_core^4) (physics-notes 2)."""
+    coef = rp[i, RP_WOUND_COEF]
+    if coef == 0.0:
+        return rp[i, RP_INV_INERTIA]
+    core = rp[i, RP_CORE_RADIUS]
+    r2 = radius * radius
+    c2 = core * core
+    return 1.0 / (rp[i, RP_INERTIA] + coef * (r2 * r2 - c2 * c2))
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def speed_loop_current(i, error, integral, feedforward, rp):
+    """PI current command with saturation; returns (current, integrate?)."""
+    command = rp[i, RP_KP] * error + integral + feedforward
+    limit = rp[i, RP_CURRENT_LIMIT]
+    if command > limit:
+        # conditional integration (anti-windup): only errors that unwind it count
+        return limit, error < 0.0
+    if command < -limit:
+        return -limit, error > 0.0
+    return command, True
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, direction, ro, so):
+    """Evaluate dy/dt at (t, y) given the line speed and acceleration at t.
+
+    The integrator evaluates the profile once per distinct time (three per RK4 step,
+    one shared between steps) and passes it in; :func:`line_rhs` is the plain form.
+
+    ``stuck`` and ``direction`` are the per-step friction modes (held by stiction;
+    sign of the Coulomb torque's opposition), fixed for the whole RK4 step.
+    ``ro[:, RO_TORQUE]`` receives every roller's net torque excluding Coulomb
+    friction, which the mode update uses to decide breakaway.
+    """
+    n_r = ri.shape[0]
+    n_s = si.shape[0]
+    for j in range(dy.shape[0]):
+        dy[j] = 0.0
+
+    # Roller kinematics: radius, surface speed, and a dancer's sin and cos.
+    for i in range(n_r):
+        k_radius = ri[i, RI_RADIUS]
+        radius = y[k_radius] if k_radius >= 0 else rp[i, RP_RADIUS]
+        ro[i, RO_RADIUS] = radius
+        if ri[i, RI_CONTROL] == CTRL_IDEAL:
+            ro[i, RO_SPEED] = rp[i, RP_SPEED_RATIO] * v_line
+        else:
+            ro[i, RO_SPEED] = radius * y[ri[i, RI_OMEGA]]
+        ro[i, RO_STUCK] = stuck[i]
+        if ri[i, RI_KIND] == KIND_DANCER:
+            gamma = y[ri[i, RI_GAMMA]]
+            ro[i, RO_SIN_GAMMA] = math.sin(gamma)
+            ro[i, RO_COS_GAMMA] = math.cos(gamma)
+
+    # Span strains, lengths and length rates: a dancer lengthens both its spans by
+    # arm * sin(gamma) (paper {9}, {10}; physics-notes 2 for the cos(gamma) in the rate).
+    for k in range(n_s):
+        so[k, SO_STRAIN] = y[si[k, SI_TENSION]] * sp[k, SP_INV_EA]
+        length = sp[k, SP_LENGTH]
+        rate = 0.0
+        up = si[k, SI_DANCER_UP]
+        if up >= 0:
+            length += rp[up, RP_ARM_OUT] * ro[up, RO_SIN_GAMMA]
+            rate += rp[up, RP_ARM_OUT] * ro[up, RO_COS_GAMMA] * y[ri[up, RI_GAMMA_RATE]]
+        down = si[k, SI_DANCER_DOWN]
+        if down >= 0:
+            length += rp[down, RP_ARM_IN] * ro[down, RO_SIN_GAMMA]
+            rate += rp[down, RP_ARM_IN] * ro[down, RO_COS_GAMMA] * y[ri[down, RI_GAMMA_RATE]]
+        so[k, SO_LENGTH] = length
+        so[k, SO_LENGTH_RATE] = rate
+
+    # Web over each roller. Adhesion: the web moves with the roller surface and carries
+    # the incoming span's strain over it (strain transport, the v_n t_{n-1} term of {5}),
+    # so the unstretched flux is q_n = v_n (1 - e_{n-1}); it is kept in dy's quadratures
+    # for the first and last roller and recomputed per span below.
+    for i in range(n_r):
+        ro[i, RO_WEB_SPEED] = ro[i, RO_SPEED]
+
+    # Span tensions, paper {5} / {9} / {10} in flux form (physics-notes 7).
+    strain_up = gp[GP_WOUND_STRAIN]
+    for k in range(n_s):
+        strain = so[k, SO_STRAIN]
+        flux_in = ro[k, RO_WEB_SPEED] * (1.0 - strain_up)
+        flux_out = ro[k + 1, RO_WEB_SPEED] * (1.0 - strain)
+        net = flux_out - flux_in + (1.0 - strain) * so[k, SO_LENGTH_RATE]
+        if si[k, SI_DANCER_UP] >= 0 or si[k, SI_DANCER_DOWN] >= 0:
+            dy[si[k, SI_TENSION]] = sp[k, SP_EA] * net / so[k, SO_LENGTH]
+        else:
+            dy[si[k, SI_TENSION]] = sp[k, SP_EA] * net * sp[k, SP_INV_LENGTH]
+        if k == 0:
+            dy[int(gp[GP_INFLOW])] = flux_in
+        strain_up = strain
+    dy[int(gp[GP_OUTFLOW])] = ro[n_r - 1, RO_WEB_SPEED] * (1.0 - strain_up)
+
+    # Rollers: torques, controllers, and the dancer arm.
+    has_disturbances = di.shape[0] > 0
+    for i in range(n_r):
+        kind = ri[i, RI_KIND]
+        control = ri[i, RI_CONTROL]
+        radius = ro[i, RO_RADIUS]
+        t_in = y[si[i - 1, SI_TENSION]] if i > 0 else 0.0
+        if i < n_s:
+            t_out = y[si[i, SI_TENSION]]
+        elif kind == KIND_REWIND:
+            t_out = 0.0
+        else:
+            t_out = gp[GP_EXIT_TENSION]
+        k_omega = ri[i, RI_OMEGA]
+        omega = y[k_omega]
+
+        # Web tension torque (paper {3}, {4}, {6}, {7} divided by R) and viscous drag.
+        torque = radius * (t_out - t_in) - rp[i, RP_VISCOUS] * omega
+        if has_disturbances:
+            for d in range(di.shape[0]):
+                if di[d, DI_ROLLER] == i and df[d, DF_START] <= t < df[d, DF_END]:
+                    torque += df[d, DF_TORQUE]
+
+        if control == CTRL_NONE:
+            ro[i, RO_TORQUE] = torque
+            if stuck[i] == 0:
+                dy[k_omega] = (torque - rp[i, RP_COULOMB] * direction[i]) * rp[i, RP_INV_INERTIA]
+        else:
+            speed = ro[i, RO_SPEED]
+            inverse_inertia = roller_inverse_inertia(i, radius, rp)
+            current = 0.0
+            reference = 0.0
+            if control == CTRL_SPEED_PI or control == CTRL_DANCER_TRIM:
+                reference = rp[i, RP_SPEED_RATIO] * v_line
+                if control == CTRL_DANCER_TRIM:
+                    dancer = ri[i, RI_TRIM_DANCER]
+                    angle_error = rp[i, RP_TRIM_SETPOINT] - y[ri[dancer, RI_GAMMA]]
+                    k_trim = ri[i, RI_TRIM_INT]
+                    reference += rp[i, RP_TRIM_KP] * angle_error + y[k_trim]
+                    dy[k_trim] = rp[i, RP_TRIM_KI] * angle_error
+                error = reference - speed
+                feedforward = 0.0
+                if rp[i, RP_FEEDFORWARD] != 0.0:
+                    # current that gives the roller the profile's angular acceleration
+                    accel_ref = rp[i, RP_SPEED_RATIO] * a_line
+                    feedforward = accel_ref / (radius * inverse_inertia) * rp[i, RP_INV_TORQUE_PER_AMP]
+                k_int = ri[i, RI_SPEED_INT]
+                current, integrate = speed_loop_current(i, error, y[k_int], feedforward, rp)
+                if integrate:
+                    dy[k_int] = rp[i, RP_KI] * error
+            elif control == CTRL_TORQUE:
+                # Open-loop torque holding a tension: braking at the unwind, pulling at the rewind.
+                sense = -1.0 if kind == KIND_UNWIND else 1.0
+                current = sense * rp[i, RP_HOLD_TENSION] * radius * rp[i, RP_INV_TORQUE_PER_AMP]
+                limit = rp[i, RP_CURRENT_LIMIT]
+                current = min(max(current, -limit), limit)
+            elif control == CTRL_CURRENT:
+                current = rp[i, RP_HOLD_TENSION]
+            torque += rp[i, RP_TORQUE_PER_AMP] * current
+            ro[i, RO_CURRENT] = current
+            ro[i, RO_SPEED_REF] = reference
+            ro[i, RO_TORQUE] = torque
+            if control == CTRL_IDEAL:
+                dy[k_omega] = rp[i, RP_SPEED_RATIO] * a_line / radius
+            elif stuck[i] == 0:
+                dy[k_omega] = (torque - rp[i, RP_COULOMB] * direction[i]) * inverse_inertia
+
+            k_radius = ri[i, RI_RADIUS]
+            if k_radius >= 0:
+                # One web thickness per turn: dR/dt = -/+ h v / (2 pi R) (physics-notes 2).
+                sense = -1.0 if kind == KIND_UNWIND else 1.0
+                dy[k_radius] = sense * rp[i, RP_RADIUS_RATE] * omega
+
+        if kind == KIND_DANCER:
+            gamma = y[ri[i, RI_GAMMA]]
+            gamma_rate = y[ri[i, RI_GAMMA_RATE]]
+            # Paper {8}, with each tension's moment arm equal to dL/dgamma (physics-notes 2).
+            arm_torque = (
+                -rp[i, RP_PIVOT_DAMPING] * gamma_rate
+                - rp[i, RP_SPRING] * gamma
+                + rp[i, RP_LOADING]
+                - (t_in * rp[i, RP_ARM_IN] + t_out * rp[i, RP_ARM_OUT]) * ro[i, RO_COS_GAMMA]
+                + rp[i, RP_GRAVITY] * ro[i, RO_SIN_GAMMA]
+            )
+            dy[ri[i, RI_GAMMA]] = gamma_rate
+            dy[ri[i, RI_GAMMA_RATE]] = arm_torque / rp[i, RP_ARM_INERTIA]
+
+
+@numba.njit(cache=True, error_model="numpy")
+def line_rhs(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, ro, so):
+    """Evaluate dy/dt at (t, y); fill the per-roller (ro) and per-span (so) outputs.
+
+    ``stuck`` and ``direction`` are the per-step friction modes (held by stiction;
+    sign of the Coulomb torque's opposition). ``ro[:, RO_TORQUE]`` receives every
+    roller's net torque excluding Coulomb friction.
+    """
+    v_line, a_line = profile_speed_accel(t, knot_t, knot_v, gp[GP_ROUNDING])
+    line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, direction, ro, so)

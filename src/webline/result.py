@@ -1,0 +1,138 @@
+"""A run's time series, with names and units, and its statistics."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .compile import CompiledLine
+from .elements import Dancer, DrivenRoller, WoundRoll
+from .kernel import layout as K
+
+_STATE_COLUMNS = {
+    "speed loop integrator": ("speed loop integrator", "A"),
+    "dancer trim integrator": ("dancer trim integrator", "m/s"),
+    "web paid out": ("web paid out", "m"),
+    "web taken up": ("web taken up", "m"),
+    "angular speed": ("angular speed", "rad/s"),
+}
+
+
+@dataclass
+class RunStatistics:
+    """How a run went: steps taken, step size, wall time, and how it ended."""
+
+    steps: int
+    dt: float
+    wall_time: float
+    status: str = "finished"
+    message: str = ""
+    max_stable_dt: float | None = None
+
+
+@dataclass
+class Result:
+    """Time series of a simulation.
+
+    Attributes
+    ----------
+    time : ndarray
+        Sample times [s].
+    states : ndarray
+        Raw state vectors, one row per sample.
+    roller_outputs, span_outputs : ndarray
+        Per-roller and per-span outputs (layout ``RO_*``, ``SO_*``).
+    statistics : RunStatistics
+    """
+
+    compiled: CompiledLine
+    time: np.ndarray
+    states: np.ndarray
+    roller_outputs: np.ndarray
+    span_outputs: np.ndarray
+    statistics: RunStatistics
+    _frame: object = field(default=None, repr=False)
+
+    # -- lookups by element name -------------------------------------------------
+    def _roller(self, name: str) -> int:
+        return self.compiled.line.roller_index(name)
+
+    def _span(self, name: str) -> int:
+        spans = self.compiled.span_names
+        if name not in spans:
+            self.compiled.line.element(name)  # raises with suggestions if unknown
+            raise KeyError(f"{name!r} is not a span")
+        return spans.index(name)
+
+    def speed(self, roller: str) -> np.ndarray:
+        """Surface speed of a roller [m/s]."""
+        return self.roller_outputs[:, self._roller(roller), K.RO_SPEED]
+
+    def web_speed(self, roller: str) -> np.ndarray:
+        """Speed of the web arriving on a roller [m/s] (equals ``speed`` under adhesion)."""
+        return self.roller_outputs[:, self._roller(roller), K.RO_WEB_SPEED]
+
+    def current(self, roller: str) -> np.ndarray:
+        """Motor current [A]."""
+        return self.roller_outputs[:, self._roller(roller), K.RO_CURRENT]
+
+    def radius(self, roller: str) -> np.ndarray:
+        """Roller or roll radius [m]."""
+        return self.roller_outputs[:, self._roller(roller), K.RO_RADIUS]
+
+    def tension(self, span: str) -> np.ndarray:
+        """Span tension [N]."""
+        return self.states[:, self.compiled.si[self._span(span), K.SI_TENSION]]
+
+    def span_length(self, span: str) -> np.ndarray:
+        """Free span length [m]."""
+        return self.span_outputs[:, self._span(span), K.SO_LENGTH]
+
+    def dancer_angle(self, dancer: str) -> np.ndarray:
+        """Dancer arm angle gamma [rad]."""
+        return self.states[:, self.compiled.ri[self._roller(dancer), K.RI_GAMMA]]
+
+    def state(self, element: str, quantity: str) -> np.ndarray:
+        """A raw state by owner and quantity, e.g. ``("unwind 1", "web paid out")``."""
+        return self.states[:, self.compiled.state_names.index((element, quantity))]
+
+    @property
+    def final_time(self) -> float:
+        return float(self.time[-1])
+
+    # -- tables ------------------------------------------------------------------
+    def columns(self) -> dict[str, np.ndarray]:
+        """Every series as ``"<quantity> <element> [<unit>]"`` -> array."""
+        c = self.compiled
+        out: dict[str, np.ndarray] = {"time [s]": self.time}
+        for i, roller in enumerate(c.line.rollers):
+            ro = self.roller_outputs[:, i, :]
+            out[f"speed {roller.name} [m/s]"] = ro[:, K.RO_SPEED]
+            out[f"angular speed {roller.name} [rad/s]"] = ro[:, K.RO_SPEED] / ro[:, K.RO_RADIUS]
+            out[f"web speed {roller.name} [m/s]"] = ro[:, K.RO_WEB_SPEED]
+            out[f"stuck {roller.name} [-]"] = ro[:, K.RO_STUCK]
+            if isinstance(roller, WoundRoll):
+                out[f"radius {roller.name} [m]"] = ro[:, K.RO_RADIUS]
+            if isinstance(roller, (WoundRoll, DrivenRoller)):
+                out[f"current {roller.name} [A]"] = ro[:, K.RO_CURRENT]
+                out[f"speed reference {roller.name} [m/s]"] = ro[:, K.RO_SPEED_REF]
+            if isinstance(roller, Dancer):
+                out[f"angle {roller.name} [rad]"] = self.states[:, c.ri[i, K.RI_GAMMA]]
+                out[f"angle rate {roller.name} [rad/s]"] = self.states[:, c.ri[i, K.RI_GAMMA_RATE]]
+        for k, span in enumerate(c.line.spans):
+            out[f"tension {span.name} [N]"] = self.states[:, c.si[k, K.SI_TENSION]]
+            out[f"length {span.name} [m]"] = self.span_outputs[:, k, K.SO_LENGTH]
+        for j, (owner, quantity) in enumerate(c.state_names):
+            if quantity in ("speed loop integrator", "dancer trim integrator", "web paid out", "web taken up"):
+                label, unit = _STATE_COLUMNS[quantity]
+                out[f"{label} {owner} [{unit}]"] = self.states[:, j]
+        return out
+
+    def to_pandas(self):
+        """The time series as a pandas DataFrame, one column per series (units in names)."""
+        import pandas as pd
+
+        if self._frame is None:
+            self._frame = pd.DataFrame(self.columns())
+        return self._frame

@@ -1,0 +1,120 @@
+"""Run a scenario on a line: the one call most users make."""
+
+from __future__ import annotations
+
+import math
+import time as wallclock
+
+import numpy as np
+
+from .compile import CompiledLine, compile_line
+from .errors import LineDefinitionError, SimulationError
+from .kernel import layout as K
+from .kernel.integrate import integrate_rk4
+from .line import Line
+from .result import Result, RunStatistics
+from .scenario import Scenario
+from .stability import estimate_stable_step
+
+_FAILURES = {
+    K.STATUS_NOT_FINITE: "a state became NaN or infinite",
+    K.STATUS_RUNAWAY_TENSION: "the tension ran away (strain above 5 %)",
+    K.STATUS_RUNAWAY_SPEED: "the speed ran away (ten times the top line speed)",
+    K.STATUS_SLACK: "the tension went negative: the web would go slack, which this model does not represent",
+    K.STATUS_CORE_REACHED: "the unwind roll ran down to its core",
+    K.STATUS_DANCER_STOP: "the dancer arm reached its mechanical stop (angle_limit)",
+}
+
+
+def choose_step(compiled: CompiledLine) -> tuple[float, float]:
+    """The run's step and the estimated stability limit; rejects a step above it."""
+    estimate = estimate_stable_step(compiled)
+    dt = compiled.scenario.dt
+    if dt is None:
+        return estimate.default_dt, estimate.max_dt
+    if dt > estimate.max_dt:
+        raise LineDefinitionError(
+            "scenario", "dt",
+            f"is above the estimated RK4 stability limit of {estimate.max_dt:.3g} s for this line "
+            f"(fastest mode {estimate.fastest_mode:.3g} rad/s); use dt <= {estimate.default_dt:.3g} s",
+            dt,
+        )
+    return dt, estimate.max_dt
+
+
+def _failure_element(compiled: CompiledLine, status: int, index: int) -> str:
+    if status == K.STATUS_NOT_FINITE:
+        return compiled.state_names[index][0]
+    if status in (K.STATUS_RUNAWAY_TENSION, K.STATUS_SLACK):
+        return compiled.span_names[index]
+    return compiled.roller_names[index]
+
+
+def simulate(line: Line, scenario: Scenario, *, check_stability: bool = True) -> Result:
+    """Simulate ``scenario`` on ``line`` with the compiled fixed-step RK4 engine.
+
+    Parameters
+    ----------
+    line : Line
+    scenario : Scenario
+    check_stability : bool
+        Estimate the stable step (used as the default dt, and to reject a given dt
+        above the limit). Turn off only to study instability on purpose.
+
+    Returns
+    -------
+    Result
+
+    Raises
+    ------
+    LineDefinitionError
+        For inconsistent inputs, including a dt above the stability limit.
+    SimulationError
+        When the integration fails; the message names the time, the element and a
+        step to try, and ``error.partial`` holds the result up to the failure.
+    """
+    compiled = compile_line(line, scenario)
+    if check_stability:
+        dt, max_dt = choose_step(compiled)
+    else:
+        dt, max_dt = scenario.dt, None
+        if dt is None:
+            raise LineDefinitionError("scenario", "dt", "must be given when check_stability=False")
+    n_steps = max(1, int(math.ceil(scenario.duration / dt - 1e-9)))
+    interval = scenario.output_interval or max(dt, scenario.duration / 2000.0)
+    save_every = max(1, int(round(interval / dt)))
+    n_rows = n_steps // save_every + 2
+    n_r, n_s, n_y = compiled.ri.shape[0], compiled.si.shape[0], compiled.y0.shape[0]
+    out_t = np.zeros(n_rows)
+    out_y = np.zeros((n_rows, n_y))
+    out_roller = np.zeros((n_rows, n_r, K.N_RO))
+    out_span = np.zeros((n_rows, n_s, K.N_SO))
+
+    start = wallclock.perf_counter()
+    status, failed_step, element_index, rows = integrate_rk4(
+        compiled.y0, 0.0, dt, n_steps, save_every, *compiled.kernel_args(),
+        out_t, out_y, out_roller, out_span,
+    )
+    wall = wallclock.perf_counter() - start
+    stats = RunStatistics(steps=int(failed_step), dt=dt, wall_time=wall, max_stable_dt=max_dt)
+    result = Result(
+        compiled=compiled, time=out_t[:rows], states=out_y[:rows],
+        roller_outputs=out_roller[:rows], span_outputs=out_span[:rows], statistics=stats,
+    )
+    if status != K.STATUS_OK:
+        element = _failure_element(compiled, int(status), int(element_index))
+        t_fail = failed_step * dt
+        hint = (
+            f"try a smaller step, e.g. dt = {dt / 4:.3g} s (stability estimate {max_dt:.3g} s), "
+            "or check this element's parameters"
+            if status in (K.STATUS_NOT_FINITE, K.STATUS_RUNAWAY_TENSION, K.STATUS_RUNAWAY_SPEED)
+            else "check the controller set points, the profile and this element's parameters"
+        )
+        if max_dt is None and status in (K.STATUS_NOT_FINITE, K.STATUS_RUNAWAY_TENSION, K.STATUS_RUNAWAY_SPEED):
+            hint = f"try a smaller step, e.g. dt = {dt / 4:.3g} s"
+        stats.status = "failed"
+        stats.message = (
+            f"simulation stopped at t = {t_fail:.6g} s at '{element}': {_FAILURES[int(status)]}; {hint}"
+        )
+        raise SimulationError(stats.message, time=t_fail, element=element, partial=result)
+    return result
