@@ -104,14 +104,14 @@ def simulate(line: Line, scenario: Scenario, *, check_stability: bool = True) ->
     if status != K.STATUS_OK:
         element = _failure_element(compiled, int(status), int(element_index))
         t_fail = failed_step * dt
-        hint = (
-            f"try a smaller step, e.g. dt = {dt / 4:.3g} s (stability estimate {max_dt:.3g} s), "
-            "or check this element's parameters"
-            if status in (K.STATUS_NOT_FINITE, K.STATUS_RUNAWAY_TENSION, K.STATUS_RUNAWAY_SPEED)
-            else "check the controller set points, the profile and this element's parameters"
-        )
-        if max_dt is None and status in (K.STATUS_NOT_FINITE, K.STATUS_RUNAWAY_TENSION, K.STATUS_RUNAWAY_SPEED):
-            hint = f"try a smaller step, e.g. dt = {dt / 4:.3g} s"
+        step_hint = f"try a smaller step, e.g. dt = {dt / 4:.3g} s"
+        if max_dt is not None:
+            step_hint += f" (estimated stability limit {max_dt:.3g} s)"
+        if status in (K.STATUS_NOT_FINITE, K.STATUS_RUNAWAY_TENSION, K.STATUS_RUNAWAY_SPEED):
+            hint = f"{step_hint}, or check this element's parameters"
+        else:
+            hint = (f"check the controller set points, the profile and this element's parameters; "
+                    f"if the run oscillated before failing, {step_hint}")
         stats.status = "failed"
         stats.message = (
             f"simulation stopped at t = {t_fail:.6g} s at '{element}': {_FAILURES[int(status)]}; {hint}"
