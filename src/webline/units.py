@@ -1,0 +1,323 @@
+"""Engineering units at the file boundary: shop-floor strings in, SI floats out.
+
+Line and scenario files speak the units of the shop floor ("400 fpm", "20 lbf",
+"2 pli", "1.5 in", "2 mil", "90 deg"); everything inside webline is SI
+(physics-notes section 1). :func:`to_si` is the only door between the two.
+
+pint parses the strings and checks dimensions, but the numbers are not taken from
+pint's chain of definitions: pint reaches the pound-force and the foot through
+several floating-point steps (1 lbf comes out as 4.4482216152605005 N). Each unit
+that a line engineer types is given here its exact definition as a rational number
+(:data:`EXACT_SI_FACTORS`), the product ``magnitude * factors`` is formed exactly with
+:class:`fractions.Fraction` and rounded to a float once. So ``"1 fpm"`` is exactly
+``0.00508`` m/s and ``"1 lbf"`` exactly ``4.4482216152605`` N (the definition of the
+pound-force: 0.45359237 kg times 9.80665 m/s^2). Units without an entry fall back on
+pint's own factor.
+
+pint takes about half a second to import and build its registry, so it is imported
+lazily, the first time a string has to be read; bare numbers never touch it.
+
+Conventions
+-----------
+- A bare number is already SI (m, s, N, kg, rad, ...). Angles: a bare number is
+  radians; write ``"90 deg"`` for degrees.
+- ``mil`` is a thousandth of an inch (film thickness), not pint's angular mil.
+- ``fpm`` / ``FPM`` is foot per minute; ``pli`` / ``PLI`` is pound-force per inch of
+  web width.
+- A *tension* accepts a force ("20 lbf", "89 N") or a force per width ("2 pli",
+  "350 N/m"), which is multiplied by the web width.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+from fractions import Fraction
+from functools import lru_cache
+from typing import Any
+
+from .errors import WeblineError
+
+# Exact conversion constants (SI definitions of the units; NIST SP 811, appendix B).
+INCH = 0.0254  # m, exact
+FOOT = 0.3048  # m, exact
+MIL = 25.4e-6  # m, 0.001 in (film thickness)
+LBF = 4.4482216152605  # N, exact: 0.45359237 kg * 9.80665 m/s^2
+FPM = 0.00508  # m/s, exact: 0.3048 m / 60 s
+PLI = LBF / INCH  # N/m, 175.12683524647636...
+DEG = math.pi / 180.0  # rad
+
+_PI = Fraction(math.pi)
+
+#: Exact SI value of one unit, keyed by pint's canonical unit name. Prefixes
+#: (milli-, kilo-, giga-, ...) are applied exactly on top.
+EXACT_SI_FACTORS: dict[str, Fraction] = {
+    # length
+    "meter": Fraction(1),
+    "inch": Fraction("0.0254"),
+    "foot": Fraction("0.3048"),
+    "yard": Fraction("0.9144"),
+    "mile": Fraction("1609.344"),
+    "thou": Fraction("0.0000254"),
+    "micron": Fraction(1, 10**6),
+    # time
+    "second": Fraction(1),
+    "minute": Fraction(60),
+    "hour": Fraction(3600),
+    # mass
+    "gram": Fraction(1, 1000),
+    "pound": Fraction("0.45359237"),
+    # force, pressure, energy, power, electrical
+    "newton": Fraction(1),
+    "force_pound": Fraction("4.4482216152605"),
+    "force_kilogram": Fraction("9.80665"),
+    "pascal": Fraction(1),
+    "pound_force_per_square_inch": Fraction("4.4482216152605") / Fraction("0.0254") ** 2,
+    "bar": Fraction(10**5),
+    "joule": Fraction(1),
+    "watt": Fraction(1),
+    "ampere": Fraction(1),
+    "volt": Fraction(1),
+    "ohm": Fraction(1),
+    # angle (pi is not rational: its float is used, exactly, before the one rounding)
+    "radian": Fraction(1),
+    "degree": _PI / 180,
+    "revolution": 2 * _PI,
+    "turn": 2 * _PI,
+    "revolutions_per_minute": 2 * _PI / 60,
+    "percent": Fraction(1, 100),
+    # shop-floor units defined here
+    "fpm": Fraction("0.3048") / 60,
+    "pli": Fraction("4.4482216152605") / Fraction("0.0254"),
+}
+
+
+class UnitError(WeblineError, ValueError):
+    """A quantity could not be read, or has the wrong dimension.
+
+    Parameters
+    ----------
+    where : str
+        The field the value belongs to (``"element[3] 'idler 3'.radius"``); may be
+        empty when the caller adds the location itself.
+    reason : str
+        What is wrong and what is expected.
+    """
+
+    def __init__(self, where: str, reason: str):
+        self.where = where
+        self.reason = reason
+        super().__init__(f"{where}: {reason}" if where else reason)
+
+
+@dataclass(frozen=True)
+class Dimension:
+    """A physical dimension a field may hold.
+
+    Attributes
+    ----------
+    name : str
+        How messages call it ("speed").
+    si_unit : str
+        The SI unit a bare number is taken in.
+    dimensionality : str
+        pint dimensionality expression.
+    example : str
+        A value to suggest in messages.
+    """
+
+    name: str
+    si_unit: str
+    dimensionality: str
+    example: str
+
+
+#: Every dimension a line or scenario field can have.
+DIMENSIONS: dict[str, Dimension] = {d.name: d for d in (
+    Dimension("length", "m", "[length]", "'1.5 in', '2 mil' or 0.0381"),
+    Dimension("speed", "m/s", "[length] / [time]", "'400 fpm' or 2.032"),
+    Dimension("acceleration", "m/s^2", "[length] / [time] ** 2", "'20 fpm/s'"),
+    Dimension("time", "s", "[time]", "'20 s' or '1 min'"),
+    Dimension("force", "N", "[force]", "'20 lbf' or 88.96"),
+    Dimension("tension", "N", "[force]", "'20 lbf', '3.3 pli' or 88.96"),
+    Dimension("force per width", "N/m", "[force] / [length]", "'2 pli'"),
+    Dimension("angle", "rad", "[]", "'90 deg' or 1.5708"),
+    Dimension("dimensionless", "-", "[]", "0.25"),
+    Dimension("torque", "N m", "[force] * [length]", "'0.05 N m' or '0.4 lbf in'"),
+    Dimension("rotational stiffness", "N m/rad", "[force] * [length]", "'10 N m/rad'"),
+    Dimension("rotational damping", "N m s/rad", "[force] * [length] * [time]", "'0.01 N m s/rad'"),
+    Dimension("inertia", "kg m^2", "[mass] * [length] ** 2", "'3 kg m^2' or '0.05 lb ft^2'"),
+    Dimension("mass", "kg", "[mass]", "'4 kg' or '9 lb'"),
+    Dimension("density", "kg/m^3", "[mass] / [length] ** 3", "'1390 kg/m^3'"),
+    Dimension("modulus", "Pa", "[force] / [length] ** 2", "'4.8 GPa' or '700 kpsi'"),
+    Dimension("current", "A", "[current]", "'30 A'"),
+    Dimension("torque constant", "N m/A", "[force] * [length] / [current]", "'0.5 N m/A'"),
+    Dimension("current per speed", "A/(m/s)", "[current] * [time] / [length]", "'8 A/(m/s)' or '8 A s/m'"),
+    Dimension("current per length", "A/m", "[current] / [length]", "'30 A/m'"),
+    Dimension("speed per angle", "m/s/rad", "[length] / [time]", "'0.6 m/s/rad'"),
+    Dimension("speed per angle time", "m/s^2/rad", "[length] / [time] ** 2", "'0.2 m/s^2/rad'"),
+)}
+
+
+@lru_cache(maxsize=1)
+def registry():
+    """The pint unit registry with webline's shop-floor units (built once, lazily)."""
+    import pint  # slow (about 0.5 s): only when a unit string must be read
+
+    ureg = pint.UnitRegistry()
+    ureg.define("fpm = foot / minute = FPM")
+    ureg.define("pli = force_pound / inch = PLI")
+    return ureg
+
+
+@lru_cache(maxsize=None)
+def _dimensionality(expression: str):
+    return registry().get_dimensionality(expression)
+
+
+# pint's "mil" is an angular mil; on a web line a mil is a thousandth of an inch.
+_MIL_TOKEN = re.compile(r"(?<![A-Za-z_])mils?(?![A-Za-z_])")
+
+
+@lru_cache(maxsize=None)
+def _exact_factor(unit_name: str) -> Fraction:
+    """Exact SI value of one ``unit_name`` (a pint canonical name, maybe prefixed)."""
+    ureg = registry()
+    if unit_name in EXACT_SI_FACTORS:
+        return EXACT_SI_FACTORS[unit_name]
+    for prefix, base, _suffix in ureg.parse_unit_name(unit_name):
+        if base in EXACT_SI_FACTORS:
+            scale = Fraction(1)
+            if prefix:
+                scale = Fraction(str(ureg._prefixes[prefix].converter.scale))
+            return scale * EXACT_SI_FACTORS[base]
+    # Not one of the units engineers type here: take pint's (float) factor.
+    return Fraction(ureg.Quantity(1.0, unit_name).to_base_units().magnitude)
+
+
+def _dimension_name(dimensionality) -> str:
+    """A readable name for a pint dimensionality ("a force", "a speed")."""
+    for candidate in ("length", "speed", "time", "force", "force per width", "torque", "inertia",
+                      "mass", "modulus", "current", "rotational damping", "density", "acceleration"):
+        if dimensionality == _dimensionality(DIMENSIONS[candidate].dimensionality):
+            return f"a {candidate}"
+    if not dimensionality:
+        return "dimensionless (an angle or a pure number)"
+    return f"of dimension {dimensionality}"
+
+
+def parse_quantity(text: str) -> tuple[Fraction, Any]:
+    """Read a unit string exactly: the SI magnitude as a Fraction, and its pint dimensionality.
+
+    Parameters
+    ----------
+    text : str
+        e.g. ``"400 fpm"``, ``"2 mil"``, ``"0.01 N m s/rad"``.
+
+    Raises
+    ------
+    UnitError
+        If pint cannot read it.
+    """
+    ureg = registry()
+    import pint
+
+    cleaned = _MIL_TOKEN.sub("thou", text.strip())
+    try:
+        quantity = ureg.Quantity(cleaned)
+    except (pint.errors.PintError, ValueError, AssertionError, AttributeError, TypeError, SyntaxError) as error:
+        detail = str(error) or "not a number followed by a unit"
+        raise UnitError("", f"cannot read {text!r} as a quantity ({detail})") from None
+    magnitude = quantity.magnitude
+    if not isinstance(magnitude, (int, float)) or not math.isfinite(magnitude):
+        raise UnitError("", f"{text!r} must be a finite number with a unit")
+    value = Fraction(magnitude)
+    for unit_name, exponent in quantity._units.items():
+        value *= _exact_factor(unit_name) ** Fraction(exponent)
+    return value, quantity.dimensionality
+
+
+def to_si(value: Any, dimension: str, where: str = "", *, width: float | None = None) -> float:
+    """Convert a file value to an SI float, checking its dimension.
+
+    Parameters
+    ----------
+    value : float, int or str
+        A bare number (taken as SI already: m, s, N, rad, ...) or a string with a
+        unit, such as ``"400 fpm"``, ``"1.5 in"``, ``"20 lbf"``, ``"2 pli"``,
+        ``"90 deg"``. A string with a number only is SI too.
+    dimension : str
+        One of :data:`DIMENSIONS` (``"speed"``, ``"tension"``, ...).
+    where : str
+        The field, for error messages (``"element[3] 'idler 3'.bearing.coulomb"``).
+    width : float, optional
+        Web width [m]: a ``"tension"`` given per width (pli, N/m) is multiplied by it.
+
+    Returns
+    -------
+    float
+        The value in the SI unit of ``dimension``, rounded once from the exact value.
+
+    Raises
+    ------
+    UnitError
+        For an unreadable value, a wrong dimension (naming the field, the
+        dimension given and the one expected) or a non-finite number.
+
+    Examples
+    --------
+    >>> to_si("400 fpm", "speed")
+    2.032
+    >>> to_si("20 lbf", "tension")
+    88.96443230521
+    """
+    spec = DIMENSIONS[dimension]
+    expected = describe(dimension)
+    if isinstance(value, bool) or not isinstance(value, (int, float, str)):
+        raise UnitError(where, f"expected {expected}; got {value!r}")
+    if not isinstance(value, str):
+        if not math.isfinite(value):
+            raise UnitError(where, f"must be finite; got {value!r}")
+        return float(value)
+    try:
+        exact, found = parse_quantity(value)
+    except UnitError as error:
+        raise UnitError(where, f"{error.reason}; expected {expected}") from None
+    if not found and not _MIL_TOKEN.search(value) and _is_plain_number(value):
+        return float(exact)  # a number in quotes: SI, like a bare number
+    if found == _dimensionality(spec.dimensionality):
+        return float(exact)
+    if dimension == "tension" and found == _dimensionality("[force] / [length]"):
+        if width is None:
+            raise UnitError(where, f"{value!r} is a tension per width; the web width is needed to convert it")
+        return float(exact * Fraction(width))
+    raise UnitError(where, f"{value!r} is {_dimension_name(found)}, but this field is {expected}")
+
+
+def describe(dimension: str) -> str:
+    """What a field of ``dimension`` expects, for messages ("a speed in m/s, e.g. '400 fpm'")."""
+    spec = DIMENSIONS[dimension]
+    if dimension == "dimensionless":
+        return f"a pure number, e.g. {spec.example}"
+    article = "an" if spec.name[0] in "aeiou" else "a"
+    return f"{article} {spec.name} (a bare number is in {spec.si_unit}), e.g. {spec.example}"
+
+
+def _is_plain_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def si_unit(dimension: str) -> str:
+    """The SI unit bare numbers of ``dimension`` are read in."""
+    return DIMENSIONS[dimension].si_unit
+
+
+__all__ = [
+    "DEG", "DIMENSIONS", "Dimension", "EXACT_SI_FACTORS", "FOOT", "FPM", "INCH", "LBF", "MIL",
+    "PLI", "UnitError", "describe", "parse_quantity", "registry", "si_unit", "to_si",
+]
