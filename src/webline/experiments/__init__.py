@@ -1,0 +1,28 @@
+"""The paper's experiments as analysis tools.
+
+* :mod:`~webline.experiments.spindown`: bearing friction from a spin-down test
+  (paper "Bearing Friction Experiment", physics-notes 5).
+* :mod:`~webline.experiments.cof`: web-roller coefficient of friction from capstan
+  (belt) readings, R. J. Lynch's method (paper "Determining Coefficient of Friction").
+* :mod:`~webline.experiments.plots`: the paper's Figure 12 (data against the fits).
+
+Every entry point takes plain arrays or a table (DataFrame or CSV path with column
+names and units) and returns a dataclass with ``to_dict()`` for JSON.
+"""
+
+from .cof import CapstanFrictionResult, capstan_friction, capstan_friction_table
+from .spindown import (
+    SpinDownFit,
+    SpinDownResult,
+    SpinDownTrace,
+    angular_speed_factor,
+    fit_spindown,
+    fit_spindown_table,
+    read_spindown_traces,
+)
+
+__all__ = [
+    "CapstanFrictionResult", "SpinDownFit", "SpinDownResult", "SpinDownTrace",
+    "angular_speed_factor", "capstan_friction", "capstan_friction_table", "fit_spindown",
+    "fit_spindown_table", "read_spindown_traces",
+]
