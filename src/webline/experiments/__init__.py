@@ -11,6 +11,7 @@ names and units) and returns a dataclass with ``to_dict()`` for JSON.
 """
 
 from .cof import CapstanFrictionResult, capstan_friction, capstan_friction_table
+from .plots import plot_spindown
 from .spindown import (
     SpinDownFit,
     SpinDownResult,
@@ -24,5 +25,5 @@ from .spindown import (
 __all__ = [
     "CapstanFrictionResult", "SpinDownFit", "SpinDownResult", "SpinDownTrace",
     "angular_speed_factor", "capstan_friction", "capstan_friction_table", "fit_spindown",
-    "fit_spindown_table", "read_spindown_traces",
+    "fit_spindown_table", "plot_spindown", "read_spindown_traces",
 ]
