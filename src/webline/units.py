@@ -8,11 +8,13 @@ pint parses the strings and checks dimensions, but the numbers are not taken fro
 pint's chain of definitions: pint reaches the pound-force and the foot through
 several floating-point steps (1 lbf comes out as 4.4482216152605005 N). Each unit
 that a line engineer types is given here its exact definition as a rational number
-(:data:`EXACT_SI_FACTORS`), the product ``magnitude * factors`` is formed exactly with
-:class:`fractions.Fraction` and rounded to a float once. So ``"1 fpm"`` is exactly
-``0.00508`` m/s and ``"1 lbf"`` exactly ``4.4482216152605`` N (the definition of the
-pound-force: 0.45359237 kg times 9.80665 m/s^2). Units without an entry fall back on
-pint's own factor.
+(:data:`EXACT_SI_FACTORS`). The unit part of a string ("ft/min", "N m s/rad") is
+multiplied out exactly with :class:`fractions.Fraction` and rounded to a float once,
+then the number is multiplied by it: ``"1.5 in"`` is ``1.5 * 0.0254``, bit for bit
+what Python code writing ``1.5 * INCH`` gets, so a line file and the same line in
+Python simulate identically. ``"1 fpm"`` is exactly ``0.00508`` m/s and ``"1 lbf"``
+exactly ``4.4482216152605`` N (the pound-force: 0.45359237 kg times 9.80665 m/s^2).
+Units without an entry fall back on pint's own factor.
 
 pint takes about half a second to import and build its registry, so it is imported
 lazily, the first time a string has to be read; bare numbers never touch it.
@@ -207,8 +209,8 @@ def _dimension_name(dimensionality) -> str:
     return f"of dimension {dimensionality}"
 
 
-def parse_quantity(text: str) -> tuple[Fraction, Any]:
-    """Read a unit string exactly: the SI magnitude as a Fraction, and its pint dimensionality.
+def parse_quantity(text: str) -> tuple[float, Any]:
+    """Read a unit string: its SI value and its pint dimensionality.
 
     Parameters
     ----------
@@ -232,10 +234,16 @@ def parse_quantity(text: str) -> tuple[Fraction, Any]:
     magnitude = quantity.magnitude
     if not isinstance(magnitude, (int, float)) or not math.isfinite(magnitude):
         raise UnitError("", f"{text!r} must be a finite number with a unit")
-    value = Fraction(magnitude)
-    for unit_name, exponent in quantity._units.items():
-        value *= _exact_factor(unit_name) ** Fraction(exponent)
-    return value, quantity.dimensionality
+    return magnitude * _unit_factor(tuple(quantity._units.items())), quantity.dimensionality
+
+
+@lru_cache(maxsize=None)
+def _unit_factor(units: tuple[tuple[str, float], ...]) -> float:
+    """SI value of a product of unit powers, exact until one final rounding."""
+    factor = Fraction(1)
+    for unit_name, exponent in units:
+        factor *= _exact_factor(unit_name) ** Fraction(exponent)
+    return float(factor)
 
 
 def to_si(value: Any, dimension: str, where: str = "", *, width: float | None = None) -> float:
@@ -257,7 +265,8 @@ def to_si(value: Any, dimension: str, where: str = "", *, width: float | None = 
     Returns
     -------
     float
-        The value in the SI unit of ``dimension``, rounded once from the exact value.
+        The value in the SI unit of ``dimension``: the number times the unit's exact
+        SI factor rounded to a float.
 
     Raises
     ------
@@ -281,17 +290,17 @@ def to_si(value: Any, dimension: str, where: str = "", *, width: float | None = 
             raise UnitError(where, f"must be finite; got {value!r}")
         return float(value)
     try:
-        exact, found = parse_quantity(value)
+        si, found = parse_quantity(value)
     except UnitError as error:
         raise UnitError(where, f"{error.reason}; expected {expected}") from None
     if not found and not _MIL_TOKEN.search(value) and _is_plain_number(value):
-        return float(exact)  # a number in quotes: SI, like a bare number
+        return float(si)  # a number in quotes: SI, like a bare number
     if found == _dimensionality(spec.dimensionality):
-        return float(exact)
+        return float(si)
     if dimension == "tension" and found == _dimensionality("[force] / [length]"):
         if width is None:
             raise UnitError(where, f"{value!r} is a tension per width; the web width is needed to convert it")
-        return float(exact * Fraction(width))
+        return si * width
     raise UnitError(where, f"{value!r} is {_dimension_name(found)}, but this field is {expected}")
 
 
