@@ -418,6 +418,11 @@ class SpinDownFit:
         Friction parameters with units in the key: always the per-inertia ratios
         ``"B/J [1/s]"`` and/or ``"M_c/J [rad/s^2]"``; with the inertia given also
         ``"B [N m s/rad]"`` and/or ``"M_c [N m]"``.
+    shape, shape_stderr : tuple of float
+        The fitted per-inertia parameters in model order (``B/J``, ``M_c/J``) and
+        their standard errors.
+    inertia : float or None
+        Roller inertia [kg m^2] used for ``B`` and ``M_c``.
     stderr : dict of str to float
         Standard error of each entry of ``parameters`` (same keys), from the
         covariance ``s^2 (J^T J)^-1`` of the linearised least-squares problem with
@@ -703,7 +708,7 @@ def fit_spindown(traces: SpinDownTrace | Sequence[SpinDownTrace], *, inertia: fl
         penalises each extra parameter by ``ln N`` instead of AIC's 2. The combined
         model contains both others, so on data from a pure model it always fits a
         little better by chance; with BIC the chance of then choosing it is below 1 %
-        for a few hundred samples (about 8 % with AIC), while a friction term that is
+        for a few hundred samples (5 to 10 % with AIC in the tests' cases), while a friction term that is
         really there lowers RSS far more than ``ln N``.
 
     Returns
