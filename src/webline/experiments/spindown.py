@@ -586,6 +586,8 @@ def _truncate(trace: SpinDownTrace, stop_threshold: float | None) -> tuple[SpinD
         if not (math.isfinite(stop_threshold) and stop_threshold >= 0):
             raise LineDefinitionError(element, "stop_threshold", "must be a finite speed >= 0", stop_threshold)
         threshold = stop_threshold * trace.speed_factor
+    if peak <= 0 and not np.any(speed < 0):
+        raise LineDefinitionError(element, "speed", "must rise above 0: the roller never moves in this trace")
     if np.any(speed < -threshold) or peak <= 0:
         worst = float(np.min(speed)) / trace.speed_factor
         raise LineDefinitionError(
@@ -708,8 +710,8 @@ def fit_spindown(traces: SpinDownTrace | Sequence[SpinDownTrace], *, inertia: fl
         penalises each extra parameter by ``ln N`` instead of AIC's 2. The combined
         model contains both others, so on data from a pure model it always fits a
         little better by chance; with BIC the chance of then choosing it is below 1 %
-        for a few hundred samples (5 to 10 % with AIC in the tests' cases), while a friction term that is
-        really there lowers RSS far more than ``ln N``.
+        for a few hundred samples (5 to 10 % with AIC in the tests' cases), while a
+        friction term that is really there lowers ``N ln(RSS/N)`` far more than ``ln N``.
 
     Returns
     -------
