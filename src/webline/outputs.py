@@ -1,0 +1,132 @@
+"""A run's results on disk: the time series as Parquet (and CSV), a JSON summary, plots.
+
+Layout of an output folder (docs/outputs.md)::
+
+    result.parquet   every time series, one column each, units in the names
+    result.csv       the same table as text (``webline run --csv``)
+    summary.json     per roller min / max / final speed, per span tension, per dancer
+                     angle, and the run's statistics
+    speeds.png, tensions.png, dancer.png, currents.png
+
+The summary is computed from the very table written to ``result.parquet``, so the two
+always agree.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+from .elements import Dancer
+from .result import Result
+from .units import DEG, FPM, LBF
+
+SUMMARY_FORMAT = 1
+"""Version of the layout of ``summary.json``; raised when keys change meaning."""
+
+
+def _extremes(values, scale: float = 1.0) -> dict[str, float]:
+    """min, max and final value of a series, divided by ``scale`` (SI -> display unit)."""
+    return {
+        "min": float(values.min()) / scale,
+        "max": float(values.max()) / scale,
+        "final": float(values.iloc[-1]) / scale,
+    }
+
+
+def _finite_or_none(value: Any) -> Any:
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def summary(result: Result) -> dict[str, Any]:
+    """The run in numbers: extremes and final values per element, and the run statistics.
+
+    Parameters
+    ----------
+    result : Result
+
+    Returns
+    -------
+    dict
+        JSON-ready; keys carry their units (``"speed [FPM]"``).
+    """
+    from . import __version__
+
+    frame = result.to_pandas()
+    line = result.compiled.line
+    scenario = result.compiled.scenario
+    stats = result.statistics
+    rollers = {}
+    for roller in line.rollers:
+        speed = frame[f"speed {roller.name} [m/s]"]
+        entry = {"kind": roller.kind, "speed [m/s]": _extremes(speed), "speed [FPM]": _extremes(speed, FPM)}
+        if isinstance(roller, Dancer):
+            angle = frame[f"angle {roller.name} [rad]"]
+            entry["angle [rad]"] = _extremes(angle)
+            entry["angle [deg]"] = _extremes(angle, DEG)
+        rollers[roller.name] = entry
+    spans = {}
+    for span in line.spans:
+        tension = frame[f"tension {span.name} [N]"]
+        spans[span.name] = {"tension [N]": _extremes(tension), "tension [lbf]": _extremes(tension, LBF)}
+    return {
+        "format": SUMMARY_FORMAT,
+        "webline version": __version__,
+        "line": line.name,
+        "scenario": scenario.name,
+        "statistics": {
+            "status": stats.status,
+            "message": stats.message,
+            "steps": int(stats.steps),
+            "dt [s]": float(stats.dt),
+            "max stable dt [s]": _finite_or_none(stats.max_stable_dt),
+            "wall time [s]": float(stats.wall_time),
+            "simulated time [s]": float(frame["time [s]"].iloc[-1]),
+            "samples": int(len(frame)),
+        },
+        "rollers": rollers,
+        "spans": spans,
+    }
+
+
+def write_outputs(result: Result, folder: str | Path, *, csv: bool = False, plots: bool = True) -> dict[str, Path]:
+    """Write a run's results to ``folder`` (created if needed).
+
+    Parameters
+    ----------
+    result : Result
+        A finished run, or the partial result of a failed one.
+    folder : str or Path
+    csv : bool
+        Also write ``result.csv``.
+    plots : bool
+        Write the PNG plots.
+
+    Returns
+    -------
+    dict of str to Path
+        What was written, by short name.
+    """
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    frame = result.to_pandas()
+    written: dict[str, Path] = {}
+    written["table"] = folder / "result.parquet"
+    frame.to_parquet(written["table"], index=False)
+    if csv:
+        written["csv"] = folder / "result.csv"
+        frame.to_csv(written["csv"], index=False)
+    written["summary"] = folder / "summary.json"
+    written["summary"].write_text(json.dumps(summary(result), indent=2) + "\n")
+    if plots:
+        from .plots import plot_result
+
+        written.update(plot_result(result, folder))
+    return written
+
+
+__all__ = ["SUMMARY_FORMAT", "summary", "write_outputs"]

@@ -1,0 +1,202 @@
+"""Plots of a run, and drawings of a line's web path (PNG, matplotlib's Agg renderer).
+
+Plots are drawn in the units of the shop floor (speeds in FPM, tensions in lbf,
+dancer angles in degrees) with SI on the right-hand axis. Figures are made with
+:class:`matplotlib.figure.Figure` directly, never pyplot: no global state, no GUI
+backend, safe in tests, threads and servers.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+from pathlib import Path
+
+from .elements import Dancer, DrivenRoller, WoundRoll
+from .result import Result
+from .units import DEG, FPM, LBF
+
+
+def _matplotlib_config_dir() -> None:
+    """Give matplotlib a writable config/cache folder before it is imported.
+
+    matplotlib writes a font cache under ``MPLCONFIGDIR`` (default ``~/.config``); on a
+    read-only home (CI, containers) it warns and falls back slowly. A user's own
+    setting is kept.
+    """
+    if "MPLCONFIGDIR" in os.environ:
+        return
+    home = Path.home() / ".config" / "matplotlib"
+    try:
+        home.mkdir(parents=True, exist_ok=True)
+        if os.access(home, os.W_OK):
+            return
+    except OSError:
+        pass
+    folder = Path(tempfile.gettempdir()) / f"webline-matplotlib-{os.getuid() if hasattr(os, 'getuid') else 'user'}"
+    folder.mkdir(parents=True, exist_ok=True)
+    os.environ["MPLCONFIGDIR"] = str(folder)
+
+
+def _figure(width: float = 9.0, height: float = 5.0):
+    _matplotlib_config_dir()
+    from matplotlib.figure import Figure
+
+    return Figure(figsize=(width, height), dpi=110, layout="constrained")
+
+
+def _time_series(result: Result, columns: list[tuple[str, str]], scale: float, quantity: str, unit: str,
+                 si_unit: str, title: str, path: Path) -> Path:
+    """One figure of several series against time, in ``unit`` with SI on the right axis."""
+    frame = result.to_pandas()
+    time = frame["time [s]"].to_numpy()
+    fig = _figure()
+    ax = fig.add_subplot()
+    for column, label in columns:
+        ax.plot(time, frame[column].to_numpy() / scale, label=label, linewidth=1.2)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel(f"{quantity} [{unit}]")
+    ax.set_title(f"{title}: {result.compiled.scenario.name}")
+    ax.grid(True, alpha=0.3)
+    if scale != 1.0:
+        secondary = ax.secondary_yaxis("right", functions=(lambda x: x * scale, lambda x: x / scale))
+        secondary.set_ylabel(f"{quantity} [{si_unit}]")
+    ncol = 1 if len(columns) <= 6 else 2
+    ax.legend(fontsize="small", ncol=ncol, loc="best")
+    fig.savefig(path)
+    return path
+
+
+def plot_speeds(result: Result, path: str | Path) -> Path:
+    """Roller surface speeds [FPM] (SI on the right axis) against time."""
+    rollers = result.compiled.line.rollers
+    columns = [(f"speed {r.name} [m/s]", r.name) for r in rollers]
+    return _time_series(result, columns, FPM, "speed", "FPM", "m/s", "Surface speed of the rollers", Path(path))
+
+
+def plot_tensions(result: Result, path: str | Path) -> Path:
+    """Span tensions [lbf] (SI on the right axis) against time."""
+    spans = result.compiled.line.spans
+    columns = [(f"tension {s.name} [N]", s.name) for s in spans]
+    return _time_series(result, columns, LBF, "tension", "lbf", "N", "Tension of the spans", Path(path))
+
+
+def plot_dancers(result: Result, path: str | Path) -> Path | None:
+    """Dancer arm angles [deg] (rad on the right axis); None if the line has no dancer."""
+    dancers = [r for r in result.compiled.line.rollers if isinstance(r, Dancer)]
+    if not dancers:
+        return None
+    columns = [(f"angle {d.name} [rad]", d.name) for d in dancers]
+    return _time_series(result, columns, DEG, "angle", "deg", "rad", "Angle of the dancer arm", Path(path))
+
+
+def plot_currents(result: Result, path: str | Path) -> Path | None:
+    """Motor currents [A]; None if no roller has a motor current."""
+    frame = result.to_pandas()
+    rollers = [r for r in result.compiled.line.rollers if isinstance(r, (WoundRoll, DrivenRoller))]
+    columns = [(f"current {r.name} [A]", r.name) for r in rollers if f"current {r.name} [A]" in frame]
+    if not columns:
+        return None
+    return _time_series(result, columns, 1.0, "current", "A", "A", "Current of the motors", Path(path))
+
+
+def plot_result(result: Result, folder: str | Path) -> dict[str, Path]:
+    """Every plot of a run into ``folder``; returns the files written by short name."""
+    folder = Path(folder)
+    written = {
+        "speeds plot": plot_speeds(result, folder / "speeds.png"),
+        "tensions plot": plot_tensions(result, folder / "tensions.png"),
+        "dancer plot": plot_dancers(result, folder / "dancer.png"),
+        "currents plot": plot_currents(result, folder / "currents.png"),
+    }
+    return {name: path for name, path in written.items() if path is not None}
+
+
+def draw_line(loaded, path: str | Path) -> tuple[Path, bool]:
+    """Draw a line's web path to scale: rollers, wraps, spans, dancer arms, names.
+
+    Parameters
+    ----------
+    loaded : webline.files.LoadedLine
+        A line read from a file. With roller positions the drawing is to scale; with
+        span lengths only, it is a schematic: rollers in a row, spans to length.
+    path : str or Path
+        PNG file to write.
+
+    Returns
+    -------
+    (Path, bool)
+        The file, and whether the drawing is to scale (False: schematic).
+    """
+    from matplotlib.patches import Circle as CirclePatch
+
+    from .geometry import straight_layout
+
+    line = loaded.line
+    layout = loaded.layout
+    to_scale = layout is not None
+    if layout is None:
+        layout = straight_layout([r.name for r in line.rollers], [r.radius for r in line.rollers],
+                                 [s.length for s in line.spans])
+    xs = [c.centre[0] for c in layout.circles]
+    ys = [c.centre[1] for c in layout.circles]
+    extent = max(max(xs) - min(xs), max(ys) - min(ys), 1e-3)
+    aspect = (max(ys) - min(ys) + 0.3 * extent) / (max(xs) - min(xs) + 0.3 * extent) if to_scale else 0.35
+    fig = _figure(11.0, max(3.0, min(9.0, 11.0 * aspect)))
+    ax = fig.add_subplot()
+    ax.set_aspect("equal")
+    web_style = dict(color="tab:blue", linewidth=2.0, solid_capstyle="round")
+
+    for span, element in zip(layout.spans, line.spans):
+        ax.plot([span.start[0], span.end[0]], [span.start[1], span.end[1]], **web_style)
+        mid = (0.5 * (span.start[0] + span.end[0]), 0.5 * (span.start[1] + span.end[1]))
+        ax.annotate(f"{element.name}\n{element.length:.3g} m", mid, fontsize=7, color="tab:blue",
+                    ha="center", va="center", xytext=(0, 9), textcoords="offset points")
+
+    for i, (circle, roller) in enumerate(zip(layout.circles, line.rollers)):
+        filled = isinstance(roller, (WoundRoll, DrivenRoller))
+        ax.add_patch(CirclePatch(circle.centre, circle.radius, facecolor="0.85" if filled else "white",
+                                 edgecolor="black", linewidth=1.0))
+        ax.plot(*circle.centre, marker="+", color="black", markersize=4)
+        if to_scale and 0 < i < len(layout.circles) - 1:
+            # the web on the roller: from where the incoming span arrives to where the next leaves
+            arrive = layout.spans[i - 1].end
+            start = math.atan2(arrive[1] - circle.centre[1], arrive[0] - circle.centre[0])
+            wrap = layout.wraps[i]
+            steps = max(8, int(wrap / 0.05))
+            angles = [start + circle.sense * wrap * k / steps for k in range(steps + 1)]
+            ax.plot([circle.centre[0] + circle.radius * math.cos(a) for a in angles],
+                    [circle.centre[1] + circle.radius * math.sin(a) for a in angles], **web_style)
+        label = roller.name
+        if roller.wrap is not None:
+            label += f"\n{math.degrees(roller.wrap):.0f} deg"
+        ax.annotate(label, circle.centre, fontsize=8, ha="center", va="top",
+                    xytext=(0, -8), textcoords="offset points")
+        if isinstance(roller, Dancer) and to_scale and i in layout.arms:
+            pivot = layout.arms[i].pivot
+            ax.plot([pivot[0], circle.centre[0]], [pivot[1], circle.centre[1]], color="tab:red", linewidth=3.0)
+            ax.plot(*pivot, marker="o", color="tab:red", markersize=6)
+            ax.annotate("pivot", pivot, fontsize=7, color="tab:red", xytext=(4, 4), textcoords="offset points")
+
+    margin = 0.08 * extent
+    biggest = max(c.radius for c in layout.circles)
+    ax.set_xlim(min(xs) - margin - biggest, max(xs) + margin + biggest)
+    if to_scale:
+        ax.set_ylim(min(ys) - biggest - margin, max(ys) + biggest + margin)
+    else:  # a row of rollers: leave room for the labels above and below
+        ax.set_ylim(-0.12 * extent, 0.12 * extent)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.grid(True, alpha=0.2)
+    if to_scale:
+        ax.set_title(f"{line.name}: web path to scale")
+    else:
+        ax.set_title(f"{line.name}: schematic (the file gives span lengths, not roller positions;\n"
+                     "rollers drawn in a row, spans to length, wraps not shown)", fontsize=10)
+    path = Path(path)
+    fig.savefig(path)
+    return path, to_scale
+
+
+__all__ = ["draw_line", "plot_currents", "plot_dancers", "plot_result", "plot_speeds", "plot_tensions"]
