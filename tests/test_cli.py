@@ -221,3 +221,15 @@ def test_installed_command_reports_errors_without_traceback(tmp_path):
     assert done.returncode == 1
     assert "Traceback" not in done.stderr
     assert done.stderr.startswith("error: ") and "did you mean 'idler'?" in done.stderr
+
+
+def test_failed_run_writes_partial_results_and_one_error(runner, tmp_path):
+    """A run that fails (the pull roll 5 % slower: span 2 goes slack) exits 1 with one error naming
+    the span and the time, and leaves the results up to the failure, marked failed, on disk."""
+    _, scenario_path = write_case(tmp_path, LINE, edit(SCENARIO, "speed_ratio = 1.001", "speed_ratio = 0.95"))
+    result = invoke(runner, "run", scenario_path, "-o", tmp_path / "out")
+    assert_one_clear_error(result, "simulation stopped at t = ")
+    assert "'span 2'" in result.stderr and "results up to the failure written to" in result.stderr
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert summary["statistics"]["status"] == "failed"
+    assert summary["spans"]["span 2"]["tension [N]"]["final"] < summary["spans"]["span 2"]["tension [N]"]["max"]

@@ -142,7 +142,7 @@ def line_report(loaded, speed: float | None = None) -> dict[str, Any]:
         JSON-ready; keys carry units.
     """
     from .compile import compile_line
-    from .files.load import LoadedScenario, explain
+    from .files.load import LoadedScenario, explain, explain_line
     from .stability import estimate_stable_step
     from .units import DEG, INCH
 
@@ -195,7 +195,7 @@ def line_report(loaded, speed: float | None = None) -> dict[str, Any]:
     except LineDefinitionError as error:
         if scenario is not None:
             raise explain(error, loaded) from None
-        raise
+        raise explain_line(error, loaded_line) from None
     stability = {
         "max stable dt [s]": estimate.max_dt,
         "default dt [s]": estimate.default_dt,

@@ -53,7 +53,11 @@ def suggest(name: str, candidates: Sequence[str]) -> str:
 
 
 def join_path(prefix: str, loc: Sequence[Any]) -> str:
-    """A field path from a prefix and a pydantic location (integers count from 1)."""
+    """A field path from a prefix and a pydantic location (integers count from 1).
+
+    Names that are not identifiers (element names such as ``lead 10``) are quoted,
+    as TOML writes them: ``control."lead 10".kp``.
+    """
     path = prefix
     for part in loc:
         if isinstance(part, int):
@@ -146,6 +150,9 @@ def validation_problems(
             for origin, new_prefix in (rename or {}).items():
                 if loc[: len(origin)] == origin:
                     path = join_path(new_prefix, loc[len(origin):-1])
+        elif kind == "missing" and isinstance(loc[-1], int):
+            path = join_path(prefix, loc[:-1])
+            message = f"the array is too short: item {loc[-1] + 1} is missing"
         elif kind == "missing":
             dimension = field_dimension(model, loc)
             what = f" ({describe(dimension)})" if dimension else ""

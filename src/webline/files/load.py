@@ -134,7 +134,19 @@ def _given(raw: Any, name: str, si: Any) -> str:
 
 
 def _core_problem(error: LineDefinitionError, path: str, raw: Any) -> tuple[str, str]:
-    return join_path(path, [error.field]) if error.field else path, error.expected + _given(raw, error.field, error.value)
+    """Where a core error points in the file, and what it says (the value as written)."""
+    return _core_path(path, error.field), _core_message(error) + _given(raw, error.field, error.value)
+
+
+def _core_path(path: str, field_name: str) -> str:
+    """A core field appended to a file path; descriptive fields ("next element") are not paths."""
+    if not field_name or " " in field_name:
+        return path
+    return join_path(path, [field_name]) if field_name.isidentifier() else f"{path}.{field_name}" if path else field_name
+
+
+def _core_message(error: LineDefinitionError) -> str:
+    return f"{error.field}: {error.expected}" if " " in (error.field or "") else error.expected
 
 
 def _build(cls, kwargs: dict, file: str, path: str, raw: Any):
@@ -265,8 +277,10 @@ def line_from_data(data: dict[str, Any], file: str | Path = "<input>", prefix: s
         line = Line(web=web, elements=elements, name=name)
     except LineDefinitionError as error:
         path = paths.get(error.element, at("element"))
-        raise FileFormatError(file, [(join_path(path, [error.field]) if error.element in paths else path,
-                                      f"{error.expected}" + (f"; got {error.value!r}" if error.value is not None else ""))]) from None
+        given = f"; got {error.value!r}" if error.value is not None else ""
+        if error.element in paths:
+            raise FileFormatError(file, [(_core_path(path, error.field), _core_message(error) + given)]) from None
+        raise FileFormatError(file, [(path, f"{error.field}: {error.expected}{given}")]) from None
     return LoadedLine(line=line, file=file, layout=layout, paths=paths, sources=sources)
 
 
@@ -480,14 +494,22 @@ def explain(error: LineDefinitionError, loaded: LoadedScenario) -> FileFormatErr
     """A core error raised on a loaded scenario (compiling, choosing dt) in the files' terms."""
     line_paths = loaded.line.paths
     if error.element == "scenario":
-        return FileFormatError(loaded.file, [(error.field, error.expected + _given({}, "", error.value))])
+        return FileFormatError(loaded.file, [(_core_path("", error.field), _core_message(error) + _given({}, "", error.value))])
     if error.field == "control" or error.field.startswith("control."):
         rest = error.field[len("control."):] if error.field.startswith("control.") else ""
         path = join_path("control", [error.element] + ([rest] if rest else []))
         return FileFormatError(loaded.file, [(path, error.expected + _given({}, "", error.value))])
     if error.element in line_paths:
-        path = join_path(line_paths[error.element], [error.field])
-        return FileFormatError(loaded.line.file, [(path, error.expected + _given({}, "", error.value))])
+        path = _core_path(line_paths[error.element], error.field)
+        return FileFormatError(loaded.line.file, [(path, _core_message(error) + _given({}, "", error.value))])
+    return FileFormatError(loaded.file, [("", str(error))])
+
+
+def explain_line(error: LineDefinitionError, loaded: LoadedLine) -> FileFormatError:
+    """A core error about a loaded line's element, against the line file's field."""
+    if error.element in loaded.paths:
+        path = _core_path(loaded.paths[error.element], error.field)
+        return FileFormatError(loaded.file, [(path, _core_message(error) + _given({}, "", error.value))])
     return FileFormatError(loaded.file, [("", str(error))])
 
 
@@ -570,6 +592,6 @@ def load_scenario(path: str | Path, *, duration: float | None = None) -> tuple[L
 
 
 __all__ = [
-    "LoadedLine", "LoadedScenario", "check_compiles", "explain", "line_from_data", "load_line",
+    "LoadedLine", "LoadedScenario", "check_compiles", "explain", "explain_line", "line_from_data", "load_line",
     "load_scenario", "read_any", "read_line", "read_scenario", "read_toml", "scenario_from_data",
 ]
