@@ -229,3 +229,20 @@ def test_overlapping_rollers(tmp_path):
     text = (EXAMPLES / "dancer-line" / "line.toml").read_text()
     message = line_error(tmp_path, edit(text, 'position = ["1.5 m", "0.3 m"]', 'position = ["1.45 m", "0.97 m"]'))
     assert "too close" in message and "'idler 2'" in message
+
+
+def test_profile_errors_from_the_core_count_points_from_one(tmp_path):
+    """Times that do not increase: SpeedProfile's own check, reported at profile.points[2]."""
+    message = scenario_error(tmp_path, edit(SCENARIO, 'points = [["0 s", "100 fpm"]]',
+                                            'points = [["1 s", "0 fpm"], ["1 s", "100 fpm"]]'))
+    assert "run.toml: profile.points[2]: times must increase strictly" in message
+
+
+def test_inline_line_errors_are_prefixed_with_line(tmp_path):
+    """An error inside an inline [line] table has the path line.element[...]."""
+    inline = "[line]\n" + LINE.replace("[web]", "[line.web]").replace("[[element]]", "[[line.element]]")
+    inline = edit(inline, 'wrap = "90 deg"', 'wrap = "90 fpm"')
+    path = tmp_path / "run.toml"
+    path.write_text(edit(SCENARIO, 'line = "line.toml"\n', "") + "\n" + inline.replace('name = "test line"\n', ""))
+    with pytest.raises(FileFormatError, match=r"line\.element\[3\] 'idler 2'\.wrap: '90 fpm' is a speed"):
+        load_scenario(path)

@@ -229,6 +229,7 @@ def line_from_data(data: dict[str, Any], file: str | Path = "<input>", prefix: s
         raise FileFormatError(file, [(prefix, "missing the [web] table (the web material: modulus, width, thickness)")])
     top = _validate(LineFileTable, data, file, prefix)
     sources: dict[str, str] = {}
+    _collect_sources(top, prefix, sources)
     web_table = _validate(WebTable, top.web, file, at("web"))
     _collect_sources(web_table, at("web"), sources)
     web = _build(Web, _kwargs(web_table), file, at("web"), top.web)
@@ -447,7 +448,7 @@ def scenario_from_data(
                 rounding=profile_table.rounding or 0.0, start=profile_table.start,
             )
     except LineDefinitionError as error:
-        raise FileFormatError(file, [(join_path("profile", [_index_from_core(error.field)]),
+        raise FileFormatError(file, [(f"profile.{_index_from_core(error.field)}",
                                       error.expected + _given({}, "", error.value))]) from None
 
     control = {}
