@@ -233,3 +233,11 @@ def test_failed_run_writes_partial_results_and_one_error(runner, tmp_path):
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
     assert summary["statistics"]["status"] == "failed"
     assert summary["spans"]["span 2"]["tension [N]"]["final"] < summary["spans"]["span 2"]["tension [N]"]["max"]
+
+
+def test_check_fails_on_a_step_above_the_stability_limit(runner, tmp_path):
+    """check prints the report, then one error and exit status 1 when the scenario's dt is unstable."""
+    _, scenario_path = write_case(tmp_path, LINE, edit(SCENARIO, 'duration = "1 s"', 'duration = "1 s"\ndt = "0.5 s"'))
+    result = invoke(runner, "check", scenario_path)
+    assert "largest stable RK4 step" in result.stdout
+    assert_one_clear_error(result, "dt: 0.5 s is above the estimated RK4 stability limit")

@@ -280,6 +280,10 @@ def check(
             typer.echo(json.dumps(_json_ready(report), indent=2))
         else:
             _print_report(report)
+        stability = report["stability"]
+        if stability.get("scenario dt ok") is False:
+            fail(f"{file}: dt: {stability['scenario dt [s]']:.3g} s is above the estimated RK4 stability limit "
+                 f"of {stability['max stable dt [s]']:.3g} s; use dt <= {stability['default dt [s]']:.3g} s")
 
 
 # -- run -----------------------------------------------------------------------------
