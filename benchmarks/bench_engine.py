@@ -1,0 +1,127 @@
+"""Benchmark: the compiled fixed-step RK4 engine against scipy on the same equations.
+
+Case: the Euclid Web Line unwind section, 0 to 400 FPM start-up, hold, stop (120 s
+simulated). In one run:
+
+1. webline's compiled RK4 at dt = 1e-4 s (steps per second after compilation);
+2. scipy ``solve_ivp`` RK45 and LSODA, rtol 1e-6, on the same equations with a plain
+   Python right-hand side (``line_rhs_at.py_func``, the kernel's own source run as
+   Python);
+3. the error of each against a webline run at dt = 1e-5 s, on idler 9's speed and
+   span 8's tension sampled every 0.1 s.
+
+An adaptive solver has no per-step friction mode, and ``-M_c sgn(omega)`` makes it
+chatter at rest (the line starts at rest), so the scipy right-hand side smooths the
+Coulomb sign as ``tanh(omega / 0.01 rad/s)``, the usual regularisation; the idlers
+break free within the first milliseconds either way. To compare integration error
+rather than that modelling difference, errors are measured over the hold at 400 FPM
+(25 s to 100 s), where every roller turns fast and the smoothed sign is exactly 1.
+
+Ends with one line: ``steps/s: <N>  speedup vs scipy: <R>`` (R against the faster
+scipy method).
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from webline import simulate
+from webline.compile import compile_line
+from webline.examples.ewl import ewl_line, ewl_startup_scenario
+from webline.kernel import layout as K
+from webline.kernel.profile import profile_speed_accel
+from webline.kernel.rhs import line_rhs_at
+
+SAMPLE = 0.1  # s between compared samples
+COULOMB_SMOOTHING = 0.01  # rad/s, scipy's regularised Coulomb sign (about 0.4 mm/s at an idler)
+
+
+def observed(result, times):
+    """Idler 9 speed and span 8 tension at ``times`` (interpolated)."""
+    return np.interp(times, result.time, result.speed("idler 9")), np.interp(
+        times, result.time, result.tension("span 8"))
+
+
+def relative_error(a, b):
+    speed_a, tension_a = a
+    speed_b, tension_b = b
+    return max(np.max(np.abs(speed_a - speed_b)) / np.max(np.abs(speed_b)),
+               np.max(np.abs(tension_a - tension_b)) / np.max(np.abs(tension_b)))
+
+
+def scipy_run(compiled, method, duration, rtol):
+    ri, rp, si, sp, gp, knot_t, knot_v, di, df = compiled.kernel_args()
+    n_r, n_s = ri.shape[0], si.shape[0]
+    ro, so = np.zeros((n_r, K.N_RO)), np.zeros((n_s, K.N_SO))
+    stuck = np.zeros(n_r, dtype=np.int64)
+    rhs_python = line_rhs_at.py_func
+    profile_python = profile_speed_accel.py_func
+    omega_index = ri[:, K.RI_OMEGA]
+    calls = [0]
+
+    def rhs(t, y):
+        calls[0] += 1
+        dy = np.empty_like(y)
+        direction = np.tanh(y[omega_index] / COULOMB_SMOOTHING)
+        v_line, a_line = profile_python(t, knot_t, knot_v, gp[K.GP_ROUNDING])
+        rhs_python(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, direction, ro, so)
+        return dy
+
+    start = time.perf_counter()
+    solution = solve_ivp(rhs, (0.0, duration), compiled.y0, method=method, rtol=rtol,
+                         atol=1e-9, dense_output=True, max_step=0.5)
+    wall = time.perf_counter() - start
+    return solution, wall, calls[0]
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--duration", type=float, default=120.0, help="simulated time [s]")
+    parser.add_argument("--skip-scipy", action="store_true", help="time webline only")
+    args = parser.parse_args(argv)
+    line = ewl_line()
+    scenario = ewl_startup_scenario(dt=1e-4, duration=args.duration, output_interval=0.01)
+
+    simulate(line, ewl_startup_scenario(dt=1e-4, duration=0.01))  # compile (or load the cache)
+    best = None
+    for _ in range(3):
+        result = simulate(line, scenario)
+        best = result if best is None or result.statistics.wall_time < best.statistics.wall_time else best
+    wall = best.statistics.wall_time
+    steps_per_second = best.statistics.steps / wall
+    print(f"webline RK4 dt=1e-4: {best.statistics.steps} steps in {wall:.3f} s "
+          f"= {steps_per_second / 1e6:.2f} million steps/s")
+
+    reference = simulate(line, ewl_startup_scenario(dt=1e-5, duration=args.duration, output_interval=0.01))
+    times = np.arange(min(25.0, 0.5 * args.duration), min(100.0, args.duration), SAMPLE)
+    ref = observed(reference, times)
+    error_webline = relative_error(observed(best, times), ref)
+    print(f"  error vs dt=1e-5 reference: {error_webline:.2e}")
+    if args.skip_scipy:
+        print(f"steps/s: {steps_per_second:.0f}  speedup vs scipy: n/a (skipped)")
+        return
+
+    compiled = compile_line(line, scenario)
+    scipy_walls = {}
+    for method in ("RK45", "LSODA"):
+        solution, scipy_wall, calls = scipy_run(compiled, method, args.duration, rtol=1e-6)
+        if not solution.success:
+            print(f"scipy {method}: failed: {solution.message}")
+            continue
+        ys = solution.sol(times)
+        speed = ys[compiled.ri[8, K.RI_OMEGA]] * compiled.rp[8, K.RP_RADIUS]
+        tension = ys[compiled.si[7, K.SI_TENSION]]
+        error = relative_error((speed, tension), ref)
+        scipy_walls[method] = scipy_wall
+        print(f"scipy {method} rtol=1e-6: {scipy_wall:.2f} s, {solution.t.size - 1} steps, {calls} RHS calls, "
+              f"error vs reference: {error:.2e}; webline is {scipy_wall / wall:.0f} x faster")
+    faster = min(scipy_walls.values())
+    print(f"steps/s: {steps_per_second:.0f}  speedup vs scipy: {faster / wall:.1f}")
+
+
+if __name__ == "__main__":
+    main()
