@@ -160,8 +160,11 @@ class Roller:
         Wrap angle theta_w [rad], in (0, 2 pi). Needed on rollers with spans on
         both sides; ignored at a wound roll.
     angle_in, angle_out : float
-        Entry and exit span angles theta_in, theta_on [rad] (paper appendix {21}),
-        used for the normal force under slip.
+        Directions of travel of the incoming and outgoing spans [rad], measured
+        counter-clockwise from the +x axis of the line's drawing (the paper's
+        theta_in, theta_on of appendix {21}, Figure 16). For a counter-clockwise wrap
+        ``angle_out = angle_in + wrap``. Used for the normal (load-cell) force under
+        slip; files with roller positions compute them.
     bearing : Bearing
         Bearing friction model.
     cof : float, optional
@@ -330,6 +333,9 @@ class Dancer(Roller):
     outgoing span by ``arm_out * sin(gamma)``; each tension acts on the arm with the
     moment arm ``dL/dgamma = arm * cos(gamma)``, which keeps the model
     energy-consistent (physics-notes 2; the paper's {8} is the small-angle form).
+    The dancer roller's surface speed is measured relative to the arm (it is the
+    speed {9} and {10} transport web with); that is what makes the defaults
+    ``L_arm +/- R`` consistent: the roller centre's own motion enters through dL/dt.
 
     Parameters
     ----------
