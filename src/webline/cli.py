@@ -1,4 +1,4 @@
-"""The ``webline`` command: check, run and draw line and scenario files.
+"""The ``webline`` command: check, run, draw and audit line files; analyse experiments.
 
 A thin shell over the public API (:mod:`webline.files`, :func:`webline.simulate`,
 :mod:`webline.outputs`, :mod:`webline.plots`)::
@@ -6,6 +6,9 @@ A thin shell over the public API (:mod:`webline.files`, :func:`webline.simulate`
     webline check examples/ewl/line.toml          # the line as a table, stable step
     webline run examples/ewl/startup.toml -o out  # results, summary and plots
     webline draw examples/ewl/line.toml -o line.png
+    webline audit examples/ewl/line.toml --speed "400 fpm"   # slip audit (docs/audit.md)
+    webline spindown runs.csv --time-column "time [s]" --speed-column "speed [rpm]"
+    webline cof readings.csv --tight-column T2 --slack-column T1 --wrap "180 deg"
 
 Every bad input ends with one red ``error:`` line on stderr naming the file, the
 field, the value and what is expected, and exit status 1; never a traceback (set
@@ -18,6 +21,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 import time
 from contextlib import contextmanager
 from pathlib import Path
@@ -350,9 +354,346 @@ def draw(
         console.print(f"wrote {escape(str(path))} ({note})")
 
 
+# -- shared by the analysis commands ----------------------------------------------------
+
+def _say(as_json: bool) -> Console:
+    """Where messages go: stdout, or stderr when stdout carries the JSON."""
+    return errors if as_json else console
+
+
+def _print_json(document: Any) -> None:
+    typer.echo(json.dumps(_json_ready(document), indent=2, allow_nan=False))
+
+
+def _csv_table(path: Path, numeric_columns: list[str]):
+    """A CSV table, its named columns checked numeric (one clear error otherwise)."""
+    import pandas as pd
+
+    if not path.exists():
+        fail(f"{path}: no such file")
+    if path.is_dir():
+        fail(f"{path}: is a folder, not a CSV file")
+    try:
+        table = pd.read_csv(path)
+    except pd.errors.EmptyDataError:
+        fail(f"{path}: the file is empty; expected a CSV table with a header row")
+    except (pd.errors.ParserError, UnicodeDecodeError, ValueError) as error:
+        fail(f"{path}: not a readable CSV table ({str(error).strip().splitlines()[0]})")
+    for column in numeric_columns:
+        if column not in table.columns:
+            continue  # the analysis reports a missing column with suggestions
+        values = pd.to_numeric(table[column], errors="coerce")
+        bad = values.isna() & table[column].notna()
+        if bad.any():
+            row = int(bad.to_numpy().argmax())
+            fail(f"{path}: column {column!r}, row {row + 1}: {table[column].iloc[row]!r} is not a number")
+        table[column] = values
+    return table
+
+
+# -- audit -------------------------------------------------------------------------------
+
+_LEADING_NUMBER = re.compile(r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?")
+
+
+def _speed_range(text: str) -> tuple[float, float, float]:
+    """``"100 fpm:1500 fpm:50"`` -> (start, stop, step) [m/s]; a bare part takes the others' unit."""
+    from .units import to_si
+
+    parts = [part.strip() for part in text.split(":")]
+    if len(parts) != 3 or not all(parts):
+        fail(f"--speed-range: {text!r} must be START:STOP:STEP, e.g. '100 fpm:1500 fpm:50'")
+    units = [part[match.end():].strip() for part in parts if (match := _LEADING_NUMBER.match(part))]
+    unit = next((u for u in units if u), "")
+    values = []
+    for name, part in zip(("start", "stop", "step"), parts):
+        match = _LEADING_NUMBER.match(part)
+        if match is not None and not part[match.end():].strip() and unit:
+            part = f"{part} {unit}"
+        values.append(to_si(part, "speed", f"--speed-range {name}"))
+    return values[0], values[1], values[2]
+
+
+def _applied_torques(items: list[str]) -> dict[str, float]:
+    from .units import to_si
+
+    torques = {}
+    for item in items:
+        name, separator, value = item.rpartition("=")
+        if not separator or not name.strip():
+            fail(f"--torque: {item!r} must be ROLLER=TORQUE, e.g. 'idler 9=-0.5 N m' (positive drives the roller)")
+        torques[name.strip()] = to_si(value.strip(), "torque", f"--torque {name.strip()!r}")
+    return torques
+
+
+def _speed_text(value: float | None) -> str:
+    from .units import FPM
+
+    if value is None:
+        return "-"
+    if math.isinf(value):
+        return "never"
+    return f"{value / FPM:.3g}"
+
+
+def _limit_text(value: float | None) -> str:
+    if value is None:
+        return "-"
+    if math.isnan(value):
+        return "none"
+    if math.isinf(value):
+        return "no limit"
+    return f"{value:.3g}"
+
+
+def _safety_text(value: float | None) -> str:
+    if value is None:
+        return "-"
+    if math.isinf(value):
+        return "inf"
+    style = "red" if value < 1 else ("yellow" if value < 2 else "green")
+    return f"[{style}]{value:.3g}[/{style}]"
+
+
+def _print_point(point, air: bool) -> None:
+    from .units import DEG, FPM
+
+    title = f"{point.speed / FPM:.4g} FPM ({point.speed:.4g} m/s), acceleration {point.acceleration:g} m/s^2"
+    if point.reference_tension is not None:
+        title += f", reference tension {point.reference_tension:.4g} N"
+    # Two tables, so that each fits an 80-column terminal: the traction balance, then the limits.
+    traction = RichTable(title=title, title_justify="left")
+    for column in ("roller", "status", "t in [N]", "t out [N]", "wrap [deg]", "mu (eff)", "capacity [N m]",
+                   "drag [N m]", "safety"):
+        traction.add_column(escape(column), justify="left" if column in ("roller", "status") else "right",
+                            no_wrap=column == "roller")
+    limits = RichTable(title="limits: critical line speeds (other conditions held) and accelerations",
+                       title_justify="left")
+    for column in ("roller", "h0 [um]", "h0/sigma", "v crit bearing [FPM]", "v crit air [FPM]",
+                   "max accel [m/s^2]", "max decel [m/s^2]"):
+        limits.add_column(escape(column), justify="left" if column == "roller" else "right", no_wrap=column == "roller")
+    for r in point.rollers:
+        mu = _fmt(r.cof, 3)
+        if r.air_assessed and r.effective_cof is not None and r.cof is not None and r.effective_cof != r.cof:
+            mu += f" ({r.effective_cof:.3g})"
+        traction.add_row(
+            escape(r.name), r.status, _fmt(r.tension_in), _fmt(r.tension_out),
+            _fmt(None if r.wrap is None else r.wrap / DEG, 3), mu, _fmt(r.traction_capacity, 3), _fmt(r.drag, 3),
+            _safety_text(r.safety_factor))
+        if r.audited:
+            limits.add_row(
+                escape(r.name), _fmt(None if r.film_height is None else r.film_height * 1e6, 3),
+                _fmt(r.film_ratio, 3), _speed_text(r.critical_speed_bearing), _speed_text(r.critical_speed_air),
+                _limit_text(r.max_acceleration), _limit_text(r.max_deceleration))
+    console.print(traction)
+    console.print(limits)
+
+
+def _print_audit_summary(result) -> None:
+    from .units import FPM
+
+    table = RichTable(title=f"{len(result.points)} operating points: each roller's worst case",
+                      title_justify="left")
+    for column in ("roller", "lowest safety", "at [FPM]", "points slipping", "v crit bearing [FPM]",
+                   "v crit air [FPM]"):
+        table.add_column(escape(column), justify="left" if column == "roller" else "right")
+    for index, name in enumerate(result.roller_names):
+        rows = [(point, point.rollers[index]) for point in result.points]
+        if not rows[0][1].audited:
+            continue
+        worst_point, worst = min(rows, key=lambda pr: pr[1].safety_factor)
+        slipping = sum(1 for _, r in rows if r.status in ("slips", "slack"))
+        critical = [r.critical_speed_bearing for _, r in rows]
+        critical_air = [r.critical_speed_air for _, r in rows if r.critical_speed_air is not None]
+        table.add_row(escape(name), _safety_text(worst.safety_factor), f"{worst_point.speed / FPM:.4g}",
+                      str(slipping), _speed_text(min(critical)),
+                      _speed_text(min(critical_air)) if critical_air else "-")
+    console.print(table)
+
+
+@app.command("audit")
+def audit_command(
+    file: Path = typer.Argument(..., help="A line file or a scenario file (TOML)."),
+    speed: Optional[list[str]] = typer.Option(None, "--speed", help="Line speed, e.g. '400 fpm'; repeat for several (default: the scenario's top speed)."),
+    speed_range: Optional[str] = typer.Option(None, "--speed-range", help="START:STOP:STEP, e.g. '100 fpm:1500 fpm:50'."),
+    tension: Optional[list[str]] = typer.Option(None, "--tension", help="Reference tension, e.g. '20 lbf' or '3 pli'; repeat for several (default: the dancer's loading, or the scenario's tension)."),
+    accel: Optional[list[str]] = typer.Option(None, "--accel", help="Line acceleration, e.g. '0.1 m/s^2' or '20 fpm/s'; repeat for several (default 0)."),
+    torque: Optional[list[str]] = typer.Option(None, "--torque", help="Applied torque ROLLER=TORQUE, e.g. 'idler 9=-0.5 N m' (negative brakes); repeatable."),
+    air: bool = typer.Option(True, "--air/--no-air", help="Include air entrainment (needs roughness in the line file)."),
+    csv: Optional[Path] = typer.Option(None, "--csv", help="Write the full table (every column) to this CSV file."),
+    as_json: bool = typer.Option(False, "--json", help="Print the audit as JSON (only JSON on stdout)."),
+    plot: Optional[Path] = typer.Option(None, "--plot", help="Folder for the PNG plots (created if needed)."),
+) -> None:
+    """Slip audit: traction capacity, drag, safety factor and critical speeds of every idler (docs/audit.md)."""
+    with reported_errors():
+        import numpy as np
+
+        from .audit import audit, audit_speed_range, plot_safety_against_speed, plot_safety_along_line
+        from .elements import Dancer
+        from .files.load import LoadedScenario
+        from .units import FPM, to_si
+
+        loaded = _read(file)
+        scenario = loaded.scenario if isinstance(loaded, LoadedScenario) else None
+        line = (loaded.line if scenario is not None else loaded).line
+        if speed and speed_range:
+            fail("give --speed or --speed-range, not both")
+        tensions = [to_si(t, "tension", "--tension", width=line.web.width) for t in tension or []]
+        if not tensions and scenario is not None and not any(isinstance(r, Dancer) for r in line.rollers):
+            # a line without a dancer runs at the scenario's tension (initial, else exit)
+            tensions = [scenario.initial_tension if scenario.initial_tension is not None else scenario.exit_tension]
+        accelerations = [to_si(a, "acceleration", "--accel") for a in accel or []] or [0.0]
+        options = dict(tension=tensions or None, accel=accelerations, applied_torques=_applied_torques(torque or []),
+                       air=air)
+        if speed_range is not None:
+            result = audit_speed_range(line, *_speed_range(speed_range), **options)
+        else:
+            speeds = [to_si(v, "speed", "--speed") for v in speed or []]
+            if not speeds:
+                if scenario is None:
+                    fail(f"{file}: is a line file; give the line speed with --speed (e.g. '400 fpm') or --speed-range")
+                speeds = [scenario.profile.top_speed]
+            result = audit(line, speeds, **options)
+
+        say = _say(as_json)
+        if as_json:
+            _print_json(result.to_dict())
+        else:
+            if len(result.points) <= 3:
+                for point in result.points:
+                    _print_point(point, air)
+            else:
+                _print_audit_summary(result)
+            rollers = result.points[0].rollers
+            if air and not any(r.air_assessed for r in rollers if r.audited):
+                console.print(escape("note: no roughness in the line file (web and rollers), so air entrainment was not "
+                                     "assessed; give [web] roughness and roller roughness (docs/audit.md)"))
+        if csv is not None:
+            csv.parent.mkdir(parents=True, exist_ok=True)
+            result.to_pandas().to_csv(csv, index=False)
+            say.print(f"wrote {escape(str(csv))}")
+        if plot is not None:
+            plot.mkdir(parents=True, exist_ok=True)
+            along = plot / "safety_along_line.png"
+            plot_safety_along_line(result, along)
+            sweep = result
+            if len({p.speed for p in result.points}) < 2:
+                # one speed given: sweep from rest to three times it for the speed plot
+                top = max(p.speed for p in result.points) or 400 * FPM
+                first = result.points[0]
+                sweep = audit(line, np.linspace(top / 20, 3 * top, 60), **{
+                    **options, "tension": first.reference_tension if tensions else None,
+                    "accel": first.acceleration})
+            against = plot / "safety_against_speed.png"
+            plot_safety_against_speed(sweep, against)
+            say.print(f"wrote {escape(str(along))} and {escape(str(against))}")
+
+
+# -- experiments -------------------------------------------------------------------------
+
+@app.command()
+def spindown(
+    data: Path = typer.Argument(..., help="CSV file of the spin-down runs, with a header row."),
+    time_column: str = typer.Option(..., "--time-column", help="Column of sample times, e.g. 'time [s]'."),
+    speed_column: list[str] = typer.Option(..., "--speed-column", help="Column of roller speed; repeat for one column per run (wide layout)."),
+    time_unit: Optional[str] = typer.Option(None, "--time-unit", help="s, ms or min (default: from the column name, 'time [s]')."),
+    speed_unit: Optional[str] = typer.Option(None, "--speed-unit", help="rpm, rad/s, rev/s, fpm, ft/min, m/s, ... (default: from the column name)."),
+    radius: Optional[str] = typer.Option(None, "--radius", help="Roller radius, e.g. '1.5 in'; needed for surface speeds (fpm, m/s)."),
+    inertia: Optional[str] = typer.Option(None, "--inertia", help="Roller inertia, e.g. '3.5e-3 kg m^2'; gives B and M_c besides B/J and M_c/J."),
+    run_column: Optional[str] = typer.Option(None, "--run-column", help="Column naming the run of each row (long layout)."),
+    stop_threshold: Optional[float] = typer.Option(None, "--stop-threshold", help="Speed (in the speed unit) at which the roller counts as stopped (default 1 % of each run's peak)."),
+    criterion: str = typer.Option("bic", "--criterion", help="Model selection: bic (default) or aic."),
+    as_json: bool = typer.Option(False, "--json", help="Print the fits as JSON (only JSON on stdout)."),
+    plot: Optional[Path] = typer.Option(None, "--plot", help="Write the data against the fits (PNG, like the paper's Figure 12)."),
+) -> None:
+    """Fit viscous, Coulomb and combined bearing friction to spin-down runs (docs/experiments.md)."""
+    with reported_errors():
+        from .experiments import fit_spindown_table, plot_spindown
+        from .units import to_si
+
+        radius_si = to_si(radius, "length", "--radius") if radius is not None else None
+        inertia_si = to_si(inertia, "inertia", "--inertia") if inertia is not None else None
+        table = _csv_table(data, [time_column, *speed_column])
+        result = fit_spindown_table(
+            table, time_column=time_column, speed_column=speed_column if len(speed_column) > 1 else speed_column[0],
+            time_unit=time_unit, speed_unit=speed_unit, run_column=run_column, radius=radius_si, radius_unit="m",
+            inertia=inertia_si, stop_threshold=stop_threshold, criterion=criterion)
+        if as_json:
+            _print_json({"file": str(data), **result.to_dict()})
+        else:
+            _print_spindown(result, data)
+        if plot is not None:
+            plot.parent.mkdir(parents=True, exist_ok=True)
+            plot_spindown(result, plot)
+            _say(as_json).print(f"wrote {escape(str(plot))}")
+
+
+def _print_spindown(result, data: Path) -> None:
+    score = (lambda fit: fit.bic) if result.criterion == "BIC" else (lambda fit: fit.aic)
+    table = RichTable(title=f"spin-down fits: {escape(str(data))}, {len(result.runs)} run(s), "
+                            f"{result.best.n_points} samples", title_justify="left")
+    for column in ("model", "parameters (+/- standard error)", "rms [rad/s]", result.criterion, ""):
+        table.add_column(escape(column), justify="left" if column in ("model", "parameters (+/- standard error)", "") else "right")
+    for name, fit in result.models.items():
+        values = "\n".join(f"{key} = {value:.4g} +/- {fit.stderr[key]:.2g}" for key, value in fit.parameters.items())
+        mark = "[green]best[/green]" if name == result.best_model else ""
+        if fit.at_bound:
+            mark += (" " if mark else "") + f"(at bound 0: {', '.join(fit.at_bound)})"
+        table.add_row(name, escape(values), f"{fit.residual_rms:.3g}", f"{score(fit):.1f}", mark)
+    console.print(table)
+    ranked = sorted(result.models.values(), key=score)
+    gap = score(ranked[1]) - score(ranked[0])
+    console.print(f"better model by {result.criterion} (lowest {result.criterion} = N ln(RSS/N) + "
+                  f"{'k ln N' if result.criterion == 'BIC' else '2k'}): [bold]{result.best_model}[/bold], "
+                  f"{gap:.1f} below the next ({ranked[1].model})")
+    if result.inertia is None:
+        console.print("note: without --inertia only the ratios B/J and M_c/J are identified")
+
+
+@app.command()
+def cof(
+    data: Path = typer.Argument(..., help="CSV file of capstan readings, one row per reading."),
+    tight_column: str = typer.Option(..., "--tight-column", help="Column of the tight-side tension T2."),
+    slack_column: str = typer.Option(..., "--slack-column", help="Column of the slack-side tension T1 (same unit)."),
+    wrap_column: Optional[str] = typer.Option(None, "--wrap-column", help="Column of wrap angles (unit from --wrap-unit or the name, 'wrap [deg]')."),
+    wrap: Optional[str] = typer.Option(None, "--wrap", help="One wrap for every reading, e.g. '180 deg'."),
+    wrap_unit: Optional[str] = typer.Option(None, "--wrap-unit", help="deg or rad, for --wrap-column (default: from the column name, else rad)."),
+    as_json: bool = typer.Option(False, "--json", help="Print the result as JSON (only JSON on stdout)."),
+) -> None:
+    """Web-roller coefficient of friction from capstan readings, mu = ln(T2/T1)/theta (docs/experiments.md)."""
+    with reported_errors():
+        from .experiments import capstan_friction_table
+        from .units import DEG, to_si
+
+        if (wrap_column is None) == (wrap is None):
+            fail("give the wrap angle: --wrap-column COLUMN or --wrap '180 deg' (exactly one of them)")
+        unit = "rad"
+        wrap_si = None
+        if wrap is not None:
+            if wrap_unit is not None:
+                fail("--wrap-unit is for --wrap-column; write the unit in --wrap, e.g. '180 deg'")
+            wrap_si = to_si(wrap, "angle", "--wrap")
+        else:
+            named = re.search(r"\[([^\]]+)\]\s*$", wrap_column)
+            unit = wrap_unit or (named.group(1).strip() if named else "rad")
+        table = _csv_table(data, [tight_column, slack_column] + ([wrap_column] if wrap_column else []))
+        result = capstan_friction_table(table, tight_column=tight_column, slack_column=slack_column,
+                                        wrap_column=wrap_column, wrap=wrap_si, wrap_unit=unit)
+        if as_json:
+            _print_json({"file": str(data), **result.to_dict()})
+            return
+        readings = RichTable(title=f"capstan readings: {escape(str(data))}", title_justify="left")
+        for column in ("#", "wrap [deg]", "T2/T1", "mu"):
+            readings.add_column(escape(column), justify="right")
+        for k, (w, ratio, mu) in enumerate(zip(result.wraps, result.tension_ratios, result.coefficients), start=1):
+            readings.add_row(str(k), f"{w / DEG:.4g}", f"{ratio:.4g}", f"{mu:.4g}")
+        console.print(readings)
+        console.print(escape(result.summary()))
+
+
 def main() -> None:  # pragma: no cover - console entry point alias
     """Run the command line (same as ``webline``)."""
     app()
 
 
-__all__ = ["app", "check", "draw", "line_report", "main", "run"]
+__all__ = ["app", "audit_command", "check", "cof", "draw", "line_report", "main", "run", "spindown"]
