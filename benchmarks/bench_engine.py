@@ -58,6 +58,7 @@ def scipy_run(compiled, method, duration, rtol):
     n_r, n_s = ri.shape[0], si.shape[0]
     ro, so = np.zeros((n_r, K.N_RO)), np.zeros((n_s, K.N_SO))
     stuck = np.zeros(n_r, dtype=np.int64)
+    slip_mode = np.zeros(n_r, dtype=np.int64)  # adhesion: the benchmark case does not slip
     rhs_python = line_rhs_at.py_func
     profile_python = profile_speed_accel.py_func
     omega_index = ri[:, K.RI_OMEGA]
@@ -68,7 +69,7 @@ def scipy_run(compiled, method, duration, rtol):
         dy = np.empty_like(y)
         direction = np.tanh(y[omega_index] / COULOMB_SMOOTHING)
         v_line, a_line = profile_python(t, knot_t, knot_v, gp[K.GP_ROUNDING])
-        rhs_python(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, direction, ro, so)
+        rhs_python(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
         return dy
 
     start = time.perf_counter()

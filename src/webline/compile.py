@@ -119,6 +119,55 @@ def _controller_for(roller, scenario: Scenario):
     return controller
 
 
+def span_directions(roller) -> tuple[float, float]:
+    """Directions of travel of the incoming and outgoing spans [rad].
+
+    Given angles are used as they are; when both are left at 0 they default to
+    ``-wrap/2`` and ``+wrap/2``, a counter-clockwise wrap symmetric about the +y axis.
+    """
+    if roller.angle_in == roller.angle_out and roller.wrap is not None:
+        return -0.5 * roller.wrap, 0.5 * roller.wrap
+    return roller.angle_in, roller.angle_out
+
+
+def _compile_contact(i, roller, n_r, scenario, slip_codes, ri, rp, new_state) -> None:
+    """Web-roller contact: friction, wrap, span directions and the slip model."""
+    angle_in, angle_out = span_directions(roller)
+    rp[i, K.RP_COS_IN], rp[i, K.RP_SIN_IN] = math.cos(angle_in), math.sin(angle_in)
+    rp[i, K.RP_COS_OUT], rp[i, K.RP_SIN_OUT] = math.cos(angle_out), math.sin(angle_out)
+    bx = rp[i, K.RP_COS_OUT] - rp[i, K.RP_COS_IN]
+    by = rp[i, K.RP_SIN_OUT] - rp[i, K.RP_SIN_IN]
+    norm = math.hypot(bx, by)
+    if norm > 1e-12:
+        rp[i, K.RP_BISECTOR_X], rp[i, K.RP_BISECTOR_Y] = bx / norm, by / norm
+    ri[i, K.RI_SLIP_MODEL] = K.SLIP_NONE
+    has_both_spans = 0 < i < n_r - 1
+    if roller.cof is None or not has_both_spans:
+        requested = scenario.slip_models.get(roller.name, "none")
+        if requested != "none":
+            reason = "a cof (web-roller friction)" if roller.cof is None else "spans on both sides"
+            raise LineDefinitionError(roller.name, "slip model", f"'{requested}' needs {reason}")
+        return
+    mu_s = roller.cof
+    mu_k = roller.kinetic_cof if roller.kinetic_cof is not None else mu_s
+    rp[i, K.RP_MU_STATIC], rp[i, K.RP_MU_KINETIC] = mu_s, mu_k
+    rp[i, K.RP_WRAP] = roller.wrap
+    rp[i, K.RP_CAPSTAN_STATIC] = math.exp(mu_s * roller.wrap)
+    rp[i, K.RP_CAPSTAN_KINETIC] = math.exp(mu_k * roller.wrap)
+    model = scenario.slip_models.get(roller.name, scenario.slip_model)
+    ri[i, K.RI_SLIP_MODEL] = slip_codes[model]
+    if model == "none":
+        return
+    if model == "sfdr" or scenario.stick_slip_torque == "sfdr":
+        if norm <= 1e-12:
+            raise LineDefinitionError(
+                roller.name, "angle_out", "must differ from angle_in: the SFDR normal force needs the wrap's bisector"
+            )
+    ri[i, K.RI_SFDR_TORQUE] = int(model == "stick_slip" and scenario.stick_slip_torque == "sfdr")
+    ri[i, K.RI_SLIDE] = new_state(roller.name, "sliding distance", 0.0)
+    ri[i, K.RI_ENERGY] = new_state(roller.name, "friction energy", 0.0)
+
+
 def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
     """Build the kernel's arrays and the initial state (line at rest or at v_line(0))."""
     for name in scenario.control:
@@ -137,6 +186,10 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
         y0.append(float(value))
         return len(y0) - 1
 
+    for name in scenario.slip_models:
+        line.roller_index(name)  # unknown names raise with suggestions
+    slip_codes = {"none": K.SLIP_NONE, "whitworth": K.SLIP_WHITWORTH, "sfdr": K.SLIP_SFDR,
+                  "stick_slip": K.SLIP_STICK_SLIP}
     tension0 = default_initial_tension(line, scenario)
     v_line0 = float(scenario.profile(0.0)[0])
     exit_tension = 0.0 if isinstance(rollers[-1], Rewind) else scenario.exit_tension
@@ -208,6 +261,8 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
         else:
             ri[i, K.RI_CONTROL] = K.CTRL_NONE
 
+        _compile_contact(i, roller, n_r, scenario, slip_codes, ri, rp, new_state)
+
         if isinstance(roller, Dancer):
             rp[i, K.RP_ARM_IN] = roller.moment_arm_in
             rp[i, K.RP_ARM_OUT] = roller.moment_arm_out
@@ -250,6 +305,7 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
     gp[K.GP_SPEED_RUNAWAY] = 10.0 * top + 10.0
     gp[K.GP_INFLOW] = new_state(rollers[0].name, "web paid out", 0.0)
     gp[K.GP_OUTFLOW] = new_state(rollers[-1].name, "web taken up", 0.0)
+    gp[K.GP_ANY_SLIP] = float(np.any(ri[:, K.RI_SLIP_MODEL] != K.SLIP_NONE))
 
     di = np.zeros((len(scenario.disturbances), K.N_DI), dtype=np.int64)
     df = np.zeros((len(scenario.disturbances), K.N_DF))
@@ -258,6 +314,7 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
         df[d, K.DF_TORQUE] = disturbance.torque
         df[d, K.DF_START] = disturbance.start
         df[d, K.DF_END] = disturbance.end if math.isfinite(disturbance.end) else 1e300
+        df[d, K.DF_RATE] = disturbance.rate
 
     return CompiledLine(
         line=line, scenario=scenario, ri=ri, rp=rp, si=si, sp=sp, gp=gp,

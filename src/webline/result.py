@@ -29,6 +29,7 @@ class RunStatistics:
     status: str = "finished"
     message: str = ""
     max_stable_dt: float | None = None
+    slip_events: int = 0
 
 
 @dataclass
@@ -52,6 +53,7 @@ class Result:
     roller_outputs: np.ndarray
     span_outputs: np.ndarray
     statistics: RunStatistics
+    events: np.ndarray = field(default_factory=lambda: np.zeros((0, 4)))
     _frame: object = field(default=None, repr=False)
 
     # -- lookups by element name -------------------------------------------------
@@ -93,6 +95,31 @@ class Result:
         """Dancer arm angle gamma [rad]."""
         return self.states[:, self.compiled.ri[self._roller(dancer), K.RI_GAMMA]]
 
+    def slip_mode(self, roller: str) -> np.ndarray:
+        """Slip mode: -1 web slower than the roller, 0 stick, +1 web faster."""
+        return self.roller_outputs[:, self._roller(roller), K.RO_SLIP_MODE]
+
+    def slip_velocity(self, roller: str) -> np.ndarray:
+        """Web speed arriving on the roller minus its surface speed [m/s]."""
+        return self.roller_outputs[:, self._roller(roller), K.RO_SLIP_VELOCITY]
+
+    def traction_margin(self, roller: str) -> np.ndarray:
+        """Traction capacity minus the torque the web transmits [N m]; < 0 means slip."""
+        return self.roller_outputs[:, self._roller(roller), K.RO_MARGIN]
+
+    def load_force(self, roller: str) -> np.ndarray:
+        """Resultant web force on the roller (load cell), columns x and y [N]."""
+        i = self._roller(roller)
+        return self.roller_outputs[:, i, [K.RO_LOAD_X, K.RO_LOAD_Y]]
+
+    def slip_events(self) -> list[dict]:
+        """Slip-mode changes: time [s], roller, from and to mode."""
+        names = self.compiled.roller_names
+        return [
+            {"time [s]": float(t), "roller": names[int(i)], "from": int(a), "to": int(b)}
+            for t, i, a, b in self.events
+        ]
+
     def state(self, element: str, quantity: str) -> np.ndarray:
         """A raw state by owner and quantity, e.g. ``("unwind 1", "web paid out")``."""
         return self.states[:, self.compiled.state_names.index((element, quantity))]
@@ -117,6 +144,17 @@ class Result:
             if isinstance(roller, (WoundRoll, DrivenRoller)):
                 out[f"current {roller.name} [A]"] = ro[:, K.RO_CURRENT]
                 out[f"speed reference {roller.name} [m/s]"] = ro[:, K.RO_SPEED_REF]
+            if c.ri[i, K.RI_SLIP_MODEL] != K.SLIP_NONE or c.rp[i, K.RP_MU_STATIC] > 0:
+                out[f"slip mode {roller.name} [-]"] = ro[:, K.RO_SLIP_MODE]
+                out[f"slip velocity {roller.name} [m/s]"] = ro[:, K.RO_SLIP_VELOCITY]
+                out[f"web speed out {roller.name} [m/s]"] = ro[:, K.RO_WEB_SPEED_OUT]
+                out[f"traction capacity {roller.name} [N m]"] = ro[:, K.RO_CAPACITY]
+                out[f"traction margin {roller.name} [N m]"] = ro[:, K.RO_MARGIN]
+                out[f"friction force {roller.name} [N]"] = ro[:, K.RO_FRICTION_FORCE]
+            if 0 < i < len(c.line.rollers) - 1:
+                out[f"load x {roller.name} [N]"] = ro[:, K.RO_LOAD_X]
+                out[f"load y {roller.name} [N]"] = ro[:, K.RO_LOAD_Y]
+                out[f"normal force {roller.name} [N]"] = ro[:, K.RO_NORMAL_FORCE]
             if isinstance(roller, Dancer):
                 out[f"angle {roller.name} [rad]"] = self.states[:, c.ri[i, K.RI_GAMMA]]
                 out[f"angle rate {roller.name} [rad/s]"] = self.states[:, c.ri[i, K.RI_GAMMA_RATE]]
@@ -124,6 +162,9 @@ class Result:
             out[f"tension {span.name} [N]"] = self.states[:, c.si[k, K.SI_TENSION]]
             out[f"length {span.name} [m]"] = self.span_outputs[:, k, K.SO_LENGTH]
         for j, (owner, quantity) in enumerate(c.state_names):
+            if quantity in ("sliding distance", "friction energy"):
+                unit = "m" if quantity == "sliding distance" else "J"
+                out[f"{quantity} {owner} [{unit}]"] = self.states[:, j]
             if quantity in ("speed loop integrator", "dancer trim integrator", "web paid out", "web taken up"):
                 label, unit = _STATE_COLUMNS[quantity]
                 out[f"{label} {owner} [{unit}]"] = self.states[:, j]

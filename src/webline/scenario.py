@@ -6,9 +6,17 @@ import math
 from dataclasses import dataclass, field
 from typing import Mapping, Sequence
 
+import difflib
+
 from .control import Controller
 from .errors import LineDefinitionError
 from .profile import SpeedProfile
+
+
+#: Slip models the engine runs (docs/models.md).
+SLIP_MODELS = ("none", "whitworth", "sfdr", "stick_slip")
+#: Slip models of the specification not implemented yet.
+PLANNED_SLIP_MODELS = ("dwivedula_pagilla", "regularized")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -24,16 +32,22 @@ class TorqueDisturbance:
         It is applied as given, even to a stopped roller.
     start, end : float
         Window [s]; ``end`` defaults to never.
+    rate : float
+        [N m/s]: inside the window the torque is ``torque + rate * (t - start)``, a
+        slowly rising load for threshold studies.
     """
 
     element: str
     torque: float
     start: float = 0.0
     end: float = math.inf
+    rate: float = 0.0
 
     def __post_init__(self) -> None:
         if not math.isfinite(self.torque):
             raise LineDefinitionError(self.element, "torque", "must be finite", self.torque)
+        if not math.isfinite(self.rate):
+            raise LineDefinitionError(self.element, "rate", "must be finite", self.rate)
         if not self.end > self.start:
             raise LineDefinitionError(self.element, "end", f"must be after start ({self.start} s)", self.end)
 
@@ -63,7 +77,15 @@ class Scenario:
     disturbances : sequence of TorqueDisturbance
         Torques applied to rollers over time windows.
     slip_model : str
-        ``"none"`` (adhesion). Slip models arrive with the slip issue.
+        Slip model of every roller that has spans on both sides and a ``cof``:
+        ``"none"`` (adhesion), ``"whitworth"``, ``"sfdr"`` or ``"stick_slip"``
+        (docs/models.md). Rollers without a ``cof`` always adhere.
+    slip_models : mapping of roller name to slip model
+        Per-roller overrides of ``slip_model``.
+    stick_slip_torque : str
+        Torque on a slipping roller in the ``stick_slip`` model: ``"tension"``, the
+        exact ``R (t_out - t_in)`` of a massless web, or ``"sfdr"``, the SFDR sliding
+        torque ``Ind mu_k F_n R``.
     name : str
         A label for reports.
     """
@@ -77,6 +99,8 @@ class Scenario:
     output_interval: float | None = None
     disturbances: Sequence[TorqueDisturbance] = ()
     slip_model: str = "none"
+    slip_models: Mapping[str, str] = field(default_factory=dict)
+    stick_slip_torque: str = "tension"
     name: str = "scenario"
 
     def __post_init__(self) -> None:
@@ -100,8 +124,21 @@ class Scenario:
             raise LineDefinitionError(
                 "scenario", "output_interval", "must be a positive time [s]", self.output_interval
             )
-        if self.slip_model != "none":
+        object.__setattr__(self, "slip_models", dict(self.slip_models))
+        for where, model in [("slip_model", self.slip_model)] + [
+            (f"slip_models.{name}", model) for name, model in self.slip_models.items()
+        ]:
+            if model in PLANNED_SLIP_MODELS:
+                raise LineDefinitionError(
+                    "scenario", where, f"'{model}' is not implemented yet; use one of {sorted(SLIP_MODELS)}", model
+                )
+            if model not in SLIP_MODELS:
+                close = difflib.get_close_matches(str(model), list(SLIP_MODELS) + list(PLANNED_SLIP_MODELS), n=1)
+                hint = f" (did you mean '{close[0]}'?)" if close else ""
+                raise LineDefinitionError(
+                    "scenario", where, f"must be one of {sorted(SLIP_MODELS)}{hint}", model
+                )
+        if self.stick_slip_torque not in ("tension", "sfdr"):
             raise LineDefinitionError(
-                "scenario", "slip_model", "must be 'none' (slip models are not implemented yet)",
-                self.slip_model,
+                "scenario", "stick_slip_torque", "must be 'tension' or 'sfdr'", self.stick_slip_torque
             )

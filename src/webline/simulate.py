@@ -16,6 +16,9 @@ from .result import Result, RunStatistics
 from .scenario import Scenario
 from .stability import estimate_stable_step
 
+#: Slip events kept in a result; later ones are counted in ``statistics.slip_events``.
+MAX_SLIP_EVENTS = 100_000
+
 _FAILURES = {
     K.STATUS_NOT_FINITE: "a state became NaN or infinite",
     K.STATUS_RUNAWAY_TENSION: "the tension ran away (strain above 5 %)",
@@ -90,16 +93,20 @@ def simulate(line: Line, scenario: Scenario, *, check_stability: bool = True) ->
     out_roller = np.zeros((n_rows, n_r, K.N_RO))
     out_span = np.zeros((n_rows, n_s, K.N_SO))
 
+    events = np.zeros((MAX_SLIP_EVENTS, 4))
+    event_count = np.zeros(1, dtype=np.int64)
     start = wallclock.perf_counter()
     status, failed_step, element_index, rows = integrate_rk4(
         compiled.y0, 0.0, dt, n_steps, save_every, *compiled.kernel_args(),
-        out_t, out_y, out_roller, out_span,
+        out_t, out_y, out_roller, out_span, events, event_count,
     )
     wall = wallclock.perf_counter() - start
     stats = RunStatistics(steps=int(failed_step), dt=dt, wall_time=wall, max_stable_dt=max_dt)
+    stats.slip_events = int(event_count[0])
     result = Result(
         compiled=compiled, time=out_t[:rows], states=out_y[:rows],
         roller_outputs=out_roller[:rows], span_outputs=out_span[:rows], statistics=stats,
+        events=events[: min(int(event_count[0]), MAX_SLIP_EVENTS)],
     )
     if status != K.STATUS_OK:
         element = _failure_element(compiled, int(status), int(element_index))

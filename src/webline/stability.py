@@ -44,6 +44,7 @@ def jacobian(compiled: CompiledLine, y: np.ndarray, t: float = 0.0) -> np.ndarra
     n = y.shape[0]
     n_r, n_s = compiled.ri.shape[0], compiled.si.shape[0]
     stuck = np.zeros(n_r, dtype=np.int64)
+    slip_mode = np.zeros(n_r, dtype=np.int64)  # the adhesion dynamics set the step limit
     direction = np.sign(y[compiled.ri[:, K.RI_OMEGA]]).astype(np.float64)
     ro = np.zeros((n_r, K.N_RO))
     so = np.zeros((n_s, K.N_SO))
@@ -55,8 +56,8 @@ def jacobian(compiled: CompiledLine, y: np.ndarray, t: float = 0.0) -> np.ndarra
         y_plus, y_minus = y.copy(), y.copy()
         y_plus[j] += step
         y_minus[j] -= step
-        line_rhs(t, y_plus, f_plus, *args, stuck, direction, ro, so)
-        line_rhs(t, y_minus, f_minus, *args, stuck, direction, ro, so)
+        line_rhs(t, y_plus, f_plus, *args, stuck, direction, slip_mode, ro, so)
+        line_rhs(t, y_minus, f_minus, *args, stuck, direction, slip_mode, ro, so)
         jac[:, j] = (f_plus - f_minus) / (2 * step)
     return jac
 

@@ -15,14 +15,21 @@ import numba
 import numpy as np
 
 from .layout import (
-    CTRL_IDEAL, GP_SPEED_RUNAWAY, GP_TENSION_RUNAWAY, KIND_DANCER, KIND_UNWIND, N_RO, N_SO,
-    RI_CONTROL, RI_GAMMA, RI_HAS_COULOMB, RI_KIND, RI_OMEGA, RI_RADIUS, RO_SPEED, RO_TORQUE,
-    GP_ROUNDING, RP_ANGLE_LIMIT, RP_CORE_RADIUS, RP_STATIC, SI_TENSION,
+    CTRL_IDEAL, GP_ANY_SLIP, GP_EXIT_TENSION, GP_ROUNDING, GP_SPEED_RUNAWAY, GP_TENSION_RUNAWAY,
+    KIND_DANCER, KIND_REWIND, KIND_UNWIND, N_RO, N_SO,
+    RI_CONTROL, RI_GAMMA, RI_HAS_COULOMB, RI_KIND, RI_OMEGA, RI_RADIUS, RI_SFDR_TORQUE,
+    RI_SLIP_MODEL,
+    RO_CAPACITY, RO_FRICTION_FORCE, RO_LOAD_X, RO_LOAD_Y, RO_MARGIN, RO_NORMAL_FORCE, RO_RADIUS,
+    RO_SLIP_MODE, RO_SLIP_VELOCITY, RO_SPEED, RO_TORQUE, RO_WEB_SPEED,
+    RP_ANGLE_LIMIT, RP_CAPSTAN_KINETIC, RP_CAPSTAN_STATIC, RP_CORE_RADIUS, RP_MU_KINETIC,
+    RP_MU_STATIC, RP_STATIC,
+    SI_TENSION, SLIP_SFDR, SLIP_STICK_SLIP, SLIP_WHITWORTH, SO_LENGTH, SP_EA,
     STATUS_CORE_REACHED, STATUS_DANCER_STOP, STATUS_NOT_FINITE, STATUS_OK,
     STATUS_RUNAWAY_SPEED, STATUS_RUNAWAY_TENSION, STATUS_SLACK,
 )
 from .profile import profile_speed_accel
 from .rhs import line_rhs_at
+from .slip import web_force_on_roller, whitworth_redistribute
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
@@ -97,15 +104,187 @@ def check_state(y, ri, rp, si, gp, ro):
     return STATUS_OK, -1
 
 
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def record_event(t, i, old, new, events, event_count):
+    """Append (time, roller, from mode, to mode) to the slip-event table."""
+    n = event_count[0]
+    if n < events.shape[0]:
+        events[n, 0] = t
+        events[n, 1] = i
+        events[n, 2] = old
+        events[n, 3] = new
+    event_count[0] = n + 1
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def span_tensions_around(i, y, si, gp, ri):
+    """Tensions of roller i's incoming and outgoing spans (0 / exit tension at the ends)."""
+    n_s = si.shape[0]
+    t_in = y[si[i - 1, SI_TENSION]] if i > 0 else 0.0
+    if i < n_s:
+        t_out = y[si[i, SI_TENSION]]
+    elif ri[i, RI_KIND] == KIND_REWIND:
+        t_out = 0.0
+    else:
+        t_out = gp[GP_EXIT_TENSION]
+    return t_in, t_out
+
+
+@numba.njit(cache=True, error_model="numpy")
+def project_slipping_run(first, last, y, rp, si, sp, so, slip_mode):
+    """Put the spans around slipping rollers ``first..last`` on their kinetic capstan
+    limits, keeping the run's combined elongation sum L_j t_j / EA_j (so the web
+    inventory). One roller: Whitworth's {14}, {15}; a run of neighbours: the same
+    balance with every ratio imposed at once (projecting them one by one would break
+    the constraint of the roller already slipping)."""
+    factor = 1.0
+    elongation = 0.0
+    weight = 0.0
+    for j in range(first - 1, last + 1):
+        if j >= first:
+            k = rp[j, RP_CAPSTAN_KINETIC]
+            factor *= k if slip_mode[j] > 0 else 1.0 / k
+        compliance = so[j, SO_LENGTH] / sp[j, SP_EA]
+        elongation += y[si[j, SI_TENSION]] * compliance
+        weight += factor * compliance
+    base = elongation / weight
+    factor = 1.0
+    for j in range(first - 1, last + 1):
+        if j >= first:
+            k = rp[j, RP_CAPSTAN_KINETIC]
+            factor *= k if slip_mode[j] > 0 else 1.0 / k
+        y[si[j, SI_TENSION]] = base * factor
+
+
+@numba.njit(cache=True, error_model="numpy")
+def update_stick_slip_modes(t, y, ri, rp, si, sp, so, ro, slip_mode, events, event_count):
+    """Stick/slip transitions at the start of a step (physics-notes 4).
+
+    Stick -> slip+/- when the tension ratio leaves the static cone
+    ``e^{-mu_s theta} <= t_out / t_in <= e^{mu_s theta}``; the tensions are then put on
+    the kinetic limit ``e^{Ind mu_k theta}`` keeping the spans' combined elongation
+    (Whitworth's {14}, {15}; the web inventory is unchanged), jointly with slipping
+    neighbours. Slip -> stick when the slip velocity has crossed zero; the roller then
+    takes the web's speed (the stick inequality holds there since mu_k <= mu_s).
+    Returns True if a mode changed.
+    """
+    n_r = ri.shape[0]
+    changed = False
+    entered = False
+    for i in range(1, n_r - 1):
+        if ri[i, RI_SLIP_MODEL] != SLIP_STICK_SLIP:
+            continue
+        mode = slip_mode[i]
+        if mode == 0:
+            limit = rp[i, RP_CAPSTAN_STATIC]
+            t_in = y[si[i - 1, SI_TENSION]]
+            t_out = y[si[i, SI_TENSION]]
+            new = 0
+            if t_out > limit * t_in:
+                new = 1
+            elif t_out * limit < t_in:
+                new = -1
+            if new != 0:
+                slip_mode[i] = new
+                record_event(t, i, 0, new, events, event_count)
+                changed = True
+                entered = True
+                ro[i, RO_SLIP_MODE] = 2.0  # mark: entered slip this step
+        else:
+            slip_velocity = ro[i, RO_WEB_SPEED] - ro[i, RO_SPEED]
+            if mode * slip_velocity <= 0.0:
+                y[ri[i, RI_OMEGA]] = ro[i, RO_WEB_SPEED] / ro[i, RO_RADIUS]
+                slip_mode[i] = 0
+                record_event(t, i, mode, 0, events, event_count)
+                changed = True
+    if entered:
+        i = 1
+        while i < n_r - 1:
+            if not (ri[i, RI_SLIP_MODEL] == SLIP_STICK_SLIP and slip_mode[i] != 0):
+                i += 1
+                continue
+            first = i
+            new_in_run = False
+            while i < n_r - 1 and ri[i, RI_SLIP_MODEL] == SLIP_STICK_SLIP and slip_mode[i] != 0:
+                if ro[i, RO_SLIP_MODE] == 2.0:
+                    new_in_run = True
+                    ro[i, RO_SLIP_MODE] = slip_mode[i]
+                i += 1
+            if new_in_run:
+                project_slipping_run(first, i - 1, y, rp, si, sp, so, slip_mode)
+    return changed
+
+
+@numba.njit(cache=True, error_model="numpy")
+def whitworth_projection(t, y, ri, rp, si, sp, so, slip_mode, events, event_count):
+    """After each step: Whitworth's criteria {12}, {13} on the adhesion tensions, and
+    redistribution {14}, {15} where one holds (the Whitworth and SFDR models).
+
+    The criteria use mu (static = dynamic in the paper). Adjacent slipping rollers are
+    redistributed one after the other, upstream first (the paper treats one roller).
+    """
+    for i in range(1, ri.shape[0] - 1):
+        model = ri[i, RI_SLIP_MODEL]
+        if model != SLIP_WHITWORTH and model != SLIP_SFDR:
+            continue
+        k_in = si[i - 1, SI_TENSION]
+        k_out = si[i, SI_TENSION]
+        t_in = y[k_in]
+        t_out = y[k_out]
+        limit = rp[i, RP_CAPSTAN_STATIC]
+        new = 0
+        if t_out - t_in * limit > 0.0:  # {13}: web faster than roller
+            new = 1
+        elif t_out - t_in / limit < 0.0:  # {12}: web slower than roller
+            new = -1
+        if new != 0:
+            ratio = limit if new > 0 else 1.0 / limit
+            y[k_in], y[k_out] = whitworth_redistribute(
+                t_in, t_out, so[i - 1, SO_LENGTH], so[i, SO_LENGTH], sp[i - 1, SP_EA], sp[i, SP_EA], ratio)
+        if new != slip_mode[i]:
+            record_event(t, i, slip_mode[i], new, events, event_count)
+            slip_mode[i] = new
+
+
+@numba.njit(cache=True, error_model="numpy")
+def record_roller_outputs(y, ri, rp, si, gp, ro, slip_mode):
+    """Slip outputs at a save point: mode, slip velocity, traction capacity and margin,
+    normal force, load-cell force and friction force."""
+    for i in range(ri.shape[0]):
+        t_in, t_out = span_tensions_around(i, y, si, gp, ri)
+        ro[i, RO_SLIP_MODE] = slip_mode[i]
+        ro[i, RO_SLIP_VELOCITY] = ro[i, RO_WEB_SPEED] - ro[i, RO_SPEED]
+        normal, fx, fy = web_force_on_roller(i, t_in, t_out, rp)
+        ro[i, RO_LOAD_X] = fx
+        ro[i, RO_LOAD_Y] = fy
+        ro[i, RO_NORMAL_FORCE] = normal
+        radius = ro[i, RO_RADIUS]
+        friction = t_out - t_in
+        model = ri[i, RI_SLIP_MODEL]
+        if slip_mode[i] != 0 and (model == SLIP_SFDR or (model == SLIP_STICK_SLIP and ri[i, RI_SFDR_TORQUE] != 0)):
+            friction = slip_mode[i] * rp[i, RP_MU_KINETIC] * normal
+        ro[i, RO_FRICTION_FORCE] = friction
+        if rp[i, RP_MU_STATIC] > 0.0 and 0 < i < ri.shape[0] - 1:
+            # capstan: the tight side can exceed the slack side by t_low (e^{mu theta} - 1)
+            capacity = radius * min(t_in, t_out) * (rp[i, RP_CAPSTAN_STATIC] - 1.0)
+            ro[i, RO_CAPACITY] = capacity
+            ro[i, RO_MARGIN] = capacity - radius * abs(t_out - t_in)
+        else:
+            ro[i, RO_CAPACITY] = 0.0
+            ro[i, RO_MARGIN] = 0.0
+
+
 @numba.njit(cache=True, error_model="numpy")
 def integrate_rk4(
     y0, t0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,
-    out_t, out_y, out_roller, out_span,
+    out_t, out_y, out_roller, out_span, events, event_count,
 ):
     """Integrate ``n_steps`` classical RK4 steps of size ``dt`` from ``(t0, y0)``.
 
     Every ``save_every`` steps the state and the per-roller / per-span outputs are
-    written to the next row of ``out_*`` (row 0 is the initial state).
+    written to the next row of ``out_*`` (row 0 is the initial state). Slip-mode
+    changes are appended to ``events`` (time, roller, from, to); ``event_count[0]``
+    counts them all, also those beyond the table's length.
 
     Returns
     -------
@@ -126,22 +305,28 @@ def integrate_rk4(
     so = np.zeros((n_s, N_SO))
     stuck = np.zeros(n_r, dtype=np.int64)
     direction = np.zeros(n_r)
+    slip_mode = np.zeros(n_r, dtype=np.int64)
+    any_slip = gp[GP_ANY_SLIP] != 0.0
     half = 0.5 * dt
     sixth = dt / 6.0
     row = 0
 
     rounding = gp[GP_ROUNDING]
     v0, a0 = profile_speed_accel(t0, knot_t, knot_v, rounding)
-    line_rhs_at(t0, v0, a0, y, k1, ri, rp, si, sp, gp, di, df, stuck, direction, ro, so)
+    line_rhs_at(t0, v0, a0, y, k1, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
     update_friction_modes(y, ri, rp, ro, stuck, direction)
 
     for n in range(n_steps + 1):
         t = t0 + n * dt
-        line_rhs_at(t, v0, a0, y, k1, ri, rp, si, sp, gp, di, df, stuck, direction, ro, so)
-        if update_friction_modes(y, ri, rp, ro, stuck, direction):
-            line_rhs_at(t, v0, a0, y, k1, ri, rp, si, sp, gp, di, df, stuck, direction, ro, so)
+        line_rhs_at(t, v0, a0, y, k1, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
+        changed = False
+        if any_slip:
+            changed = update_stick_slip_modes(t, y, ri, rp, si, sp, so, ro, slip_mode, events, event_count)
+        if update_friction_modes(y, ri, rp, ro, stuck, direction) or changed:
+            line_rhs_at(t, v0, a0, y, k1, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
         status, element = check_state(y, ri, rp, si, gp, ro)
         if n % save_every == 0 or status != STATUS_OK:
+            record_roller_outputs(y, ri, rp, si, gp, ro, slip_mode)
             out_t[row] = t
             out_y[row, :] = y
             out_roller[row, :, :] = ro
@@ -157,14 +342,16 @@ def integrate_rk4(
         v0, a0 = profile_speed_accel(t_next, knot_t, knot_v, rounding)
         for j in range(n_y):
             stage[j] = y[j] + half * k1[j]
-        line_rhs_at(t_half, v_half, a_half, stage, k2, ri, rp, si, sp, gp, di, df, stuck, direction, ro, so)
+        line_rhs_at(t_half, v_half, a_half, stage, k2, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
         for j in range(n_y):
             stage[j] = y[j] + half * k2[j]
-        line_rhs_at(t_half, v_half, a_half, stage, k3, ri, rp, si, sp, gp, di, df, stuck, direction, ro, so)
+        line_rhs_at(t_half, v_half, a_half, stage, k3, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
         for j in range(n_y):
             stage[j] = y[j] + dt * k3[j]
-        line_rhs_at(t_next, v0, a0, stage, k4, ri, rp, si, sp, gp, di, df, stuck, direction, ro, so)
+        line_rhs_at(t_next, v0, a0, stage, k4, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
         for j in range(n_y):
             y[j] += sixth * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j])
         stop_at_zero_crossing(y, ri, stuck, direction)
+        if any_slip:
+            whitworth_projection(t_next, y, ri, rp, si, sp, so, slip_mode, events, event_count)
     return STATUS_OK, n_steps, -1, row

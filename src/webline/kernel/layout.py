@@ -20,6 +20,12 @@ CTRL_DANCER_TRIM = 3  # speed PI with a dancer-position PI trim on its reference
 CTRL_TORQUE = 4  # open-loop torque holding a tension: |torque| = tension * R
 CTRL_CURRENT = 5  # constant motor current
 
+# --- slip models (per roller) -------------------------------------------------
+SLIP_NONE = 0  # adhesion
+SLIP_WHITWORTH = 1  # criteria {12}, {13} on adhesion tensions, redistribution {14}, {15}
+SLIP_SFDR = 2  # Whitworth tensions, roller driven by sliding friction {16}, {17}
+SLIP_STICK_SLIP = 3  # stick / slip+ / slip-, algebraic web flux (physics-notes 4)
+
 # --- roller integer columns (ri) ---------------------------------------------
 RI_KIND = 0
 RI_CONTROL = 1
@@ -31,7 +37,11 @@ RI_GAMMA = 6  # state index of the dancer angle, else -1
 RI_GAMMA_RATE = 7  # state index of the dancer angular rate, else -1
 RI_TRIM_DANCER = 8  # roller index of the dancer the trim watches, else -1
 RI_HAS_COULOMB = 9  # 1 if the roller has Coulomb/static friction (stiction logic)
-N_RI = 10
+RI_SLIP_MODEL = 10  # SLIP_* code
+RI_SLIDE = 11  # state index of the sliding distance, else -1
+RI_ENERGY = 12  # state index of the frictional energy, else -1
+RI_SFDR_TORQUE = 13  # stick_slip: 1 to drive the roller by the SFDR torque in slip
+N_RI = 14
 
 # --- roller float columns (rp) -----------------------------------------------
 RP_RADIUS = 0  # fixed radius, or initial radius of a wound roll [m]
@@ -62,7 +72,18 @@ RP_GRAVITY = 24  # m_p g l_cg [N m]
 RP_ANGLE_LIMIT = 25  # [rad]
 RP_INV_INERTIA = 26  # 1 / RP_INERTIA, for rollers of constant inertia
 RP_INV_TORQUE_PER_AMP = 27  # 1 / RP_TORQUE_PER_AMP (0 if no motor)
-N_RP = 28
+RP_MU_STATIC = 28  # web-roller coefficient of friction (static)
+RP_MU_KINETIC = 29  # kinetic coefficient of friction
+RP_WRAP = 30  # wrap angle theta [rad]
+RP_CAPSTAN_STATIC = 31  # e^{mu_s theta}
+RP_CAPSTAN_KINETIC = 32  # e^{mu_k theta}
+RP_COS_IN = 33  # direction of travel of the incoming span (unit vector)
+RP_SIN_IN = 34
+RP_COS_OUT = 35  # direction of travel of the outgoing span
+RP_SIN_OUT = 36
+RP_BISECTOR_X = 37  # unit vector along the wrap bisector, (d_out - d_in) / |d_out - d_in|
+RP_BISECTOR_Y = 38
+N_RP = 39
 
 # --- span integer columns (si) -----------------------------------------------
 SI_TENSION = 0  # state index of the tension
@@ -85,7 +106,8 @@ GP_TENSION_RUNAWAY = 3  # tension above which the run is declared divergent [N]
 GP_SPEED_RUNAWAY = 4  # speed above which the run is declared divergent [m/s]
 GP_INFLOW = 5  # state index of the unstretched length paid out by roller 1
 GP_OUTFLOW = 6  # state index of the unstretched length taken up by the last roller
-N_GP = 7
+GP_ANY_SLIP = 7  # 1.0 if any roller has a slip model
+N_GP = 8
 
 # --- disturbances: one row each -----------------------------------------------
 DI_ROLLER = 0
@@ -93,7 +115,8 @@ N_DI = 1
 DF_TORQUE = 0  # [N m], positive in the direction of web travel
 DF_START = 1  # [s]
 DF_END = 2  # [s]
-N_DF = 3
+DF_RATE = 3  # [N m/s], torque = torque + rate (t - start) inside the window
+N_DF = 4
 
 # --- per-roller outputs recorded at each save (ro) ---------------------------
 RO_SPEED = 0  # surface speed [m/s]
@@ -105,7 +128,19 @@ RO_STUCK = 5  # 1 while held by stiction
 RO_SPEED_REF = 6  # speed-loop reference [m/s] (driven rollers)
 RO_SIN_GAMMA = 7  # dancer: sin of the arm angle
 RO_COS_GAMMA = 8  # dancer: cos of the arm angle
-N_RO = 9
+RO_FLUX = 9  # unstretched web flux through the roller [m/s]
+RO_WEB_SPEED_OUT = 10  # web speed leaving the roller [m/s]
+RO_SLIP_MODE = 11  # -1 web slower than roller, 0 stick, +1 web faster
+RO_SLIP_VELOCITY = 12  # web speed arriving minus roller surface speed [m/s]
+RO_CAPACITY = 13  # traction capacity R t_low (e^{mu_s theta} - 1) [N m]
+RO_MARGIN = 14  # capacity minus the torque the web transmits, R |t_out - t_in| [N m]
+RO_NORMAL_FORCE = 15  # resultant web force along the wrap bisector [N] (SFDR's F_n)
+RO_LOAD_X = 16  # resultant web force on the roller, x [N] (load cell)
+RO_LOAD_Y = 17  # y [N]
+RO_FRICTION_FORCE = 18  # friction force between web and roller [N]
+RO_TRI_C = 19  # work: tridiagonal solve of adjacent slipping rollers
+RO_TRI_D = 20
+N_RO = 21
 
 # --- per-span outputs (so) ----------------------------------------------------
 SO_LENGTH = 0  # [m]

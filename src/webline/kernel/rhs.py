@@ -19,22 +19,23 @@ import numba
 
 from .layout import (
     CTRL_CURRENT, CTRL_DANCER_TRIM, CTRL_IDEAL, CTRL_NONE, CTRL_SPEED_PI, CTRL_TORQUE,
-    DF_END, DF_START, DF_TORQUE, DI_ROLLER,
-    GP_EXIT_TENSION, GP_INFLOW, GP_OUTFLOW, GP_ROUNDING, GP_WOUND_STRAIN,
+    DF_END, DF_RATE, DF_START, DF_TORQUE, DI_ROLLER,
+    GP_ANY_SLIP, GP_EXIT_TENSION, GP_INFLOW, GP_OUTFLOW, GP_ROUNDING, GP_WOUND_STRAIN,
     KIND_DANCER, KIND_REWIND, KIND_UNWIND,
     RI_CONTROL, RI_GAMMA, RI_GAMMA_RATE, RI_KIND, RI_OMEGA, RI_RADIUS, RI_SPEED_INT,
-    RI_TRIM_DANCER, RI_TRIM_INT,
+    RI_ENERGY, RI_SFDR_TORQUE, RI_SLIDE, RI_SLIP_MODEL, RI_TRIM_DANCER, RI_TRIM_INT,
     RO_COS_GAMMA, RO_CURRENT, RO_RADIUS, RO_SIN_GAMMA, RO_SPEED, RO_SPEED_REF, RO_STUCK,
-    RO_TORQUE, RO_WEB_SPEED,
+    RO_FLUX, RO_TORQUE, RO_WEB_SPEED, RO_WEB_SPEED_OUT,
     RP_ARM_IN, RP_ARM_INERTIA, RP_ARM_OUT, RP_CORE_RADIUS, RP_COULOMB, RP_CURRENT_LIMIT,
     RP_FEEDFORWARD, RP_GRAVITY, RP_HOLD_TENSION, RP_INERTIA, RP_INV_INERTIA,
     RP_INV_TORQUE_PER_AMP, RP_KI, RP_KP, RP_LOADING, RP_PIVOT_DAMPING, RP_RADIUS,
     RP_RADIUS_RATE, RP_SPEED_RATIO, RP_SPRING, RP_TORQUE_PER_AMP, RP_TRIM_KI, RP_TRIM_KP,
-    RP_TRIM_SETPOINT, RP_VISCOUS, RP_WOUND_COEF,
+    RP_MU_KINETIC, RP_TRIM_SETPOINT, RP_VISCOUS, RP_WOUND_COEF, SLIP_SFDR, SLIP_STICK_SLIP,
     SI_DANCER_DOWN, SI_DANCER_UP, SI_TENSION, SO_LENGTH, SO_LENGTH_RATE, SO_STRAIN,
     SP_EA, SP_INV_EA, SP_INV_LENGTH, SP_LENGTH,
 )
 from .profile import profile_speed_accel
+from .slip import solve_slip_fluxes, web_force_on_roller
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
@@ -63,7 +64,7 @@ def speed_loop_current(i, error, integral, feedforward, rp):
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
-def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, direction, ro, so):
+def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so):
     """Evaluate dy/dt at (t, y) given the line speed and acceleration at t.
 
     The integrator evaluates the profile once per distinct time (three per RK4 step,
@@ -111,28 +112,36 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
         so[k, SO_LENGTH] = length
         so[k, SO_LENGTH_RATE] = rate
 
-    # Web over each roller. Adhesion: the web moves with the roller surface and carries
-    # the incoming span's strain over it (strain transport, the v_n t_{n-1} term of {5}),
-    # so the unstretched flux is q_n = v_n (1 - e_{n-1}); it is kept in dy's quadratures
-    # for the first and last roller and recomputed per span below.
+    # Web flux over each roller. Adhesion: the web moves with the roller surface and
+    # carries the incoming span's strain over it (strain transport, the v_n t_{n-1} term
+    # of {5}): q_n = v_n (1 - e_{n-1}). A slipping stick/slip roller's flux is instead
+    # the one that holds its capstan constraint (physics-notes 4).
+    strain_up = gp[GP_WOUND_STRAIN]
     for i in range(n_r):
+        ro[i, RO_FLUX] = ro[i, RO_SPEED] * (1.0 - strain_up)
         ro[i, RO_WEB_SPEED] = ro[i, RO_SPEED]
+        ro[i, RO_WEB_SPEED_OUT] = ro[i, RO_SPEED]
+        if i < n_s:
+            strain_up = so[i, SO_STRAIN]
+    any_slip = gp[GP_ANY_SLIP] != 0.0
+    if any_slip:
+        solve_slip_fluxes(ri, rp, sp, ro, so, slip_mode)
+        for i in range(1, n_r - 1):
+            if ri[i, RI_SLIP_MODEL] == SLIP_STICK_SLIP and slip_mode[i] != 0:
+                # the web arrives at q/(1 - e_in) and leaves at q/(1 - e_out): the arc stretches it
+                ro[i, RO_WEB_SPEED] = ro[i, RO_FLUX] / (1.0 - so[i - 1, SO_STRAIN])
+                ro[i, RO_WEB_SPEED_OUT] = ro[i, RO_FLUX] / (1.0 - so[i, SO_STRAIN])
 
     # Span tensions, paper {5} / {9} / {10} in flux form (physics-notes 7).
-    strain_up = gp[GP_WOUND_STRAIN]
     for k in range(n_s):
         strain = so[k, SO_STRAIN]
-        flux_in = ro[k, RO_WEB_SPEED] * (1.0 - strain_up)
-        flux_out = ro[k + 1, RO_WEB_SPEED] * (1.0 - strain)
-        net = flux_out - flux_in + (1.0 - strain) * so[k, SO_LENGTH_RATE]
+        net = ro[k + 1, RO_FLUX] - ro[k, RO_FLUX] + (1.0 - strain) * so[k, SO_LENGTH_RATE]
         if si[k, SI_DANCER_UP] >= 0 or si[k, SI_DANCER_DOWN] >= 0:
             dy[si[k, SI_TENSION]] = sp[k, SP_EA] * net / so[k, SO_LENGTH]
         else:
             dy[si[k, SI_TENSION]] = sp[k, SP_EA] * net * sp[k, SP_INV_LENGTH]
-        if k == 0:
-            dy[int(gp[GP_INFLOW])] = flux_in
-        strain_up = strain
-    dy[int(gp[GP_OUTFLOW])] = ro[n_r - 1, RO_WEB_SPEED] * (1.0 - strain_up)
+    dy[int(gp[GP_INFLOW])] = ro[0, RO_FLUX]
+    dy[int(gp[GP_OUTFLOW])] = ro[n_r - 1, RO_FLUX]
 
     # Rollers: torques, controllers, and the dancer arm.
     has_disturbances = di.shape[0] > 0
@@ -151,11 +160,25 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
         omega = y[k_omega]
 
         # Web tension torque (paper {3}, {4}, {6}, {7} divided by R) and viscous drag.
-        torque = radius * (t_out - t_in) - rp[i, RP_VISCOUS] * omega
+        # On a slipping roller the same R (t_out - t_in) is exact for a massless web on
+        # the arc (physics-notes 4); the SFDR model drives it by sliding friction
+        # Ind mu_d F_n R instead (paper {17}).
+        friction_force = t_out - t_in
+        if any_slip and slip_mode[i] != 0:
+            model = ri[i, RI_SLIP_MODEL]
+            if model == SLIP_SFDR or (model == SLIP_STICK_SLIP and ri[i, RI_SFDR_TORQUE] != 0):
+                normal, _, _ = web_force_on_roller(i, t_in, t_out, rp)
+                friction_force = slip_mode[i] * rp[i, RP_MU_KINETIC] * normal
+            slip_velocity = ro[i, RO_WEB_SPEED] - ro[i, RO_SPEED]
+            k_slide = ri[i, RI_SLIDE]
+            if k_slide >= 0:
+                dy[k_slide] = abs(slip_velocity)
+                dy[ri[i, RI_ENERGY]] = abs(friction_force * slip_velocity)
+        torque = radius * friction_force - rp[i, RP_VISCOUS] * omega
         if has_disturbances:
             for d in range(di.shape[0]):
                 if di[d, DI_ROLLER] == i and df[d, DF_START] <= t < df[d, DF_END]:
-                    torque += df[d, DF_TORQUE]
+                    torque += df[d, DF_TORQUE] + df[d, DF_RATE] * (t - df[d, DF_START])
 
         if control == CTRL_NONE:
             ro[i, RO_TORQUE] = torque
@@ -223,7 +246,7 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
 
 
 @numba.njit(cache=True, error_model="numpy")
-def line_rhs(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, ro, so):
+def line_rhs(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, slip_mode, ro, so):
     """Evaluate dy/dt at (t, y); fill the per-roller (ro) and per-span (so) outputs.
 
     ``stuck`` and ``direction`` are the per-step friction modes (held by stiction;
@@ -231,4 +254,4 @@ def line_rhs(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direct
     roller's net torque excluding Coulomb friction.
     """
     v_line, a_line = profile_speed_accel(t, knot_t, knot_v, gp[GP_ROUNDING])
-    line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, direction, ro, so)
+    line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)

@@ -1,0 +1,101 @@
+"""Slip between web and roller: the paper's models and the stick/slip model.
+
+- Whitworth's redistribution {14}, {15}: when a roller's tension ratio leaves the
+  capstan cone, the two tensions are replaced by the pair on the cone that keeps the
+  two spans' combined elongation ``t_in L_in / EA_in + t_out L_out / EA_out``.
+- The SFDR normal force {16}, {22}: the resultant of the two tensions along the wrap
+  bisector.
+- The stick/slip model's web flux (physics-notes 4 and 7): in slip, the unstretched
+  flux over the roller is the algebraic variable that keeps ``t_out = k t_in``
+  (``k = e^{Ind mu_k theta}``) for all time; adjacent slipping rollers give a
+  tridiagonal system, solved by the Thomas algorithm.
+"""
+
+from __future__ import annotations
+
+import numba
+
+from .layout import (
+    RO_FLUX, RO_TRI_C, RO_TRI_D, RI_SLIP_MODEL, RP_BISECTOR_X, RP_BISECTOR_Y,
+    RP_CAPSTAN_KINETIC, RP_COS_IN, RP_COS_OUT, RP_SIN_IN, RP_SIN_OUT, SLIP_STICK_SLIP,
+    SO_LENGTH, SO_LENGTH_RATE, SO_STRAIN, SP_EA,
+)
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def whitworth_redistribute(t_in, t_out, length_in, length_out, ea_in, ea_out, ratio):
+    """Paper {14}, {15}: the tensions on the capstan limit ``t_out = ratio * t_in`` that
+    keep the combined elongation of the two spans; ``phi = EA_in / EA_out``."""
+    phi = ea_in / ea_out
+    slip_in = (t_in * length_in + phi * t_out * length_out) / (length_in + length_out * phi * ratio)
+    return slip_in, slip_in * ratio
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def web_force_on_roller(i, t_in, t_out, rp):
+    """Resultant web force on roller ``i`` (the load-cell force) and its component along
+    the wrap bisector, the SFDR normal force F_n (paper appendix {20}-{22}).
+
+    The incoming span pulls the roller back along its direction of travel, the
+    outgoing span forward along its own: ``F = t_out d_out - t_in d_in``. For a
+    symmetric wrap ``|F| = F_n = 2 t sin(theta / 2)``.
+    """
+    fx = t_out * rp[i, RP_COS_OUT] - t_in * rp[i, RP_COS_IN]
+    fy = t_out * rp[i, RP_SIN_OUT] - t_in * rp[i, RP_SIN_IN]
+    normal = fx * rp[i, RP_BISECTOR_X] + fy * rp[i, RP_BISECTOR_Y]
+    return normal, fx, fy
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def solve_slip_fluxes(ri, rp, sp, ro, so, slip_mode):
+    """Replace the flux of every slipping stick/slip roller by the one that keeps its
+    capstan constraint (physics-notes 7, extended to changing span lengths and to
+    neighbouring spans of different EA).
+
+    For roller i between spans a = i-1 and b = i, with ``k' = k EA_a / EA_b`` the
+    constraint ``de_b/dt = k' de_a/dt`` reads
+
+        (k'/L_a) q_{i-1} - (1/L_b + k'/L_a) q_i + (1/L_b) q_{i+1}
+            = -(1 - e_b) L_b'/L_b + k' (1 - e_a) L_a'/L_a
+
+    where the flux of an adhering neighbour is known. Runs of adjacent slipping
+    rollers are solved together (Thomas algorithm, forward sweep into RO_TRI_*).
+    """
+    n_r = ri.shape[0]
+    i = 1
+    while i < n_r - 1:
+        if not (ri[i, RI_SLIP_MODEL] == SLIP_STICK_SLIP and slip_mode[i] != 0):
+            i += 1
+            continue
+        first = i
+        while i < n_r - 1 and ri[i, RI_SLIP_MODEL] == SLIP_STICK_SLIP and slip_mode[i] != 0:
+            a = i - 1
+            b = i
+            k = rp[i, RP_CAPSTAN_KINETIC] if slip_mode[i] > 0 else 1.0 / rp[i, RP_CAPSTAN_KINETIC]
+            k_eff = k * sp[a, SP_EA] / sp[b, SP_EA]
+            inv_la = 1.0 / so[a, SO_LENGTH]
+            inv_lb = 1.0 / so[b, SO_LENGTH]
+            lower = k_eff * inv_la
+            diag = -(inv_lb + k_eff * inv_la)
+            upper = inv_lb
+            rhs = (-(1.0 - so[b, SO_STRAIN]) * so[b, SO_LENGTH_RATE] * inv_lb
+                   + k_eff * (1.0 - so[a, SO_STRAIN]) * so[a, SO_LENGTH_RATE] * inv_la)
+            if i == first:
+                rhs -= lower * ro[i - 1, RO_FLUX]  # adhering upstream neighbour
+                c_prev = 0.0
+                d_prev = 0.0
+                denom = diag
+            else:
+                c_prev = ro[i - 1, RO_TRI_C]
+                d_prev = ro[i - 1, RO_TRI_D]
+                denom = diag - lower * c_prev
+            if i + 1 >= n_r - 1 or not (ri[i + 1, RI_SLIP_MODEL] == SLIP_STICK_SLIP and slip_mode[i + 1] != 0):
+                rhs -= upper * ro[i + 1, RO_FLUX]  # adhering downstream neighbour
+                upper = 0.0
+            ro[i, RO_TRI_C] = upper / denom
+            ro[i, RO_TRI_D] = (rhs - (lower * d_prev if i != first else 0.0)) / denom
+            i += 1
+        last = i - 1
+        ro[last, RO_FLUX] = ro[last, RO_TRI_D]
+        for j in range(last - 1, first - 1, -1):
+            ro[j, RO_FLUX] = ro[j, RO_TRI_D] - ro[j, RO_TRI_C] * ro[j + 1, RO_FLUX]
