@@ -472,8 +472,11 @@ def scenario_from_data(
         raw = data["disturbance"][index - 1]
         disturbances.append(_build(TorqueDisturbance, _kwargs(item), file, path, raw))
 
+    slip_settings = _slip_settings(table, line, file)
+
     settings = {k: getattr(table, k) for k in ("duration", "dt", "output_interval", "exit_tension",
-                                               "initial_tension", "slip_model") if getattr(table, k) is not None}
+                                               "initial_tension") if getattr(table, k) is not None}
+    settings.update(slip_settings)
     if duration is not None:
         settings["duration"] = duration
     settings.update(profile=profile, control=control, disturbances=disturbances,
@@ -482,6 +485,63 @@ def scenario_from_data(
     loaded = LoadedScenario(line=loaded_line, scenario=scenario, file=file, sources=sources)
     check_compiles(loaded)
     return loaded
+
+
+def _slip_model_problem(model: str) -> str | None:
+    """What is wrong with a slip model name (None if the engine runs it), with close matches."""
+    from .. import scenario as scenario_module
+
+    models = list(scenario_module.SLIP_MODELS)
+    planned = [m for m in getattr(scenario_module, "PLANNED_SLIP_MODELS", ()) if m not in models]
+    if model in models:
+        return None
+    if model in planned:
+        return f"{model!r} is not implemented yet; use one of {', '.join(models)}"
+    return f"unknown slip model {model!r}{suggest(model, models + planned)} (models: {', '.join(models)})"
+
+
+def _slip_settings(table: ScenarioFileTable, line: Line, file: str) -> dict[str, Any]:
+    """``slip_model``, ``[slip_models]`` and ``stick_slip_torque``, checked against the line.
+
+    Problems are reported at the scenario's own fields (``slip_models."idler 9"``), before
+    the core would report them against the line file.
+    """
+    settings: dict[str, Any] = {}
+    if table.slip_model is not None:
+        problem = _slip_model_problem(table.slip_model)
+        if problem:
+            raise FileFormatError(file, [("slip_model", problem)])
+        settings["slip_model"] = table.slip_model
+    overrides: dict[str, str] = {}
+    rollers = line.rollers
+    for name, model in (table.slip_models or {}).items():
+        path = join_path("slip_models", [name])
+        try:
+            index = line.roller_index(name)
+        except LineDefinitionError as error:
+            raise FileFormatError(file, [(path, error.expected)]) from None
+        problem = _slip_model_problem(model)
+        if problem:
+            raise FileFormatError(file, [(path, problem)])
+        roller = rollers[index]
+        if model != "none" and not 0 < index < len(rollers) - 1:
+            raise FileFormatError(file, [(path, f"{model!r} needs spans on both sides of the roller; "
+                                          f"{name!r} is the {'first' if index == 0 else 'last'} roller, "
+                                          "which always adheres")])
+        if model != "none" and roller.cof is None:
+            raise FileFormatError(file, [(path, f"{model!r} needs the roller's web-roller friction: give "
+                                          f"{name!r} a 'cof' in the line file (e.g. cof = 0.24)")])
+        overrides[name] = model
+    if overrides:
+        settings["slip_models"] = overrides
+    if table.stick_slip_torque is not None:
+        choices = ("tension", "sfdr")
+        if table.stick_slip_torque not in choices:
+            raise FileFormatError(file, [("stick_slip_torque", f"must be 'tension' (R (t_out - t_in)) or 'sfdr' "
+                                          f"(Ind mu_k F_n R); got {table.stick_slip_torque!r}"
+                                          f"{suggest(table.stick_slip_torque, list(choices))}")])
+        settings["stick_slip_torque"] = table.stick_slip_torque
+    return settings
 
 
 def _check_name(line: Line, name: str, file: str, path: str) -> None:

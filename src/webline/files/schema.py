@@ -23,7 +23,11 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, BeforeValidator, ConfigDict, StrictBool, StrictStr, ValidationInfo, model_validator
 
-from ..units import to_si
+from ..units import DIMENSIONS, Dimension, to_si
+
+# Dimensions only files need (webline.units lists those of the line's fields).
+DIMENSIONS.setdefault("torque rate", Dimension("torque rate", "N m/s", "[force] * [length] / [time]",
+                                               "'0.02 N m/s' or '0.2 lbf in/s'"))
 
 
 class Dim:
@@ -302,10 +306,17 @@ class DisturbanceTable(Table):
     torque: Q("torque")
     start: Q("time") = None
     end: Q("time") = None
+    rate: Q("torque rate") = None
 
 
 class ScenarioFileTable(Table):
-    """A scenario file (:class:`webline.Scenario`), with the line it runs."""
+    """A scenario file (:class:`webline.Scenario`), with the line it runs.
+
+    ``slip_model`` applies to every roller that can slip (a ``cof`` and spans on both
+    sides); ``[slip_models]`` overrides it by roller name. Model names are checked
+    against :data:`webline.scenario.SLIP_MODELS` by the loader (which suggests close
+    matches), so the list lives in one place.
+    """
 
     line: StrictStr | dict[str, Any]
     name: StrictStr | None = None
@@ -316,6 +327,8 @@ class ScenarioFileTable(Table):
     exit_tension: Q("tension") = None
     initial_tension: Q("tension") = None
     slip_model: StrictStr | None = None
+    slip_models: dict[str, StrictStr] | None = None
+    stick_slip_torque: StrictStr | None = None
     profile: ProfileTable
     control: dict[str, dict[str, Any]] | None = None
     disturbance: list[DisturbanceTable] | None = None
