@@ -330,8 +330,45 @@ def run(
         stats = result.statistics
         console.print(f"[green]done[/green]: {stats.steps} steps of {stats.dt:.3g} s in {stats.wall_time:.3g} s "
                       f"of engine time ({elapsed:.3g} s in all)")
+        _print_slip(result)
         for name, path in written.items():
-            console.print(f"  {name:15s} {escape(str(path))}")
+            console.print(f"  {name:18s} {escape(str(path))}")
+
+
+def _print_slip(result) -> None:
+    """The run's slip in a few lines: each slipping roller's figures, or the smallest margin."""
+    from .outputs import SLIP_MODE_NAMES, slip_summary
+
+    slip = slip_summary(result)
+    rollers = slip["rollers"]
+    if not rollers:
+        return
+    modelled = {name: r for name, r in rollers.items() if r["model"] != "none"}
+    slipped = {name: r for name, r in rollers.items() if r["slipped"]}
+    if slipped:
+        console.print(f"[bold]slip[/bold]: {len(slipped)} roller(s) slipped, {slip['events total']} mode change(s) "
+                      "(summary.json \"slip\"; slip_velocity.png, slip_modes.png, tension_ratio.png)")
+        for name, r in slipped.items():
+            first = next((e for e in slip["events"] if e["roller"] == name), None)
+            onset = f" from {first['time [s]']:.4g} s ({SLIP_MODE_NAMES[first['to']]})" if first is not None else ""
+            figures = [f"{r['events']} mode change(s)", f"{r['time slipping [s]']:.3g} s out of stick",
+                       f"max slip {r['max |slip velocity| [FPM]']:.4g} FPM ({r['max |slip velocity| [m/s]']:.3g} m/s)"]
+            if "sliding distance [m]" in r:
+                figures.append(f"sliding {r['sliding distance [m]']:.3g} m")
+            if "friction energy [J]" in r:
+                figures.append(f"friction energy {r['friction energy [J]']:.3g} J")
+            console.print(f"  {escape(name)} ({r['model']}) slipped{onset}: " + ", ".join(figures))
+        return
+    name, lowest = min(rollers.items(), key=lambda item: item[1]["min traction margin [N m]"])
+    margin = (f"smallest traction margin {lowest['min traction margin [N m]']:.3g} N m at {escape(name)}, "
+              f"t = {lowest['min traction margin at [s]']:.4g} s")
+    if modelled:
+        console.print(f"slip: none ({len(modelled)} roller(s) may slip; {margin})")
+    elif lowest["min traction margin [N m]"] < 0:
+        console.print(f"[yellow]slip: not modelled (slip_model = \"none\"), but the web would slip: {margin}; "
+                      "run with a slip model, e.g. slip_model = \"stick_slip\"[/yellow]")
+    else:
+        console.print(f"slip: not modelled (slip_model = \"none\"); {margin}")
 
 
 # -- draw ----------------------------------------------------------------------------

@@ -101,15 +101,180 @@ def plot_currents(result: Result, path: str | Path) -> Path | None:
     return _time_series(result, columns, 1.0, "current", "A", "A", "Current of the motors", Path(path))
 
 
+# -- slip ------------------------------------------------------------------------------
+
+#: The slip plots by short name, written only when a roller slipped.
+SLIP_PLOTS = {"slip velocity plot": "slip_velocity.png", "slip modes plot": "slip_modes.png",
+              "tension ratio plot": "tension_ratio.png"}
+
+#: Zoom the slip plots onto the slip when it fills less than this fraction of the run.
+SLIP_ZOOM_FRACTION = 0.25
+
+
+def slip_window(result: Result) -> tuple[float, float] | None:
+    """The time span around the slip [s], padded, or None if the slip spans most of the run.
+
+    The span runs from the first to the last slip event (or sample out of stick), padded
+    by half its length and at least 2 % of the run on each side, so the approach and
+    the re-stick show.
+    """
+    from .outputs import slipping_rollers
+
+    frame = result.to_pandas()
+    time = frame["time [s]"].to_numpy()
+    names = slipping_rollers(result)
+    times = [e["time [s]"] for e in result.slip_events() if e["roller"] in names]
+    for name in names:
+        out_of_stick = frame[f"slip mode {name} [-]"].to_numpy() != 0
+        times += list(time[out_of_stick][[0, -1]]) if out_of_stick.any() else []
+    if not times:
+        return None
+    run = time[-1] - time[0]
+    first, last = min(times), max(times)
+    if run <= 0 or (last - first) > SLIP_ZOOM_FRACTION * run:
+        return None
+    pad = max(0.5 * (last - first), 0.02 * run)
+    return max(time[0], first - pad), min(time[-1], last + pad)
+
+
+def _zoomed(ax, window: tuple[float, float] | None) -> None:
+    if window is not None:
+        ax.set_xlim(*window)
+
+
+def _window_note(window: tuple[float, float] | None) -> str:
+    return "" if window is None else f" (t = {window[0]:.4g} to {window[1]:.4g} s, around the slip)"
+
+
+def plot_slip_velocity(result: Result, path: str | Path) -> Path | None:
+    """Slip velocity (web minus roller surface speed) of each slipping roller [FPM], m/s on the right.
+
+    With a short slip in a long run, a second panel zooms onto it. None if nothing slipped.
+    """
+    from .outputs import slipping_rollers
+
+    names = slipping_rollers(result)
+    if not names:
+        return None
+    frame = result.to_pandas()
+    time = frame["time [s]"].to_numpy()
+    window = slip_window(result)
+    fig = _figure(9.0, 7.0 if window is not None else 5.0)
+    panels = fig.subplots(2 if window is not None else 1, 1, squeeze=False)[:, 0]
+    for k, ax in enumerate(panels):
+        for name in names:
+            ax.plot(time, frame[f"slip velocity {name} [m/s]"].to_numpy() / FPM, label=name, linewidth=1.2,
+                    drawstyle="default")
+        ax.axhline(0.0, color="0.5", linewidth=0.8)
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel("slip velocity [FPM]")
+        ax.grid(True, alpha=0.3)
+        secondary = ax.secondary_yaxis("right", functions=(lambda x: x * FPM, lambda x: x / FPM))
+        secondary.set_ylabel("slip velocity [m/s]")
+        if k == 1:
+            _zoomed(ax, window)
+            ax.set_title(f"zoom{_window_note(window)}", fontsize=10)
+    panels[0].set_title("Slip velocity, web minus roller surface (> 0: web faster, slip+)\n"
+                        f"{result.compiled.scenario.name}", fontsize=10)
+    panels[0].legend(fontsize="small", ncol=1 if len(names) <= 6 else 2, loc="best")
+    path = Path(path)
+    fig.savefig(path)
+    return path
+
+
+def plot_slip_modes(result: Result, path: str | Path) -> Path | None:
+    """Slip mode of each slipping roller against time, one panel each; None if nothing slipped."""
+    from .outputs import SLIP_MODE_NAMES, slipping_rollers
+
+    names = slipping_rollers(result)
+    if not names:
+        return None
+    frame = result.to_pandas()
+    time = frame["time [s]"].to_numpy()
+    window = slip_window(result)
+    fig = _figure(9.0, min(12.0, 1.5 + 1.6 * len(names)))
+    panels = fig.subplots(len(names), 1, sharex=True, squeeze=False)[:, 0]
+    for ax, name in zip(panels, names):
+        ax.step(time, frame[f"slip mode {name} [-]"].to_numpy(), where="post", linewidth=1.2)
+        for event in result.slip_events():
+            if event["roller"] == name:
+                ax.axvline(event["time [s]"], color="tab:red", linewidth=0.6, alpha=0.5)
+        ax.set_yticks([-1, 0, 1], [SLIP_MODE_NAMES[m] for m in (-1, 0, 1)])
+        ax.set_ylim(-1.4, 1.4)
+        ax.set_ylabel(name, rotation=0, ha="right", va="center")
+        ax.grid(True, alpha=0.3)
+    _zoomed(panels[-1], window)
+    panels[-1].set_xlabel("time [s]  (red: located mode changes)")
+    panels[0].set_title(f"Slip mode (slip+: web faster than the roller){_window_note(window)}\n"
+                        f"{result.compiled.scenario.name}", fontsize=10)
+    path = Path(path)
+    fig.savefig(path)
+    return path
+
+
+def plot_tension_ratio(result: Result, path: str | Path) -> Path | None:
+    """Tension ratio t_out / t_in of each slipping roller against its capstan limits.
+
+    The static limits e^{+/- mu_s theta} bound stick; the kinetic ones e^{+/- mu_k theta}
+    hold in the ``stick_slip`` model's slip (physics-notes 3, 4). None if nothing slipped.
+    """
+    import math
+
+    from .outputs import slipping_rollers
+
+    names = slipping_rollers(result)
+    if not names:
+        return None
+    frame = result.to_pandas()
+    line = result.compiled.line
+    time = frame["time [s]"].to_numpy()
+    window = slip_window(result)
+    fig = _figure(9.0, min(12.0, 1.5 + 2.2 * len(names)))
+    panels = fig.subplots(len(names), 1, sharex=True, squeeze=False)[:, 0]
+    for ax, name in zip(panels, names):
+        index = line.roller_index(name)
+        roller = line.rollers[index]
+        span_in, span_out = line.spans[index - 1].name, line.spans[index].name
+        ratio = frame[f"tension {span_out} [N]"].to_numpy() / frame[f"tension {span_in} [N]"].to_numpy()
+        ax.plot(time, ratio, linewidth=1.2, label=f"t({span_out}) / t({span_in})")
+        mu_s = roller.cof
+        mu_k = roller.kinetic_cof if roller.kinetic_cof is not None else mu_s
+        for sign in (1, -1):
+            ax.axhline(math.exp(sign * mu_s * roller.wrap), color="tab:red", linestyle="--", linewidth=0.9,
+                       label="static limits e^(+/- mu_s theta)" if sign == 1 else None)
+            if mu_k != mu_s:
+                ax.axhline(math.exp(sign * mu_k * roller.wrap), color="tab:orange", linestyle=":", linewidth=0.9,
+                           label="kinetic limits e^(+/- mu_k theta)" if sign == 1 else None)
+        ax.set_ylabel(f"{name}\nt_out / t_in [-]")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize="x-small", loc="best")
+    _zoomed(panels[-1], window)
+    panels[-1].set_xlabel("time [s]")
+    panels[0].set_title(f"Tension ratio across the slipping rollers and the capstan limits{_window_note(window)}\n"
+                        f"{result.compiled.scenario.name}", fontsize=10)
+    path = Path(path)
+    fig.savefig(path)
+    return path
+
+
 def plot_result(result: Result, folder: str | Path) -> dict[str, Path]:
-    """Every plot of a run into ``folder``; returns the files written by short name."""
+    """Every plot of a run into ``folder``; returns the files written by short name.
+
+    The slip plots are written only when a roller slipped.
+    """
     folder = Path(folder)
     written = {
         "speeds plot": plot_speeds(result, folder / "speeds.png"),
         "tensions plot": plot_tensions(result, folder / "tensions.png"),
         "dancer plot": plot_dancers(result, folder / "dancer.png"),
         "currents plot": plot_currents(result, folder / "currents.png"),
+        "slip velocity plot": plot_slip_velocity(result, folder / "slip_velocity.png"),
+        "slip modes plot": plot_slip_modes(result, folder / "slip_modes.png"),
+        "tension ratio plot": plot_tension_ratio(result, folder / "tension_ratio.png"),
     }
+    for name in SLIP_PLOTS:
+        if written[name] is None:  # a run without slip: no slip plots, none left from an earlier run
+            (folder / SLIP_PLOTS[name]).unlink(missing_ok=True)
     return {name: path for name, path in written.items() if path is not None}
 
 
@@ -199,4 +364,7 @@ def draw_line(loaded, path: str | Path) -> tuple[Path, bool]:
     return path, to_scale
 
 
-__all__ = ["draw_line", "plot_currents", "plot_dancers", "plot_result", "plot_speeds", "plot_tensions"]
+__all__ = [
+    "draw_line", "plot_currents", "plot_dancers", "plot_result", "plot_slip_modes", "plot_slip_velocity",
+    "plot_speeds", "plot_tension_ratio", "plot_tensions", "SLIP_PLOTS", "slip_window",
+]
