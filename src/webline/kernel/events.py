@@ -1,0 +1,67 @@
+"""Compiled switching functions for the event-located adaptive integrator.
+
+Every mode switch the fixed-step kernel decides per step (``integrate.py``:
+``update_stick_slip_modes``, ``update_friction_modes``, ``stop_at_zero_crossing``)
+is written here as a scalar function of ``(t, y)`` that is negative while the
+current mode holds and reaches zero where the switch happens. Roller ``i`` owns
+three slots, so the slot of a switch names its roller and its kind:
+
+- ``EVENT_SLOTS * i + SLOT_SLIP_POSITIVE``: sticking: ``t_out - e^{mu_s theta} t_in``
+  (slip+ when it reaches 0); slipping with mode ``m``: ``-m (v_web - v_roller)``
+  (re-stick when the slip velocity reaches 0);
+- ``EVENT_SLOTS * i + SLOT_SLIP_NEGATIVE``: sticking: ``t_in - e^{mu_s theta} t_out``
+  (slip- when it reaches 0);
+- ``EVENT_SLOTS * i + SLOT_BEARING``: a Coulomb bearing turning in ``direction``:
+  ``-direction omega`` (stops when it reaches 0); held by stiction:
+  ``|torque| - M_s`` (breaks away when it exceeds 0).
+
+Slots that cannot switch hold -1.
+"""
+
+from __future__ import annotations
+
+import numba
+
+from .integrate import check_state
+from .layout import (
+    CTRL_IDEAL, RI_CONTROL, RI_HAS_COULOMB, RI_OMEGA, RI_SLIP_MODEL, RO_SPEED, RO_TORQUE,
+    RO_WEB_SPEED, RP_CAPSTAN_STATIC, RP_STATIC, SI_TENSION, SLIP_STICK_SLIP,
+)
+from .rhs import line_rhs
+
+EVENT_SLOTS = 3
+SLOT_SLIP_POSITIVE = 0
+SLOT_SLIP_NEGATIVE = 1
+SLOT_BEARING = 2
+
+
+@numba.njit(cache=True, error_model="numpy")
+def switching_functions(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction,
+                        slip_mode, ro, so, g):
+    """Evaluate the right-hand side at ``(t, y)`` (filling ``dy``, ``ro``, ``so``) and every
+    switching function into ``g``; return ``check_state``'s ``(status, element)``."""
+    line_rhs(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, slip_mode, ro, so)
+    n_r = ri.shape[0]
+    for i in range(n_r):
+        base = EVENT_SLOTS * i
+        g[base + SLOT_SLIP_POSITIVE] = -1.0
+        g[base + SLOT_SLIP_NEGATIVE] = -1.0
+        g[base + SLOT_BEARING] = -1.0
+        if ri[i, RI_SLIP_MODEL] == SLIP_STICK_SLIP and 0 < i < n_r - 1:
+            mode = slip_mode[i]
+            if mode == 0:
+                # the static capstan cone e^{-mu_s theta} <= t_out / t_in <= e^{mu_s theta}
+                limit = rp[i, RP_CAPSTAN_STATIC]
+                t_in = y[si[i - 1, SI_TENSION]]
+                t_out = y[si[i, SI_TENSION]]
+                g[base + SLOT_SLIP_POSITIVE] = t_out - limit * t_in
+                g[base + SLOT_SLIP_NEGATIVE] = t_in - limit * t_out
+            else:
+                g[base + SLOT_SLIP_POSITIVE] = -mode * (ro[i, RO_WEB_SPEED] - ro[i, RO_SPEED])
+        if ri[i, RI_HAS_COULOMB] != 0 and ri[i, RI_CONTROL] != CTRL_IDEAL:
+            if stuck[i] != 0:
+                g[base + SLOT_BEARING] = abs(ro[i, RO_TORQUE]) - rp[i, RP_STATIC]
+            elif direction[i] != 0.0:
+                g[base + SLOT_BEARING] = -direction[i] * y[ri[i, RI_OMEGA]]
+    return check_state(y, ri, rp, si, gp, ro)
+
