@@ -1,0 +1,111 @@
+"""Prepare scenarios for the batched kernel, run them grouped by topology, explain failures.
+
+:func:`prepare` makes exactly the choices :func:`webline.simulate` makes (compiled
+arrays, step, number of steps, save interval), so a batched scenario and its single
+run integrate the same thing. :func:`run_prepared` stacks the arrays of scenarios
+that share a shape (same rollers, spans, states, profile corners, disturbances) and
+runs each stack in one :func:`~webline.sweep.batch.run_batch` call.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..compile import CompiledLine, compile_line
+from ..kernel import layout as K
+from ..line import Line
+from ..scenario import Scenario
+from ..simulate import _FAILURES, MAX_SLIP_EVENTS, _failure_element, choose_step
+from .batch import N_OC, N_RF, N_SF, run_batch
+
+
+@dataclass
+class Prepared:
+    """A scenario ready for the kernel: its arrays and the numerics simulate() would use."""
+
+    compiled: CompiledLine
+    dt: float
+    n_steps: int
+    save_every: int
+    max_dt: float | None
+
+    @property
+    def shape_key(self) -> tuple:
+        c = self.compiled
+        return (c.ri.shape, c.si.shape, c.y0.shape, c.knot_t.shape, c.di.shape)
+
+
+def prepare(line: Line, scenario: Scenario) -> Prepared:
+    """Compile and choose the step as :func:`webline.simulate` does (same dt, steps, saves)."""
+    compiled = compile_line(line, scenario)
+    dt, max_dt = choose_step(compiled)
+    n_steps = max(1, int(math.ceil(scenario.duration / dt - 1e-9)))
+    interval = scenario.output_interval or max(dt, scenario.duration / 2000.0)
+    save_every = max(1, int(round(interval / dt)))
+    return Prepared(compiled, dt, n_steps, save_every, max_dt)
+
+
+def failure_message(prepared: Prepared, status: int, step: int, index: int) -> str:
+    """The message :func:`webline.simulate` raises for this failure, word for word."""
+    element = _failure_element(prepared.compiled, int(status), int(index))
+    dt, max_dt = prepared.dt, prepared.max_dt
+    t_fail = step * dt
+    step_hint = f"try a smaller step, e.g. dt = {dt / 4:.3g} s"
+    if max_dt is not None:
+        step_hint += f" (estimated stability limit {max_dt:.3g} s)"
+    if status in (K.STATUS_NOT_FINITE, K.STATUS_RUNAWAY_TENSION, K.STATUS_RUNAWAY_SPEED):
+        hint = f"{step_hint}, or check this element's parameters"
+    else:
+        hint = (f"check the controller set points, the profile and this element's parameters; "
+                f"if the run oscillated before failing, {step_hint}")
+    return f"simulation stopped at t = {t_fail:.6g} s at '{element}': {_FAILURES[int(status)]}; {hint}"
+
+
+def run_prepared(items: list[Prepared], threads: int | None = None) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    """Run prepared scenarios in batches of one shape; (roller figures, span figures, outcome) each.
+
+    Parameters
+    ----------
+    items : list of Prepared
+    threads : int, optional
+        numba threads for the ``prange`` over scenarios (default: numba's setting).
+    """
+    import numba
+
+    if threads is not None:
+        numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
+    results: list = [None] * len(items)
+    groups: dict[tuple, list[int]] = {}
+    for index, item in enumerate(items):
+        groups.setdefault(item.shape_key, []).append(index)
+    for indices in groups.values():
+        members = [items[i].compiled for i in indices]
+
+        def stack(name: str, dtype=None):
+            return np.ascontiguousarray(np.stack([getattr(c, name) for c in members]), dtype=dtype)
+
+        count = len(indices)
+        n_r, n_s = members[0].ri.shape[0], members[0].si.shape[0]
+        roller_figures = np.zeros((count, n_r, N_RF))
+        span_figures = np.zeros((count, n_s, N_SF))
+        outcome = np.zeros((count, N_OC), dtype=np.int64)
+        max_rows = max(items[i].n_steps // items[i].save_every + 2 for i in indices)
+        run_batch(
+            stack("y0", np.float64),
+            np.array([items[i].dt for i in indices], dtype=np.float64),
+            np.array([items[i].n_steps for i in indices], dtype=np.int64),
+            np.array([items[i].save_every for i in indices], dtype=np.int64),
+            stack("ri", np.int64), stack("rp", np.float64), stack("si", np.int64), stack("sp", np.float64),
+            stack("gp", np.float64), stack("knot_t", np.float64), stack("knot_v", np.float64),
+            stack("di", np.int64), stack("df", np.float64),
+            max_rows, K.N_RO, K.N_SO, MAX_SLIP_EVENTS, roller_figures, span_figures, outcome,
+        )
+        for position, i in enumerate(indices):
+            results[i] = (roller_figures[position], span_figures[position], outcome[position])
+    return results
+
+
+__all__ = ["Prepared", "failure_message", "prepare", "run_prepared"]
