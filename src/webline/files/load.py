@@ -472,7 +472,7 @@ def scenario_from_data(
         raw = data["disturbance"][index - 1]
         disturbances.append(_build(TorqueDisturbance, _kwargs(item), file, path, raw))
 
-    slip_settings = _slip_settings(table, line, file)
+    slip_settings = _slip_settings(table, data, line, file)
 
     settings = {k: getattr(table, k) for k in ("duration", "dt", "output_interval", "exit_tension",
                                                "initial_tension") if getattr(table, k) is not None}
@@ -500,8 +500,10 @@ def _slip_model_problem(model: str) -> str | None:
     return f"unknown slip model {model!r}{suggest(model, models + planned)} (models: {', '.join(models)})"
 
 
-def _slip_settings(table: ScenarioFileTable, line: Line, file: str) -> dict[str, Any]:
-    """``slip_model``, ``[slip_models]`` and ``stick_slip_torque``, checked against the line.
+def _slip_settings(table: ScenarioFileTable, data: dict[str, Any], line: Line, file: str) -> dict[str, Any]:
+    """The slip settings, checked against the line: ``slip_model``, ``[slip_models]``,
+    ``stick_slip_torque``, ``[dwivedula_pagilla]``, ``regularized_speed``, ``air_entrainment``
+    and ``air_viscosity``.
 
     Problems are reported at the scenario's own fields (``slip_models."idler 9"``), before
     the core would report them against the line file.
@@ -541,6 +543,20 @@ def _slip_settings(table: ScenarioFileTable, line: Line, file: str) -> dict[str,
                                           f"(Ind mu_k F_n R); got {table.stick_slip_torque!r}"
                                           f"{suggest(table.stick_slip_torque, list(choices))}")])
         settings["stick_slip_torque"] = table.stick_slip_torque
+    for name in ("regularized_speed", "air_entrainment", "air_viscosity"):
+        if getattr(table, name) is not None:
+            settings[name] = getattr(table, name)
+    models = {settings.get("slip_model", "none"), *overrides.values()}
+    if table.dwivedula_pagilla is not None:
+        from .. import scenario as scenario_module
+
+        raw = data.get("dwivedula_pagilla", {})
+        settings["dwivedula_pagilla"] = _build(scenario_module.DwivedulaPagilla, _kwargs(table.dwivedula_pagilla),
+                                               file, "dwivedula_pagilla", raw)
+    elif "dwivedula_pagilla" in models:
+        raise FileFormatError(file, [("", "the 'dwivedula_pagilla' slip model needs its constants: add "
+                                      "[dwivedula_pagilla] with p (a number in [0, 1]) and b (e.g. '2000 N s/m'); "
+                                      "no published values exist to default to")])
     return settings
 
 

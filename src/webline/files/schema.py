@@ -25,9 +25,14 @@ from pydantic import BaseModel, BeforeValidator, ConfigDict, StrictBool, StrictS
 
 from ..units import DIMENSIONS, Dimension, to_si
 
-# Dimensions only files need (webline.units lists those of the line's fields).
-DIMENSIONS.setdefault("torque rate", Dimension("torque rate", "N m/s", "[force] * [length] / [time]",
-                                               "'0.02 N m/s' or '0.2 lbf in/s'"))
+# Dimensions of the slip inputs, beyond those webline.units lists.
+for _dimension in (
+    Dimension("torque rate", "N m/s", "[force] * [length] / [time]", "'0.02 N m/s' or '0.2 lbf in/s'"),
+    Dimension("angular speed", "rad/s", "1 / [time]", "'20 rad/s' or '200 rpm'"),
+    Dimension("force per speed", "N s/m", "[force] * [time] / [length]", "'2000 N s/m' or '10 lbf/fpm'"),
+    Dimension("viscosity", "Pa s", "[force] * [time] / [length] ** 2", "'1.81e-5 Pa s'"),
+):
+    DIMENSIONS.setdefault(_dimension.name, _dimension)
 
 
 class Dim:
@@ -102,6 +107,7 @@ class BearingTable(Table):
     viscous: Q("rotational damping") = None
     coulomb: Q("torque") = None
     static: Q("torque") = None
+    stribeck_speed: Q("angular speed") = None
 
 
 class MotorTable(Table):
@@ -126,6 +132,7 @@ class RollerTable(Table):
     bearing: BearingTable | None = None
     cof: Q("dimensionless") = None
     kinetic_cof: Q("dimensionless") = None
+    cof_decay_speed: Q("speed") = None
     roughness: Q("length") = None
     # placement (file only): centre position at t = 0 and the sense the web goes round
     position: Position | None = None
@@ -309,6 +316,16 @@ class DisturbanceTable(Table):
     rate: Q("torque rate") = None
 
 
+class DwivedulaPagillaTable(Table):
+    """``[dwivedula_pagilla]``: the constants of paper {2} (:class:`webline.scenario.DwivedulaPagilla`).
+
+    No published values exist, so both are required and there is no default.
+    """
+
+    p: Q("dimensionless")
+    b: Q("force per speed")
+
+
 class ScenarioFileTable(Table):
     """A scenario file (:class:`webline.Scenario`), with the line it runs.
 
@@ -329,6 +346,10 @@ class ScenarioFileTable(Table):
     slip_model: StrictStr | None = None
     slip_models: dict[str, StrictStr] | None = None
     stick_slip_torque: StrictStr | None = None
+    dwivedula_pagilla: DwivedulaPagillaTable | None = None
+    regularized_speed: Q("speed") = None
+    air_entrainment: StrictBool | None = None
+    air_viscosity: Q("viscosity") = None
     profile: ProfileTable
     control: dict[str, dict[str, Any]] | None = None
     disturbance: list[DisturbanceTable] | None = None
@@ -336,6 +357,7 @@ class ScenarioFileTable(Table):
 
 __all__ = [
     "BearingTable", "CONTROLLER_TABLES", "DancerTable", "DancerTrimTable", "Dim", "DisturbanceTable",
+    "DwivedulaPagillaTable",
     "DrivenTable", "ELEMENT_TABLES", "FILE_ONLY_FIELDS", "IdealSpeedTable", "IdlerTable",
     "LineFileTable", "MotorTable", "ProfileTable", "Q", "RewindTable", "RollerTable",
     "ScenarioFileTable", "SpanTable", "SpeedLoopTable", "Table", "TorqueTable", "UnwindTable",
