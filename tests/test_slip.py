@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from conftest import WEB, ideal_control, ideal_roller
-from webline import Bearing, Idler, Line, Scenario, Span, SpeedProfile, TorqueDisturbance, simulate
+from webline import Bearing, DwivedulaPagilla, Idler, Line, Scenario, Span, SpeedProfile, TorqueDisturbance, simulate
 from webline.compile import compile_line
 from webline.kernel import layout as K
 from webline.kernel.slip import web_force_on_roller, whitworth_redistribute
@@ -40,7 +40,7 @@ def ratio(result, n=1):
     return result.tension(f"span {n}") / result.tension(f"span {n - 1}")
 
 
-@pytest.mark.parametrize("model", ["stick_slip", "whitworth", "sfdr"])
+@pytest.mark.parametrize("model", ["stick_slip", "whitworth", "sfdr", "dwivedula_pagilla"])
 @pytest.mark.parametrize("mu", [0.12, 0.24])
 @pytest.mark.parametrize("sense", [-1.0, 1.0])
 def test_capstan_threshold_starts_slip(model, mu, sense):
@@ -65,8 +65,10 @@ def test_capstan_threshold_starts_slip(model, mu, sense):
     crossing = adhesion.time[beyond[0]]
     # then remove the torque shortly after, or a driven roller would run away
     window_end = crossing + 0.2
+    # (Dwivedula-Pagilla constants illustrative: none are published)
+    extra = {"dwivedula_pagilla": DwivedulaPagilla(p=0.5, b=2000.0)} if model == "dwivedula_pagilla" else {}
     result = run(line, model, [TorqueDisturbance(element="idler 1", torque=0.0, rate=sense * rate,
-                                                 end=window_end)], duration=window_end + 0.05)
+                                                 end=window_end)], duration=window_end + 0.05, **extra)
     events = result.slip_events()
     assert events, "no slip"
     first = events[0]

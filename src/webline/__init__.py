@@ -11,18 +11,18 @@ on the compiled fixed-step RK4 engine and returns a :class:`Result`.
 """
 
 from .control import DancerTrim, IdealSpeed, SpeedLoop, TorqueControl
-from .elements import Bearing, Dancer, DrivenRoller, Idler, Motor, Rewind, Span, Unwind, Web
+from .elements import BandBrake, Bearing, Dancer, DrivenRoller, Idler, Motor, Rewind, Span, Unwind, Web
 from .errors import LineDefinitionError, SimulationError, WeblineError
 from .line import Line
 from .profile import SpeedProfile
 from .result import Result
-from .scenario import Scenario, TorqueDisturbance
+from .scenario import DwivedulaPagilla, Scenario, TorqueDisturbance
 from .simulate import simulate
 
 __version__ = "0.1.0"
 
 __all__ = [
-    "Bearing", "Dancer", "DancerTrim", "DrivenRoller", "Idler", "IdealSpeed", "Line",
+    "BandBrake", "Bearing", "Dancer", "DwivedulaPagilla", "DancerTrim", "DrivenRoller", "Idler", "IdealSpeed", "Line",
     "LineDefinitionError", "Motor", "Result", "Rewind", "Scenario", "SimulationError",
     "Span", "SpeedLoop", "SpeedProfile", "TorqueControl", "TorqueDisturbance", "Unwind",
     "Web", "WeblineError", "simulate",

@@ -130,7 +130,7 @@ def span_directions(roller) -> tuple[float, float]:
     return roller.angle_in, roller.angle_out
 
 
-def _compile_contact(i, roller, n_r, scenario, slip_codes, ri, rp, new_state) -> None:
+def _compile_contact(i, roller, n_r, line, scenario, slip_codes, ri, rp, new_state) -> None:
     """Web-roller contact: friction, wrap, span directions and the slip model."""
     angle_in, angle_out = span_directions(roller)
     rp[i, K.RP_COS_IN], rp[i, K.RP_SIN_IN] = math.cos(angle_in), math.sin(angle_in)
@@ -141,6 +141,8 @@ def _compile_contact(i, roller, n_r, scenario, slip_codes, ri, rp, new_state) ->
     if norm > 1e-12:
         rp[i, K.RP_BISECTOR_X], rp[i, K.RP_BISECTOR_Y] = bx / norm, by / norm
     ri[i, K.RI_SLIP_MODEL] = K.SLIP_NONE
+    ri[i, K.RI_SFDR_TORQUE] = 0
+    ri[i, K.RI_VARIABLE_COF] = 0
     has_both_spans = 0 < i < n_r - 1
     if roller.cof is None or not has_both_spans:
         requested = scenario.slip_models.get(roller.name, "none")
@@ -166,6 +168,34 @@ def _compile_contact(i, roller, n_r, scenario, slip_codes, ri, rp, new_state) ->
     ri[i, K.RI_SFDR_TORQUE] = int(model == "stick_slip" and scenario.stick_slip_torque == "sfdr")
     ri[i, K.RI_SLIDE] = new_state(roller.name, "sliding distance", 0.0)
     ri[i, K.RI_ENERGY] = new_state(roller.name, "friction energy", 0.0)
+    if model == "dwivedula_pagilla":
+        rp[i, K.RP_DP_P] = scenario.dwivedula_pagilla.p
+        rp[i, K.RP_DP_B] = scenario.dwivedula_pagilla.b
+    if model == "regularized":
+        # the web on the arc gets its mass, rho A R theta, so its speed is a state
+        web = line.web
+        arc_mass = web.density * web.width * web.thickness * roller.radius * roller.wrap
+        rp[i, K.RP_INV_ARC_MASS] = 1.0 / arc_mass
+        rp[i, K.RP_REG_SPEED] = scenario.regularized_speed
+        ri[i, K.RI_WEB_SPEED] = new_state(roller.name, "web speed over roller", 0.0)  # set with omega
+    if model == "stick_slip":
+        if roller.cof_decay_speed is not None:
+            rp[i, K.RP_COF_DECAY_SPEED] = roller.cof_decay_speed
+            ri[i, K.RI_VARIABLE_COF] = 1
+        if scenario.air_entrainment:
+            sigma = math.hypot(line.web.roughness, roller.roughness)
+            if sigma <= 0.0:
+                raise LineDefinitionError(
+                    roller.name, "roughness",
+                    "air entrainment needs a surface roughness (Rq) of the roller or the web: "
+                    "with perfectly smooth surfaces any air film lifts the web off", roller.roughness,
+                )
+            # h0 = 0.643 R (12 mu_air U / T_w)^(2/3), T_w = t / width  (physics-notes 4)
+            rp[i, K.RP_AIR_FILM_COEF] = (
+                0.643 * roller.radius * (12.0 * scenario.air_viscosity * line.web.width) ** (2.0 / 3.0)
+            )
+            rp[i, K.RP_ROUGHNESS] = sigma
+            ri[i, K.RI_VARIABLE_COF] = 1
 
 
 def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
@@ -189,7 +219,8 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
     for name in scenario.slip_models:
         line.roller_index(name)  # unknown names raise with suggestions
     slip_codes = {"none": K.SLIP_NONE, "whitworth": K.SLIP_WHITWORTH, "sfdr": K.SLIP_SFDR,
-                  "stick_slip": K.SLIP_STICK_SLIP}
+                  "stick_slip": K.SLIP_STICK_SLIP, "dwivedula_pagilla": K.SLIP_DWIVEDULA_PAGILLA,
+                  "regularized": K.SLIP_REGULARIZED}
     tension0 = default_initial_tension(line, scenario)
     v_line0 = float(scenario.profile(0.0)[0])
     exit_tension = 0.0 if isinstance(rollers[-1], Rewind) else scenario.exit_tension
@@ -202,6 +233,8 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
         rp[i, K.RP_COULOMB] = bearing.coulomb
         rp[i, K.RP_STATIC] = bearing.breakaway
         ri[i, K.RI_HAS_COULOMB] = int(bearing.breakaway > 0.0)
+        if bearing.stribeck_speed is not None:
+            rp[i, K.RP_STRIBECK_SPEED] = bearing.stribeck_speed
         viscous = bearing.viscous
         motor = getattr(roller, "motor", None)
         if isinstance(roller, WoundRoll):
@@ -261,7 +294,18 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
         else:
             ri[i, K.RI_CONTROL] = K.CTRL_NONE
 
-        _compile_contact(i, roller, n_r, scenario, slip_codes, ri, rp, new_state)
+        _compile_contact(i, roller, n_r, line, scenario, slip_codes, ri, rp, new_state)
+        if ri[i, K.RI_WEB_SPEED] >= 0:
+            y0[ri[i, K.RI_WEB_SPEED]] = ratio * v_line0
+        ri[i, K.RI_BAND_BRAKE] = 0
+        brake = getattr(roller, "band_brake", None)
+        if brake is not None:
+            ri[i, K.RI_BAND_BRAKE] = 1
+            ri[i, K.RI_HAS_COULOMB] = 1
+            rp[i, K.RP_BRAKE_WEIGHT] = brake.weight
+            rp[i, K.RP_BRAKE_CAPSTAN] = brake.capstan
+            rp[i, K.RP_BRAKE_START] = brake.start
+            rp[i, K.RP_BRAKE_END] = brake.end if math.isfinite(brake.end) else 1e300
 
         if isinstance(roller, Dancer):
             rp[i, K.RP_ARM_IN] = roller.moment_arm_in

@@ -73,9 +73,12 @@ class Web:
 class Bearing:
     """Bearing friction on a roller shaft (physics-notes section 5).
 
-    Torque opposing rotation: ``viscous * omega + coulomb * sgn(omega)``. A stopped
-    roller stays stopped while the net driving torque is at most ``static`` (true
-    stiction; ``static`` defaults to ``coulomb``).
+    Torque opposing rotation: ``viscous * omega + M(omega) sgn(omega)`` with the
+    running friction ``M = coulomb`` or, with a Stribeck speed, the Stribeck curve
+    ``M = coulomb + (static - coulomb) exp(-(omega / stribeck_speed)^2)`` that falls
+    from the breakaway torque at rest to the Coulomb level. A stopped roller stays
+    stopped while the net driving torque is at most ``static`` (true stiction;
+    ``static`` defaults to ``coulomb``).
 
     Parameters
     ----------
@@ -85,11 +88,15 @@ class Bearing:
         Coulomb (running) friction torque M_c [N m].
     static : float, optional
         Breakaway torque M_s >= M_c [N m]; defaults to ``coulomb``.
+    stribeck_speed : float, optional
+        Angular speed omega_s [rad/s] of the Stribeck decay from ``static`` to
+        ``coulomb``; none by default.
     """
 
     viscous: float = 0.0
     coulomb: float = 0.0
     static: float | None = None
+    stribeck_speed: float | None = None
 
     def __post_init__(self) -> None:
         _non_negative("bearing", "viscous", self.viscous)
@@ -100,11 +107,74 @@ class Bearing:
                 raise LineDefinitionError(
                     "bearing", "static", f"must be >= coulomb ({self.coulomb} N m)", self.static
                 )
+        if self.stribeck_speed is not None:
+            _positive("bearing", "stribeck_speed", self.stribeck_speed)
 
     @property
     def breakaway(self) -> float:
         """Static (breakaway) torque [N m]."""
         return self.coulomb if self.static is None else self.static
+
+    def running_torque(self, omega: float) -> float:
+        """Friction torque magnitude at angular speed ``omega`` != 0, without the viscous part [N m]."""
+        if self.stribeck_speed is None:
+            return self.coulomb
+        return self.coulomb + (self.breakaway - self.coulomb) * math.exp(-((omega / self.stribeck_speed) ** 2))
+
+
+@dataclass(frozen=True, kw_only=True)
+class BandBrake:
+    """A cloth draped over a roller, a hanging weight on one end and a force meter on the
+    other: the paper's parasitic-torque device (physics-notes 6).
+
+    While the roller turns in the web direction the cloth slides on it: the meter
+    (tight side) reads ``W e^{mu_c theta_c}`` and the drag at the roller surface is
+    ``W (e^{mu_c theta_c} - 1)`` (the capstan equation on the cloth). Turning backwards
+    the weight is the tight side: drag ``W (1 - e^{-mu_c theta_c})``. A stopped roller
+    is held by the cloth's static friction up to the same forces; the cloth never
+    drives the roller.
+
+    Parameters
+    ----------
+    weight : float
+        Hanging weight W [N] (a force: 2.245 lbf, not a mass).
+    wrap : float
+        Cloth wrap angle theta_c [rad], in (0, 2 pi).
+    cof : float
+        Cloth-roller coefficient of friction mu_c.
+    start, end : float
+        Time window in which the weight hangs [s]; ``end`` defaults to never.
+    """
+
+    weight: float
+    wrap: float
+    cof: float
+    start: float = 0.0
+    end: float = math.inf
+
+    def __post_init__(self) -> None:
+        _non_negative("band_brake", "weight", self.weight)
+        if not (math.isfinite(self.wrap) and 0.0 < self.wrap < 2.0 * math.pi):
+            raise LineDefinitionError("band_brake", "wrap", "must be an angle in (0, 2 pi) rad", self.wrap)
+        _positive("band_brake", "cof", self.cof)
+        _non_negative("band_brake", "start", self.start)
+        if not self.end > self.start:
+            raise LineDefinitionError("band_brake", "end", f"must be after start ({self.start} s)", self.end)
+
+    @property
+    def capstan(self) -> float:
+        """e^{mu_c theta_c}."""
+        return math.exp(self.cof * self.wrap)
+
+    @property
+    def drag_force(self) -> float:
+        """Drag at the roller surface while it turns forward, W (e^{mu_c theta_c} - 1) [N]."""
+        return self.weight * (self.capstan - 1.0)
+
+    @property
+    def meter_reading(self) -> float:
+        """Force meter while the roller turns forward, W e^{mu_c theta_c} [N]."""
+        return self.weight * self.capstan
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -173,6 +243,10 @@ class Roller:
         Kinetic coefficient of friction (defaults to ``cof``).
     roughness : float
         RMS roughness Rq of the roller face [m] (air entrainment).
+    cof_decay_speed : float, optional
+        Velocity-dependent friction in the ``stick_slip`` model: while slipping the
+        COF is ``kinetic_cof + (cof - kinetic_cof) exp(-|slip velocity| / cof_decay_speed)``
+        [m/s]; without it the COF in slip is ``kinetic_cof``.
     """
 
     name: str
@@ -184,6 +258,7 @@ class Roller:
     cof: float | None = None
     kinetic_cof: float | None = None
     roughness: float = 0.0
+    cof_decay_speed: float | None = None
 
     kind = "roller"
 
@@ -208,6 +283,8 @@ class Roller:
                     self.name, "kinetic_cof", f"must be <= cof ({self.cof})", self.kinetic_cof
                 )
         _non_negative(self.name, "roughness", self.roughness)
+        if self.cof_decay_speed is not None:
+            _positive(self.name, "cof_decay_speed", self.cof_decay_speed)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -218,15 +295,20 @@ class Idler(Roller):
     ----------
     inertia : float
         Rotational inertia J about the shaft [kg m^2].
+    band_brake : BandBrake, optional
+        A hanging-weight cloth brake on the roller (the paper's parasitic torque).
     """
 
     inertia: float
+    band_brake: BandBrake | None = None
 
     kind = "idler"
 
     def __post_init__(self) -> None:
         super().__post_init__()
         _positive(self.name, "inertia", self.inertia)
+        if self.band_brake is not None and not isinstance(self.band_brake, BandBrake):
+            raise LineDefinitionError(self.name, "band_brake", "must be a BandBrake", self.band_brake)
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -112,6 +112,18 @@ class Result:
         i = self._roller(roller)
         return self.roller_outputs[:, i, [K.RO_LOAD_X, K.RO_LOAD_Y]]
 
+    def brake_meter(self, roller: str) -> np.ndarray:
+        """Band-brake force meter reading [N] (0 while no weight hangs)."""
+        return self.roller_outputs[:, self._roller(roller), K.RO_BRAKE_METER]
+
+    def film_height(self, roller: str) -> np.ndarray:
+        """Air film height h0 over the roller [m] (stick/slip model with air entrainment)."""
+        return self.roller_outputs[:, self._roller(roller), K.RO_FILM]
+
+    def effective_cof(self, roller: str) -> np.ndarray:
+        """Static COF after air entrainment (variable-COF rollers) [-]."""
+        return self.roller_outputs[:, self._roller(roller), K.RO_MU_EFF]
+
     def slip_events(self) -> list[dict]:
         """Slip-mode changes: time [s], roller, from and to mode."""
         names = self.compiled.roller_names
@@ -151,6 +163,12 @@ class Result:
                 out[f"traction capacity {roller.name} [N m]"] = ro[:, K.RO_CAPACITY]
                 out[f"traction margin {roller.name} [N m]"] = ro[:, K.RO_MARGIN]
                 out[f"friction force {roller.name} [N]"] = ro[:, K.RO_FRICTION_FORCE]
+            if c.ri[i, K.RI_BAND_BRAKE] == 1:
+                out[f"meter force {roller.name} [N]"] = ro[:, K.RO_BRAKE_METER]
+            if c.rp[i, K.RP_AIR_FILM_COEF] > 0:
+                out[f"film height {roller.name} [m]"] = ro[:, K.RO_FILM]
+            if c.ri[i, K.RI_VARIABLE_COF] == 1:
+                out[f"effective cof {roller.name} [-]"] = ro[:, K.RO_MU_EFF]
             if 0 < i < len(c.line.rollers) - 1:
                 out[f"load x {roller.name} [N]"] = ro[:, K.RO_LOAD_X]
                 out[f"load y {roller.name} [N]"] = ro[:, K.RO_LOAD_Y]
@@ -162,6 +180,8 @@ class Result:
             out[f"tension {span.name} [N]"] = self.states[:, c.si[k, K.SI_TENSION]]
             out[f"length {span.name} [m]"] = self.span_outputs[:, k, K.SO_LENGTH]
         for j, (owner, quantity) in enumerate(c.state_names):
+            if quantity == "web speed over roller":
+                out[f"arc web speed {owner} [m/s]"] = self.states[:, j]
             if quantity in ("sliding distance", "friction energy"):
                 unit = "m" if quantity == "sliding distance" else "J"
                 out[f"{quantity} {owner} [{unit}]"] = self.states[:, j]

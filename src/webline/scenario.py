@@ -14,9 +14,35 @@ from .profile import SpeedProfile
 
 
 #: Slip models the engine runs (docs/models.md).
-SLIP_MODELS = ("none", "whitworth", "sfdr", "stick_slip")
+SLIP_MODELS = ("none", "whitworth", "sfdr", "stick_slip", "dwivedula_pagilla", "regularized")
 #: Slip models of the specification not implemented yet.
-PLANNED_SLIP_MODELS = ("dwivedula_pagilla", "regularized")
+PLANNED_SLIP_MODELS: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True, kw_only=True)
+class DwivedulaPagilla:
+    """Constants of the Dwivedula-Pagilla slip relation, paper {2}:
+    ``v_roller = v_web + (t_in / b) [1 - p (1 - e^{-mu theta}) - t_out / t_in]``.
+
+    No published values exist (physics-notes 3): both must be given; webline ships
+    no default and presents none as the authors'.
+
+    Parameters
+    ----------
+    p : float
+        Dimensionless, in [0, 1].
+    b : float
+        [N s/m]: the tension imbalance that gives 1 m/s of slip.
+    """
+
+    p: float
+    b: float
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.p) and 0.0 <= self.p <= 1.0):
+            raise LineDefinitionError("dwivedula_pagilla", "p", "must be a number in [0, 1]", self.p)
+        if not (math.isfinite(self.b) and self.b > 0.0):
+            raise LineDefinitionError("dwivedula_pagilla", "b", "must be a positive number [N s/m]", self.b)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -86,6 +112,17 @@ class Scenario:
         Torque on a slipping roller in the ``stick_slip`` model: ``"tension"``, the
         exact ``R (t_out - t_in)`` of a massless web, or ``"sfdr"``, the SFDR sliding
         torque ``Ind mu_k F_n R``.
+    dwivedula_pagilla : DwivedulaPagilla, optional
+        ``p`` and ``b`` of paper {2}; required when a roller uses ``dwivedula_pagilla``.
+    regularized_speed : float
+        Velocity scale v_s of the ``regularized`` model's tanh [m/s]; the smaller, the
+        closer to true stick and the stiffer (the default step shrinks with it).
+        Default 0.01 m/s (assumed: a cross-check setting, not a material property).
+    air_entrainment : bool
+        Reduce the ``stick_slip`` model's COF by the air film (physics-notes 4):
+        needs the web's and/or the roller's roughness.
+    air_viscosity : float
+        [Pa s]; default 1.81e-5 (air at 20 degC, physics-notes 7).
     name : str
         A label for reports.
     """
@@ -101,6 +138,10 @@ class Scenario:
     slip_model: str = "none"
     slip_models: Mapping[str, str] = field(default_factory=dict)
     stick_slip_torque: str = "tension"
+    dwivedula_pagilla: DwivedulaPagilla | None = None
+    regularized_speed: float = 0.01
+    air_entrainment: bool = False
+    air_viscosity: float = 1.81e-5
     name: str = "scenario"
 
     def __post_init__(self) -> None:
@@ -138,6 +179,20 @@ class Scenario:
                 raise LineDefinitionError(
                     "scenario", where, f"must be one of {sorted(SLIP_MODELS)}{hint}", model
                 )
+        models = {self.slip_model, *self.slip_models.values()}
+        if "dwivedula_pagilla" in models and not isinstance(self.dwivedula_pagilla, DwivedulaPagilla):
+            raise LineDefinitionError(
+                "scenario", "dwivedula_pagilla",
+                "must give p and b (DwivedulaPagilla(p=..., b=...)) when a roller uses the "
+                "'dwivedula_pagilla' model: no published values exist to default to", self.dwivedula_pagilla,
+            )
+        if not (math.isfinite(self.regularized_speed) and self.regularized_speed > 0):
+            raise LineDefinitionError(
+                "scenario", "regularized_speed", "must be a positive speed [m/s]", self.regularized_speed
+            )
+        if not (math.isfinite(self.air_viscosity) and self.air_viscosity > 0):
+            raise LineDefinitionError("scenario", "air_viscosity", "must be a positive viscosity [Pa s]",
+                                      self.air_viscosity)
         if self.stick_slip_torque not in ("tension", "sfdr"):
             raise LineDefinitionError(
                 "scenario", "stick_slip_torque", "must be 'tension' or 'sfdr'", self.stick_slip_torque

@@ -18,7 +18,9 @@ from .layout import (
     CTRL_IDEAL, GP_ANY_SLIP, GP_EXIT_TENSION, GP_ROUNDING, GP_SPEED_RUNAWAY, GP_TENSION_RUNAWAY,
     KIND_DANCER, KIND_REWIND, KIND_UNWIND, N_RO, N_SO,
     RI_CONTROL, RI_GAMMA, RI_HAS_COULOMB, RI_KIND, RI_OMEGA, RI_RADIUS, RI_SFDR_TORQUE,
-    RI_SLIP_MODEL,
+    RI_SLIP_MODEL, RI_VARIABLE_COF, RI_WEB_SPEED, RO_BRAKE_METER, RO_CAPSTAN_NOW_KINETIC,
+    RO_CAPSTAN_NOW_STATIC, RP_REG_SPEED,
+    SLIP_DWIVEDULA_PAGILLA,
     RO_CAPACITY, RO_FRICTION_FORCE, RO_LOAD_X, RO_LOAD_Y, RO_MARGIN, RO_NORMAL_FORCE, RO_RADIUS,
     RO_SLIP_MODE, RO_SLIP_VELOCITY, RO_SPEED, RO_TORQUE, RO_WEB_SPEED,
     RP_ANGLE_LIMIT, RP_CAPSTAN_KINETIC, RP_CAPSTAN_STATIC, RP_CORE_RADIUS, RP_MU_KINETIC,
@@ -27,13 +29,17 @@ from .layout import (
     STATUS_CORE_REACHED, STATUS_DANCER_STOP, STATUS_NOT_FINITE, STATUS_OK,
     STATUS_RUNAWAY_SPEED, STATUS_RUNAWAY_TENSION, STATUS_SLACK,
 )
+from .friction import band_brake_meter, breakaway_torque
 from .profile import profile_speed_accel
 from .rhs import line_rhs_at
-from .slip import web_force_on_roller, whitworth_redistribute
+from .slip import (
+    capstan_kinetic, capstan_static, update_contact_limits, web_force_on_roller,
+    whitworth_redistribute,
+)
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
-def update_friction_modes(y, ri, rp, ro, stuck, direction):
+def update_friction_modes(t, y, ri, rp, ro, stuck, direction):
     """Decide stiction and the Coulomb torque's sign for the coming step.
 
     A roller at exactly zero speed stays held while its net driving torque is at
@@ -52,7 +58,7 @@ def update_friction_modes(y, ri, rp, ro, stuck, direction):
             new_direction = -1.0
         else:
             torque = ro[i, RO_TORQUE]
-            if abs(torque) <= rp[i, RP_STATIC]:
+            if abs(torque) <= breakaway_torque(i, t, torque, ri, rp):
                 new_stuck = 1
                 new_direction = 0.0
             else:
@@ -131,7 +137,7 @@ def span_tensions_around(i, y, si, gp, ri):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def project_slipping_run(first, last, y, rp, si, sp, so, slip_mode):
+def project_slipping_run(first, last, y, ri, rp, si, sp, so, ro, slip_mode):
     """Put the spans around slipping rollers ``first..last`` on their kinetic capstan
     limits, keeping the run's combined elongation sum L_j t_j / EA_j (so the web
     inventory). One roller: Whitworth's {14}, {15}; a run of neighbours: the same
@@ -142,7 +148,7 @@ def project_slipping_run(first, last, y, rp, si, sp, so, slip_mode):
     weight = 0.0
     for j in range(first - 1, last + 1):
         if j >= first:
-            k = rp[j, RP_CAPSTAN_KINETIC]
+            k = capstan_kinetic(j, ri, rp, ro)
             factor *= k if slip_mode[j] > 0 else 1.0 / k
         compliance = so[j, SO_LENGTH] / sp[j, SP_EA]
         elongation += y[si[j, SI_TENSION]] * compliance
@@ -151,34 +157,45 @@ def project_slipping_run(first, last, y, rp, si, sp, so, slip_mode):
     factor = 1.0
     for j in range(first - 1, last + 1):
         if j >= first:
-            k = rp[j, RP_CAPSTAN_KINETIC]
+            k = capstan_kinetic(j, ri, rp, ro)
             factor *= k if slip_mode[j] > 0 else 1.0 / k
         y[si[j, SI_TENSION]] = base * factor
 
 
 @numba.njit(cache=True, error_model="numpy")
 def update_stick_slip_modes(t, y, ri, rp, si, sp, so, ro, slip_mode, events, event_count):
-    """Stick/slip transitions at the start of a step (physics-notes 4).
+    """Stick/slip transitions at the start of a step (physics-notes 4), for the
+    ``stick_slip`` and ``dwivedula_pagilla`` models.
 
     Stick -> slip+/- when the tension ratio leaves the static cone
-    ``e^{-mu_s theta} <= t_out / t_in <= e^{mu_s theta}``; the tensions are then put on
-    the kinetic limit ``e^{Ind mu_k theta}`` keeping the spans' combined elongation
-    (Whitworth's {14}, {15}; the web inventory is unchanged), jointly with slipping
-    neighbours. Slip -> stick when the slip velocity has crossed zero; the roller then
-    takes the web's speed (the stick inequality holds there since mu_k <= mu_s).
+    ``e^{-mu_s theta} <= t_out / t_in <= e^{mu_s theta}``. In the stick/slip model the
+    tensions are then put on the kinetic limit ``e^{Ind mu_k theta}`` keeping the
+    spans' combined elongation (Whitworth's {14}, {15}; the web inventory is
+    unchanged), jointly with slipping neighbours; they are put back on it whenever
+    the limit itself moves (air film, slip-speed dependent COF). Slip -> stick when
+    the slip velocity has crossed zero; a stick/slip roller then takes the web's
+    speed (the stick inequality holds there since mu_k <= mu_s). Dwivedula-Pagilla
+    rollers keep their tensions (their slip law {2} fixes the web speed instead).
     Returns True if a mode changed.
     """
     n_r = ri.shape[0]
     changed = False
-    entered = False
+    project = False
     for i in range(1, n_r - 1):
-        if ri[i, RI_SLIP_MODEL] != SLIP_STICK_SLIP:
+        model = ri[i, RI_SLIP_MODEL]
+        if model != SLIP_STICK_SLIP and model != SLIP_DWIVEDULA_PAGILLA:
             continue
         mode = slip_mode[i]
+        t_in = y[si[i - 1, SI_TENSION]]
+        t_out = y[si[i, SI_TENSION]]
+        if ri[i, RI_VARIABLE_COF] != 0:
+            before = ro[i, RO_CAPSTAN_NOW_KINETIC]
+            after = update_contact_limits(i, t_in, t_out, rp, ro)
+            if mode != 0 and after != before:
+                ro[i, RO_SLIP_MODE] = 2.0  # the limit moved: put the run back on it
+                project = True
         if mode == 0:
-            limit = rp[i, RP_CAPSTAN_STATIC]
-            t_in = y[si[i - 1, SI_TENSION]]
-            t_out = y[si[i, SI_TENSION]]
+            limit = capstan_static(i, ri, rp, ro)
             new = 0
             if t_out > limit * t_in:
                 new = 1
@@ -188,30 +205,34 @@ def update_stick_slip_modes(t, y, ri, rp, si, sp, so, ro, slip_mode, events, eve
                 slip_mode[i] = new
                 record_event(t, i, 0, new, events, event_count)
                 changed = True
-                entered = True
-                ro[i, RO_SLIP_MODE] = 2.0  # mark: entered slip this step
+                if model == SLIP_STICK_SLIP:
+                    project = True
+                    ro[i, RO_SLIP_MODE] = 2.0  # mark: entered slip this step
         else:
             slip_velocity = ro[i, RO_WEB_SPEED] - ro[i, RO_SPEED]
             if mode * slip_velocity <= 0.0:
-                y[ri[i, RI_OMEGA]] = ro[i, RO_WEB_SPEED] / ro[i, RO_RADIUS]
+                if model == SLIP_STICK_SLIP:
+                    y[ri[i, RI_OMEGA]] = ro[i, RO_WEB_SPEED] / ro[i, RO_RADIUS]
                 slip_mode[i] = 0
+                ro[i, RO_SLIP_MODE] = 0.0
                 record_event(t, i, mode, 0, events, event_count)
                 changed = True
-    if entered:
+    if project:
         i = 1
         while i < n_r - 1:
             if not (ri[i, RI_SLIP_MODEL] == SLIP_STICK_SLIP and slip_mode[i] != 0):
                 i += 1
                 continue
             first = i
-            new_in_run = False
+            marked = False
             while i < n_r - 1 and ri[i, RI_SLIP_MODEL] == SLIP_STICK_SLIP and slip_mode[i] != 0:
                 if ro[i, RO_SLIP_MODE] == 2.0:
-                    new_in_run = True
+                    marked = True
                     ro[i, RO_SLIP_MODE] = slip_mode[i]
                 i += 1
-            if new_in_run:
-                project_slipping_run(first, i - 1, y, rp, si, sp, so, slip_mode)
+            if marked:
+                project_slipping_run(first, i - 1, y, ri, rp, si, sp, so, ro, slip_mode)
+                changed = True
     return changed
 
 
@@ -247,13 +268,20 @@ def whitworth_projection(t, y, ri, rp, si, sp, so, slip_mode, events, event_coun
 
 
 @numba.njit(cache=True, error_model="numpy")
-def record_roller_outputs(y, ri, rp, si, gp, ro, slip_mode):
+def record_roller_outputs(t, y, ri, rp, si, gp, ro, stuck, slip_mode):
     """Slip outputs at a save point: mode, slip velocity, traction capacity and margin,
-    normal force, load-cell force and friction force."""
+    normal force, load-cell force, friction force and the band brake's meter.
+
+    The regularized model has no modes; it is reported slipping (+-1) where its
+    |slip velocity| exceeds 3 v_s, the speed at which tanh reaches 0.995."""
     for i in range(ri.shape[0]):
         t_in, t_out = span_tensions_around(i, y, si, gp, ri)
-        ro[i, RO_SLIP_MODE] = slip_mode[i]
-        ro[i, RO_SLIP_VELOCITY] = ro[i, RO_WEB_SPEED] - ro[i, RO_SPEED]
+        slip_velocity = ro[i, RO_WEB_SPEED] - ro[i, RO_SPEED]
+        mode = float(slip_mode[i])
+        if ri[i, RI_WEB_SPEED] >= 0 and abs(slip_velocity) > 3.0 * rp[i, RP_REG_SPEED]:
+            mode = 1.0 if slip_velocity > 0.0 else -1.0
+        ro[i, RO_SLIP_MODE] = mode
+        ro[i, RO_SLIP_VELOCITY] = slip_velocity
         normal, fx, fy = web_force_on_roller(i, t_in, t_out, rp)
         ro[i, RO_LOAD_X] = fx
         ro[i, RO_LOAD_Y] = fy
@@ -266,12 +294,14 @@ def record_roller_outputs(y, ri, rp, si, gp, ro, slip_mode):
         ro[i, RO_FRICTION_FORCE] = friction
         if rp[i, RP_MU_STATIC] > 0.0 and 0 < i < ri.shape[0] - 1:
             # capstan: the tight side can exceed the slack side by t_low (e^{mu theta} - 1)
-            capacity = radius * min(t_in, t_out) * (rp[i, RP_CAPSTAN_STATIC] - 1.0)
+            capacity = radius * min(t_in, t_out) * (capstan_static(i, ri, rp, ro) - 1.0)
             ro[i, RO_CAPACITY] = capacity
             ro[i, RO_MARGIN] = capacity - radius * abs(t_out - t_in)
         else:
             ro[i, RO_CAPACITY] = 0.0
             ro[i, RO_MARGIN] = 0.0
+        ro[i, RO_BRAKE_METER] = band_brake_meter(
+            i, t, y[ri[i, RI_OMEGA]], stuck[i], ro[i, RO_TORQUE], ri, rp)
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -314,7 +344,10 @@ def integrate_rk4(
     rounding = gp[GP_ROUNDING]
     v0, a0 = profile_speed_accel(t0, knot_t, knot_v, rounding)
     line_rhs_at(t0, v0, a0, y, k1, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
-    update_friction_modes(y, ri, rp, ro, stuck, direction)
+    update_friction_modes(t0, y, ri, rp, ro, stuck, direction)
+    for i in range(n_r):
+        ro[i, RO_CAPSTAN_NOW_STATIC] = rp[i, RP_CAPSTAN_STATIC]
+        ro[i, RO_CAPSTAN_NOW_KINETIC] = rp[i, RP_CAPSTAN_KINETIC]
 
     for n in range(n_steps + 1):
         t = t0 + n * dt
@@ -322,11 +355,11 @@ def integrate_rk4(
         changed = False
         if any_slip:
             changed = update_stick_slip_modes(t, y, ri, rp, si, sp, so, ro, slip_mode, events, event_count)
-        if update_friction_modes(y, ri, rp, ro, stuck, direction) or changed:
+        if update_friction_modes(t, y, ri, rp, ro, stuck, direction) or changed:
             line_rhs_at(t, v0, a0, y, k1, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
         status, element = check_state(y, ri, rp, si, gp, ro)
         if n % save_every == 0 or status != STATUS_OK:
-            record_roller_outputs(y, ri, rp, si, gp, ro, slip_mode)
+            record_roller_outputs(t, y, ri, rp, si, gp, ro, stuck, slip_mode)
             out_t[row] = t
             out_y[row, :] = y
             out_roller[row, :, :] = ro

@@ -25,6 +25,8 @@ SLIP_NONE = 0  # adhesion
 SLIP_WHITWORTH = 1  # criteria {12}, {13} on adhesion tensions, redistribution {14}, {15}
 SLIP_SFDR = 2  # Whitworth tensions, roller driven by sliding friction {16}, {17}
 SLIP_STICK_SLIP = 3  # stick / slip+ / slip-, algebraic web flux (physics-notes 4)
+SLIP_DWIVEDULA_PAGILLA = 4  # slip web speed from {2}, entered at the static capstan limit
+SLIP_REGULARIZED = 5  # tanh-smoothed capstan traction on a web arc with mass (cross-check)
 
 # --- roller integer columns (ri) ---------------------------------------------
 RI_KIND = 0
@@ -41,7 +43,10 @@ RI_SLIP_MODEL = 10  # SLIP_* code
 RI_SLIDE = 11  # state index of the sliding distance, else -1
 RI_ENERGY = 12  # state index of the frictional energy, else -1
 RI_SFDR_TORQUE = 13  # stick_slip: 1 to drive the roller by the SFDR torque in slip
-N_RI = 14
+RI_WEB_SPEED = 14  # regularized: state index of the web speed over the roller, else -1
+RI_BAND_BRAKE = 15  # 1 if a band brake (hanging-weight cloth) acts on the roller
+RI_VARIABLE_COF = 16  # 1 if the capstan limits change along the run (air, slip-speed COF)
+N_RI = 17
 
 # --- roller float columns (rp) -----------------------------------------------
 RP_RADIUS = 0  # fixed radius, or initial radius of a wound roll [m]
@@ -83,7 +88,19 @@ RP_COS_OUT = 35  # direction of travel of the outgoing span
 RP_SIN_OUT = 36
 RP_BISECTOR_X = 37  # unit vector along the wrap bisector, (d_out - d_in) / |d_out - d_in|
 RP_BISECTOR_Y = 38
-N_RP = 39
+RP_DP_P = 39  # Dwivedula-Pagilla p [-]
+RP_DP_B = 40  # Dwivedula-Pagilla b [N s/m]
+RP_REG_SPEED = 41  # regularized: velocity scale of the tanh [m/s]
+RP_INV_ARC_MASS = 42  # regularized: 1 / mass of the web on the arc [1/kg]
+RP_BRAKE_WEIGHT = 43  # band brake: hanging weight W [N]
+RP_BRAKE_CAPSTAN = 44  # band brake: e^{mu_c theta_c}
+RP_BRAKE_START = 45  # [s]
+RP_BRAKE_END = 46  # [s]
+RP_STRIBECK_SPEED = 47  # bearing Stribeck speed [rad/s]; 0: no Stribeck term
+RP_COF_DECAY_SPEED = 48  # slip speed over which the COF falls from mu_s to mu_k [m/s]; 0: none
+RP_AIR_FILM_COEF = 49  # air entrainment: h0 = coef (U / t)^(2/3); 0: no air entrainment
+RP_ROUGHNESS = 50  # combined roughness sigma = sqrt(Rq_web^2 + Rq_roller^2) [m]
+N_RP = 51
 
 # --- span integer columns (si) -----------------------------------------------
 SI_TENSION = 0  # state index of the tension
@@ -140,7 +157,12 @@ RO_LOAD_Y = 17  # y [N]
 RO_FRICTION_FORCE = 18  # friction force between web and roller [N]
 RO_TRI_C = 19  # work: tridiagonal solve of adjacent slipping rollers
 RO_TRI_D = 20
-N_RO = 21
+RO_BRAKE_METER = 21  # band brake: force meter reading [N]
+RO_CAPSTAN_NOW_STATIC = 22  # e^{mu_s,eff theta} now (variable-COF rollers)
+RO_CAPSTAN_NOW_KINETIC = 23  # e^{mu_k,eff theta} now
+RO_FILM = 24  # air film height h0 [m]
+RO_MU_EFF = 25  # effective static COF after air entrainment [-]
+N_RO = 26
 
 # --- per-span outputs (so) ----------------------------------------------------
 SO_LENGTH = 0  # [m]

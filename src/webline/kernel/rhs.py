@@ -23,19 +23,23 @@ from .layout import (
     GP_ANY_SLIP, GP_EXIT_TENSION, GP_INFLOW, GP_OUTFLOW, GP_ROUNDING, GP_WOUND_STRAIN,
     KIND_DANCER, KIND_REWIND, KIND_UNWIND,
     RI_CONTROL, RI_GAMMA, RI_GAMMA_RATE, RI_KIND, RI_OMEGA, RI_RADIUS, RI_SPEED_INT,
-    RI_ENERGY, RI_SFDR_TORQUE, RI_SLIDE, RI_SLIP_MODEL, RI_TRIM_DANCER, RI_TRIM_INT,
+    RI_ENERGY, RI_SFDR_TORQUE, RI_SLIDE, RI_SLIP_MODEL, RI_TRIM_DANCER, RI_TRIM_INT, RI_WEB_SPEED,
     RO_COS_GAMMA, RO_CURRENT, RO_RADIUS, RO_SIN_GAMMA, RO_SPEED, RO_SPEED_REF, RO_STUCK,
     RO_FLUX, RO_TORQUE, RO_WEB_SPEED, RO_WEB_SPEED_OUT,
     RP_ARM_IN, RP_ARM_INERTIA, RP_ARM_OUT, RP_CORE_RADIUS, RP_COULOMB, RP_CURRENT_LIMIT,
     RP_FEEDFORWARD, RP_GRAVITY, RP_HOLD_TENSION, RP_INERTIA, RP_INV_INERTIA,
     RP_INV_TORQUE_PER_AMP, RP_KI, RP_KP, RP_LOADING, RP_PIVOT_DAMPING, RP_RADIUS,
     RP_RADIUS_RATE, RP_SPEED_RATIO, RP_SPRING, RP_TORQUE_PER_AMP, RP_TRIM_KI, RP_TRIM_KP,
-    RP_MU_KINETIC, RP_TRIM_SETPOINT, RP_VISCOUS, RP_WOUND_COEF, SLIP_SFDR, SLIP_STICK_SLIP,
+    RP_INV_ARC_MASS, RP_MU_KINETIC, RP_TRIM_SETPOINT, RP_VISCOUS, RP_WOUND_COEF,
+    SLIP_DWIVEDULA_PAGILLA, SLIP_REGULARIZED, SLIP_SFDR, SLIP_STICK_SLIP,
     SI_DANCER_DOWN, SI_DANCER_UP, SI_TENSION, SO_LENGTH, SO_LENGTH_RATE, SO_STRAIN,
     SP_EA, SP_INV_EA, SP_INV_LENGTH, SP_LENGTH,
 )
 from .profile import profile_speed_accel
-from .slip import solve_slip_fluxes, web_force_on_roller
+from .friction import running_friction
+from .slip import (
+    dwivedula_pagilla_web_speed, regularized_traction, solve_slip_fluxes, web_force_on_roller,
+)
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
@@ -125,6 +129,21 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
             strain_up = so[i, SO_STRAIN]
     any_slip = gp[GP_ANY_SLIP] != 0.0
     if any_slip:
+        # Rollers whose web speed comes from their own law: Dwivedula-Pagilla {2} in
+        # slip, and the regularized model's web-on-the-arc state (always).
+        for i in range(1, n_r - 1):
+            model = ri[i, RI_SLIP_MODEL]
+            web_speed = 0.0
+            if model == SLIP_DWIVEDULA_PAGILLA and slip_mode[i] != 0:
+                web_speed = dwivedula_pagilla_web_speed(
+                    i, ro[i, RO_SPEED], y[si[i - 1, SI_TENSION]], y[si[i, SI_TENSION]], rp)
+            elif model == SLIP_REGULARIZED:
+                web_speed = y[ri[i, RI_WEB_SPEED]]
+            else:
+                continue
+            ro[i, RO_WEB_SPEED] = web_speed
+            ro[i, RO_FLUX] = web_speed * (1.0 - so[i - 1, SO_STRAIN])
+            ro[i, RO_WEB_SPEED_OUT] = ro[i, RO_FLUX] / (1.0 - so[i, SO_STRAIN])
         solve_slip_fluxes(ri, rp, sp, ro, so, slip_mode)
         for i in range(1, n_r - 1):
             if ri[i, RI_SLIP_MODEL] == SLIP_STICK_SLIP and slip_mode[i] != 0:
@@ -164,12 +183,16 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
         # the arc (physics-notes 4); the SFDR model drives it by sliding friction
         # Ind mu_d F_n R instead (paper {17}).
         friction_force = t_out - t_in
-        if any_slip and slip_mode[i] != 0:
+        if any_slip and (slip_mode[i] != 0 or ri[i, RI_WEB_SPEED] >= 0):
             model = ri[i, RI_SLIP_MODEL]
+            slip_velocity = ro[i, RO_WEB_SPEED] - ro[i, RO_SPEED]
             if model == SLIP_SFDR or (model == SLIP_STICK_SLIP and ri[i, RI_SFDR_TORQUE] != 0):
                 normal, _, _ = web_force_on_roller(i, t_in, t_out, rp)
                 friction_force = slip_mode[i] * rp[i, RP_MU_KINETIC] * normal
-            slip_velocity = ro[i, RO_WEB_SPEED] - ro[i, RO_SPEED]
+            elif model == SLIP_REGULARIZED:
+                # the web on the arc: m dw/dt = t_out - t_in - traction; the roller gets the traction
+                friction_force = regularized_traction(i, slip_velocity, t_in, rp)
+                dy[ri[i, RI_WEB_SPEED]] = (t_out - t_in - friction_force) * rp[i, RP_INV_ARC_MASS]
             k_slide = ri[i, RI_SLIDE]
             if k_slide >= 0:
                 dy[k_slide] = abs(slip_velocity)
@@ -183,7 +206,8 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
         if control == CTRL_NONE:
             ro[i, RO_TORQUE] = torque
             if stuck[i] == 0:
-                dy[k_omega] = (torque - rp[i, RP_COULOMB] * direction[i]) * rp[i, RP_INV_INERTIA]
+                friction = running_friction(i, t, omega, direction[i], ri, rp)
+                dy[k_omega] = (torque - friction * direction[i]) * rp[i, RP_INV_INERTIA]
         else:
             speed = ro[i, RO_SPEED]
             inverse_inertia = roller_inverse_inertia(i, radius, rp)
@@ -222,7 +246,8 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
             if control == CTRL_IDEAL:
                 dy[k_omega] = rp[i, RP_SPEED_RATIO] * a_line / radius
             elif stuck[i] == 0:
-                dy[k_omega] = (torque - rp[i, RP_COULOMB] * direction[i]) * inverse_inertia
+                friction = running_friction(i, t, omega, direction[i], ri, rp)
+                dy[k_omega] = (torque - friction * direction[i]) * inverse_inertia
 
             k_radius = ri[i, RI_RADIUS]
             if k_radius >= 0:

@@ -9,17 +9,99 @@
   flux over the roller is the algebraic variable that keeps ``t_out = k t_in``
   (``k = e^{Ind mu_k theta}``) for all time; adjacent slipping rollers give a
   tridiagonal system, solved by the Thomas algorithm.
+- Capstan limits that change along a run (air entrainment, a COF that falls with
+  slip speed): recomputed at each step start from the state there.
+- The Dwivedula-Pagilla web speed {2} and the regularized (tanh) capstan traction.
 """
 
 from __future__ import annotations
 
+import math
+
 import numba
 
 from .layout import (
-    RO_FLUX, RO_TRI_C, RO_TRI_D, RI_SLIP_MODEL, RP_BISECTOR_X, RP_BISECTOR_Y,
-    RP_CAPSTAN_KINETIC, RP_COS_IN, RP_COS_OUT, RP_SIN_IN, RP_SIN_OUT, SLIP_STICK_SLIP,
+    RO_CAPSTAN_NOW_KINETIC, RO_CAPSTAN_NOW_STATIC, RO_FILM, RO_FLUX, RO_MU_EFF, RO_SPEED,
+    RO_TRI_C, RO_TRI_D, RO_WEB_SPEED, RI_SLIP_MODEL, RI_VARIABLE_COF,
+    RP_AIR_FILM_COEF, RP_BISECTOR_X, RP_BISECTOR_Y, RP_CAPSTAN_KINETIC, RP_CAPSTAN_STATIC,
+    RP_COF_DECAY_SPEED, RP_COS_IN, RP_COS_OUT, RP_DP_B, RP_DP_P, RP_MU_KINETIC, RP_MU_STATIC,
+    RP_REG_SPEED, RP_ROUGHNESS, RP_SIN_IN, RP_SIN_OUT, RP_WRAP, SLIP_STICK_SLIP,
     SO_LENGTH, SO_LENGTH_RATE, SO_STRAIN, SP_EA,
 )
+
+#: Film height, in combined roughnesses, where traction is gone (OSU rule, physics-notes 4).
+TRACTION_LOST_AT = 3.0
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def capstan_static(i, ri, rp, ro):
+    """e^{mu_s theta} of roller i now (it changes with the air film)."""
+    if ri[i, RI_VARIABLE_COF] != 0:
+        return ro[i, RO_CAPSTAN_NOW_STATIC]
+    return rp[i, RP_CAPSTAN_STATIC]
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def capstan_kinetic(i, ri, rp, ro):
+    """e^{mu_k theta} of roller i now (air film, slip-speed dependent COF)."""
+    if ri[i, RI_VARIABLE_COF] != 0:
+        return ro[i, RO_CAPSTAN_NOW_KINETIC]
+    return rp[i, RP_CAPSTAN_KINETIC]
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def air_traction_factor(film, roughness):
+    """mu_eff / mu: 1 up to h0 = sigma, falling linearly to 0 at 3 sigma (physics-notes 4)."""
+    if film <= roughness:
+        return 1.0
+    if film >= TRACTION_LOST_AT * roughness:
+        return 0.0
+    return (TRACTION_LOST_AT * roughness - film) / ((TRACTION_LOST_AT - 1.0) * roughness)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def update_contact_limits(i, t_in, t_out, rp, ro):
+    """Capstan limits of a variable-COF roller from the state at a step start.
+
+    Air film ``h0 = 0.643 R (12 mu_air U / T_w)^(2/3)`` with ``U`` the mean of web and
+    roller surface speeds and ``T_w`` the mean tension per width (coefficient
+    precomputed); a slipping roller's kinetic COF falls from mu_s to mu_k as
+    ``exp(-|slip velocity| / v_d)``. Returns the new kinetic ratio."""
+    factor = 1.0
+    coef = rp[i, RP_AIR_FILM_COEF]
+    if coef > 0.0:
+        mean_speed = abs(0.5 * (ro[i, RO_WEB_SPEED] + ro[i, RO_SPEED]))
+        tension = max(0.5 * (t_in + t_out), 1e-12)
+        film = coef * (mean_speed / tension) ** (2.0 / 3.0)
+        ro[i, RO_FILM] = film
+        factor = air_traction_factor(film, rp[i, RP_ROUGHNESS])
+    mu_s = rp[i, RP_MU_STATIC]
+    mu_k = rp[i, RP_MU_KINETIC]
+    decay = rp[i, RP_COF_DECAY_SPEED]
+    if decay > 0.0:
+        slip_speed = abs(ro[i, RO_WEB_SPEED] - ro[i, RO_SPEED])
+        mu_k = mu_k + (mu_s - mu_k) * math.exp(-slip_speed / decay)
+    theta = rp[i, RP_WRAP]
+    ro[i, RO_MU_EFF] = factor * mu_s
+    ro[i, RO_CAPSTAN_NOW_STATIC] = math.exp(factor * mu_s * theta)
+    ro[i, RO_CAPSTAN_NOW_KINETIC] = math.exp(factor * mu_k * theta)
+    return ro[i, RO_CAPSTAN_NOW_KINETIC]
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def dwivedula_pagilla_web_speed(i, roller_speed, t_in, t_out, rp):
+    """Web speed over a slipping roller from paper {2},
+    ``v_r = v + (t_in / b) [1 - p (1 - e^{-mu theta}) - t_out / t_in]``, solved for v."""
+    retained = 1.0 - rp[i, RP_DP_P] * (1.0 - 1.0 / rp[i, RP_CAPSTAN_KINETIC])
+    return roller_speed + (t_out - retained * t_in) / rp[i, RP_DP_B]
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def regularized_traction(i, slip_velocity, t_in, rp):
+    """Tension difference the contact carries at a given slip velocity, the capstan
+    with a tanh-smoothed sign: ``t_in (e^{mu_k theta tanh(s / v_s)} - 1)`` [N]."""
+    exponent = math.log(rp[i, RP_CAPSTAN_KINETIC]) * math.tanh(slip_velocity / rp[i, RP_REG_SPEED])
+    return t_in * (math.exp(exponent) - 1.0)
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
@@ -71,7 +153,9 @@ def solve_slip_fluxes(ri, rp, sp, ro, so, slip_mode):
         while i < n_r - 1 and ri[i, RI_SLIP_MODEL] == SLIP_STICK_SLIP and slip_mode[i] != 0:
             a = i - 1
             b = i
-            k = rp[i, RP_CAPSTAN_KINETIC] if slip_mode[i] > 0 else 1.0 / rp[i, RP_CAPSTAN_KINETIC]
+            k = capstan_kinetic(i, ri, rp, ro)
+            if slip_mode[i] < 0:
+                k = 1.0 / k
             k_eff = k * sp[a, SP_EA] / sp[b, SP_EA]
             inv_la = 1.0 / so[a, SO_LENGTH]
             inv_lb = 1.0 / so[b, SO_LENGTH]
