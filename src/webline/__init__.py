@@ -18,6 +18,7 @@ from .profile import SpeedProfile
 from .result import Result
 from .scenario import DwivedulaPagilla, Scenario, TorqueDisturbance
 from .simulate import simulate
+from .adaptive import simulate_adaptive
 
 __version__ = "0.1.0"
 

@@ -37,7 +37,7 @@ from __future__ import annotations
 import math
 import time as wallclock
 from collections import deque
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.integrate import DOP853, LSODA, RK23, RK45, BDF, Radau
@@ -91,6 +91,8 @@ class AdaptiveStatistics(RunStatistics):
         Integrations restarted (switches and known discontinuities).
     min_step, max_step : float
         Smallest and largest accepted step [s].
+    bearing_events : list of (time [s], roller index, stuck before, stuck after)
+        Located stiction changes of Coulomb bearings (stop and hold, breakaway).
     """
 
     method: str = "DOP853"
@@ -103,6 +105,7 @@ class AdaptiveStatistics(RunStatistics):
     restarts: int = 0
     min_step: float = math.inf
     max_step: float = 0.0
+    bearing_events: list = field(default_factory=list)
 
 
 def _slip_model_name(code: int) -> str:
@@ -176,6 +179,7 @@ class _AdaptiveRun:
         self.g = np.zeros(EVENT_SLOTS * n_r)
         self.t_left = math.inf  # right-hand side times are clamped to the segment's left limit
         self.events: list[tuple[float, int, int, int]] = []
+        self.bearing_events: list[tuple[float, int, int, int]] = []
         self.event_count = 0
         self.mode_switches = 0
         self.event_calls = 0
@@ -213,6 +217,8 @@ class _AdaptiveRun:
             self.event_count += 1
             if len(self.events) < MAX_SLIP_EVENTS:
                 self.events.append((t, i, old, new))
+        elif len(self.bearing_events) < MAX_SLIP_EVENTS:
+            self.bearing_events.append((t, i, old, new))
         if len(self.recent_switches) == ZENO_SWITCHES and \
                 self.recent_switches[-1] - self.recent_switches[0] < ZENO_WINDOW * self.tol:
             raise _Zeno(t, self.compiled.roller_names[i])
@@ -319,6 +325,10 @@ class _AdaptiveRun:
                 mode = int(self.slip_mode[i])
                 if mode == 0:
                     new = 1 if kind == SLOT_SLIP_POSITIVE else -1
+                    t_in, t_out = self.tensions(i, y)
+                    limit = self.rp[i, K.RP_CAPSTAN_STATIC]
+                    if not (t_out > limit * t_in if new > 0 else t_in > limit * t_out):
+                        continue  # exactly on the cone: the kernel's test is strict; slips once past it
                     self.slip_mode[i] = new
                     self.record(t, i, 0, new, True)
                     entered.append(i)
@@ -328,6 +338,8 @@ class _AdaptiveRun:
                         entered.append(again)
             elif kind == SLOT_BEARING:
                 if self.stuck[i]:
+                    if abs(self.ro[i, K.RO_TORQUE]) <= self.rp[i, K.RP_STATIC]:
+                        continue  # exactly at breakaway: still held (the kernel's test is strict)
                     # breakaway: move off in the torque's direction
                     self.stuck[i] = 0
                     self.direction[i] = 1.0 if self.ro[i, K.RO_TORQUE] > 0.0 else -1.0
@@ -461,6 +473,7 @@ def simulate_adaptive(line: Line, scenario: Scenario, *, rtol: float = 1e-8, ato
         events = np.array(run.events, dtype=float).reshape(-1, 4)
         stats.slip_events = run.event_count
         stats.rhs_calls, stats.event_calls, stats.mode_switches = run.rhs_calls, run.event_calls, run.mode_switches
+        stats.bearing_events = list(run.bearing_events)
         stats.wall_time = wallclock.perf_counter() - start
         stats.dt = duration / stats.steps if stats.steps else 0.0
         return Result(compiled=compiled, time=times_written, states=out_y[:len(times_written)],
