@@ -243,3 +243,21 @@ def test_sustained_overload_order_of_speed_loss_and_stick_slip_closed_form():
     inner = slipping[(slipping > slipping[0] + 1) & (slipping < len(omega) - 1)]
     rate = (omega[inner + 1] - omega[inner - 1]) / (r.time[inner + 1] - r.time[inner - 1])
     assert np.max(np.abs(inertia * rate - net[inner])) < 1e-6 * brake
+
+
+def test_whitworth_tends_to_stick_slip_as_the_step_shrinks():
+    """Whitworth's fixed-step model lets the adhesion tensions act within each step and
+    then projects them, so in gross slip its roller speed depends on dt; as dt -> 0 it
+    tends to the stick/slip model with mu_k = mu_s, at first order (the gap at least
+    1.6x smaller per halving of dt), while the stick/slip result itself moves by less
+    than 3e-4 m/s over the same steps, a thousandth of the Whitworth gap (its own first
+    order error: the slip onset is found to within one step) (docs/models.md)."""
+    line = braked_idler_line(0.24)
+    disturbances = [TorqueDisturbance(element="idler 1", torque=-1.7, start=0.1)]
+    final = {}
+    for model in ("whitworth", "stick_slip"):
+        final[model] = [run(line, model, disturbances, duration=0.6, dt=dt, output_interval=0.05)
+                        .speed("idler 1")[-1] for dt in (2e-4, 1e-4, 5e-5)]
+    gaps = [abs(w - s) for w, s in zip(final["whitworth"], final["stick_slip"])]
+    assert gaps[0] > 1.6 * gaps[1] > 1.6 ** 2 * gaps[2]
+    assert max(final["stick_slip"]) - min(final["stick_slip"]) < 3e-4
