@@ -100,7 +100,7 @@ def reduce_traces(rows, out_y, out_roller, ri, si, events, n_events, roller_figu
 @numba.njit(cache=True, error_model="numpy", parallel=True)
 def run_batch(
     y0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,
-    max_rows, n_ro, n_so, max_events, roller_figures, span_figures, outcome,
+    max_rows, n_ro, n_so, max_events, lanes, roller_figures, span_figures, outcome,
 ):
     """Scenarios ``s = 0..S-1`` of one topology, spread over cores (``prange``).
 
@@ -109,12 +109,12 @@ def run_batch(
     scenario is integrated by the engine's own :func:`integrate_rk4`, so it computes
     what its single run computes, operation for operation. Each thread ("lane") owns
     one set of trace buffers (``max_rows`` samples, ``max_events`` events), reused
-    for its scenarios ``lane, lane + lanes, ...``, and reduces the traces to key
+    for its scenarios ``lane, lane + lanes, ...`` (``lanes``: the threads to use), and reduces the traces to key
     figures right after each run: memory grows with the threads, not the scenarios.
     Outputs: ``roller_figures[s]``, ``span_figures[s]``, ``outcome[s]`` (``OC_*``).
     """
     count = y0.shape[0]
-    lanes = min(numba.get_num_threads(), count)
+    lanes = max(1, min(lanes, count))
     n_y = y0.shape[1]
     n_r = ri.shape[1]
     n_s = si.shape[1]

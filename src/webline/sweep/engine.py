@@ -101,7 +101,7 @@ def run_prepared(items: list[Prepared], threads: int | None = None) -> list[tupl
             stack("ri", np.int64), stack("rp", np.float64), stack("si", np.int64), stack("sp", np.float64),
             stack("gp", np.float64), stack("knot_t", np.float64), stack("knot_v", np.float64),
             stack("di", np.int64), stack("df", np.float64),
-            max_rows, K.N_RO, K.N_SO, MAX_SLIP_EVENTS, roller_figures, span_figures, outcome,
+            max_rows, K.N_RO, K.N_SO, MAX_SLIP_EVENTS, numba.get_num_threads(), roller_figures, span_figures, outcome,
         )
         for position, i in enumerate(indices):
             results[i] = (roller_figures[position], span_figures[position], outcome[position])
