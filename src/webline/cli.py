@@ -728,6 +728,9 @@ def cof(
         console.print(escape(result.summary()))
 
 
+from .sweep.cli import register as _register_sweep; _register_sweep(app)  # noqa: E402,E702 - webline sweep, sweep-plot
+
+
 def main() -> None:  # pragma: no cover - console entry point alias
     """Run the command line (same as ``webline``)."""
     app()
