@@ -256,5 +256,5 @@ def test_projection_models_are_refused_with_the_reason(model):
     """Whitworth and SFDR redistribute tensions by a projection after each fixed step:
     there is no switching surface to locate, so the adaptive integrator says so and names
     what it supports."""
-    with pytest.raises(LineDefinitionError, match="supports \\['none', 'stick_slip'\\]"):
+    with pytest.raises(LineDefinitionError, match="supports \\['none', 'stick_slip'"):
         simulate_adaptive(braked_idlers(), scenario([], 0.1, model=model))

@@ -26,10 +26,18 @@ Rules mirrored from ``kernel/integrate.py``:
   repeated at the new state until nothing changes, so simultaneous and cascading
   switches (a projection pushing a neighbour out of its cone) are taken at once.
 
-Supported slip models: ``none`` and ``stick_slip``. ``whitworth`` and ``sfdr`` are
-defined by a projection applied after each fixed step (the paper's method), not by a
-continuous-time mode with a switching surface, so they are rejected with a message;
-docs/integrators.md explains what their ``dt -> 0`` limit would be.
+- ``dwivedula_pagilla``: the same stick/slip switches, without the projection and
+  without the roller taking the web's speed (the kernel keeps its tensions);
+- band brake and Stribeck bearing: the breakaway torque includes the cloth's hold, and
+  the brake's window edges are restart points.
+
+Supported slip models: ``none``, ``stick_slip``, ``dwivedula_pagilla`` and
+``regularized`` (smooth, no modes; it is stiff for a light web arc, so consider
+``method="Radau"``). ``whitworth`` and ``sfdr`` are defined by a projection applied
+after each fixed step (the paper's method), not by a continuous-time mode with a
+switching surface, and capstan limits that move with the state (air entrainment,
+slip-speed dependent COF) are re-projected once per step; both are rejected with a
+message. docs/integrators.md explains the choices.
 """
 
 from __future__ import annotations
@@ -46,6 +54,7 @@ from .compile import CompiledLine, compile_line
 from .errors import LineDefinitionError, SimulationError
 from .kernel import layout as K
 from .kernel.events import EVENT_SLOTS, SLOT_BEARING, SLOT_SLIP_NEGATIVE, SLOT_SLIP_POSITIVE, switching_functions
+from .kernel.friction import breakaway_torque
 from .kernel.integrate import project_slipping_run, record_roller_outputs
 from .kernel.rhs import line_rhs
 from .line import Line
@@ -56,7 +65,8 @@ from .simulate import _FAILURES, MAX_SLIP_EVENTS, _failure_element
 _METHODS = {"DOP853": DOP853, "RK45": RK45, "RK23": RK23, "Radau": Radau, "BDF": BDF, "LSODA": LSODA}
 
 #: Slip models the adaptive integrator runs.
-ADAPTIVE_SLIP_MODELS = ("none", "stick_slip")
+ADAPTIVE_SLIP_MODELS = ("none", "stick_slip", "dwivedula_pagilla", "regularized")
+_SUPPORTED_CODES = (K.SLIP_NONE, K.SLIP_STICK_SLIP, K.SLIP_DWIVEDULA_PAGILLA, K.SLIP_REGULARIZED)
 
 #: Rounds of the kernel's per-step mode decisions after one switch before giving up.
 MAX_CASCADE = 20
@@ -119,7 +129,7 @@ def check_adaptive_support(compiled: CompiledLine) -> None:
     """Raise :class:`LineDefinitionError` for features the adaptive integrator does not run."""
     names = compiled.roller_names
     for i, code in enumerate(compiled.ri[:, K.RI_SLIP_MODEL]):
-        if code in (K.SLIP_NONE, K.SLIP_STICK_SLIP):
+        if code in _SUPPORTED_CODES:
             continue
         model = _slip_model_name(int(code))
         why = ("its slip is a tension projection applied after each fixed step (the paper's method), "
@@ -132,14 +142,15 @@ def check_adaptive_support(compiled: CompiledLine) -> None:
             f"{list(ADAPTIVE_SLIP_MODELS)}; use simulate() for '{model}', or 'stick_slip' (docs/integrators.md)",
             model,
         )
-    # Features other kernels may add: refuse rather than silently ignore their modes.
-    for column, feature in (("RI_BAND_BRAKE", "a band brake"), ("RI_VARIABLE_COF", "a variable COF")):
-        index = getattr(K, column, None)
-        if index is not None and index < compiled.ri.shape[1] and np.any(compiled.ri[:, index] == 1):
-            i = int(np.nonzero(compiled.ri[:, index] == 1)[0][0])
-            raise LineDefinitionError(
-                names[i], "adaptive", f"{feature} is not supported by simulate_adaptive yet; use simulate()",
-            )
+    variable = np.nonzero(compiled.ri[:, K.RI_VARIABLE_COF] == 1)[0]
+    if len(variable):
+        raise LineDefinitionError(
+            names[int(variable[0])], "adaptive",
+            "a capstan limit that moves with the state (air entrainment, slip-speed dependent COF) is not "
+            "supported by simulate_adaptive: the kernel updates it once per step and re-projects the tensions "
+            "onto it, a per-step method; its flux solve holds the limit constant, so there is no continuous-time "
+            "model to locate switches in; use simulate() (docs/integrators.md)",
+        )
 
 
 def discontinuity_times(compiled: CompiledLine, duration: float) -> list[float]:
@@ -154,6 +165,8 @@ def discontinuity_times(compiled: CompiledLine, duration: float) -> list[float]:
             times.add(float(knot))
     for d in range(compiled.df.shape[0]):
         times.update((float(compiled.df[d, K.DF_START]), float(compiled.df[d, K.DF_END])))
+    for i in np.nonzero(compiled.ri[:, K.RI_BAND_BRAKE] == 1)[0]:
+        times.update((float(compiled.rp[i, K.RP_BRAKE_START]), float(compiled.rp[i, K.RP_BRAKE_END])))
     return sorted(t for t in times if 0.0 < t < duration)
 
 
@@ -174,6 +187,8 @@ class _AdaptiveRun:
         self.direction = np.zeros(n_r)
         self.slip_mode = np.zeros(n_r, dtype=np.int64)
         self.ro = np.zeros((n_r, K.N_RO))
+        self.ro[:, K.RO_CAPSTAN_NOW_STATIC] = self.rp[:, K.RP_CAPSTAN_STATIC]
+        self.ro[:, K.RO_CAPSTAN_NOW_KINETIC] = self.rp[:, K.RP_CAPSTAN_KINETIC]
         self.so = np.zeros((n_s, K.N_SO))
         self.dy_work = np.zeros(n_y)
         self.g = np.zeros(EVENT_SLOTS * n_r)
@@ -185,7 +200,11 @@ class _AdaptiveRun:
         self.event_calls = 0
         self.rhs_calls = 0
         self.recent_switches: deque[float] = deque(maxlen=ZENO_SWITCHES)
-        self.slipping_rollers = [i for i in range(1, n_r - 1) if self.ri[i, K.RI_SLIP_MODEL] == K.SLIP_STICK_SLIP]
+        # rollers with stick / slip+ / slip- modes; only stick_slip ones have the capstan
+        # constraint (projection on entry, the roller taking the web's speed on re-stick)
+        self.slipping_rollers = [i for i in range(1, n_r - 1)
+                                 if self.ri[i, K.RI_SLIP_MODEL] in (K.SLIP_STICK_SLIP, K.SLIP_DWIVEDULA_PAGILLA)]
+        self.constrained = {i for i in self.slipping_rollers if self.ri[i, K.RI_SLIP_MODEL] == K.SLIP_STICK_SLIP}
         self.coulomb_rollers = [i for i in range(n_r) if self.ri[i, K.RI_HAS_COULOMB] != 0
                                 and self.ri[i, K.RI_CONTROL] != K.CTRL_IDEAL]
 
@@ -207,7 +226,7 @@ class _AdaptiveRun:
         """Per-roller and per-span outputs at a sample (the kernel's recording)."""
         line_rhs(min(t, self.t_left), y, self.dy_work, *self.args, self.stuck, self.direction, self.slip_mode,
                  self.ro, self.so)
-        record_roller_outputs(y, self.ri, self.rp, self.si, self.gp, self.ro, self.slip_mode)
+        record_roller_outputs(t, y, self.ri, self.rp, self.si, self.gp, self.ro, self.stuck, self.slip_mode)
 
     # -- switches ------------------------------------------------------------------
     def record(self, t, i, old, new, slip):
@@ -231,31 +250,37 @@ class _AdaptiveRun:
         kinetic capstan limits (the kernel's ``project_slipping_run``)."""
         done = set()
         for i in sorted(entered):
-            if i in done:
+            if i in done or i not in self.constrained:
                 continue
             first = last = i
-            while first - 1 in self.slipping_rollers and self.slip_mode[first - 1] != 0:
+            while first - 1 in self.constrained and self.slip_mode[first - 1] != 0:
                 first -= 1
-            while last + 1 in self.slipping_rollers and self.slip_mode[last + 1] != 0:
+            while last + 1 in self.constrained and self.slip_mode[last + 1] != 0:
                 last += 1
-            project_slipping_run(first, last, y, self.rp, self.si, self.sp, self.so, self.slip_mode)
+            project_slipping_run(first, last, y, self.ri, self.rp, self.si, self.sp, self.so, self.ro,
+                                 self.slip_mode)
             done.update(range(first, last + 1))
 
     def restick(self, t, i, y):
-        """Slip velocity at zero: stick if the static cone holds (always, as mu_k <= mu_s),
-        else slip the other way. Returns the roller if it entered slip."""
+        """Slip velocity at zero: stick (a stick_slip roller takes the web's speed, a jump
+        of the location residual). If the static cone does not hold there (never for
+        stick_slip, as mu_k <= mu_s; possible for dwivedula_pagilla, whose tensions are
+        free) the roller slips on in the direction the cone is left. Returns the roller
+        if it (re-)entered slip."""
         mode = int(self.slip_mode[i])
+        if i in self.constrained:
+            y[self.ri[i, K.RI_OMEGA]] = self.ro[i, K.RO_WEB_SPEED] / self.ro[i, K.RO_RADIUS]
+        self.slip_mode[i] = 0
+        self.record(t, i, mode, 0, True)
         t_in, t_out = self.tensions(i, y)
         # the cone with a slack for the integration error of the kinetic ratio the flux
         # holds (with mu_k = mu_s that ratio is on the cone itself)
-        limit = self.rp[i, K.RP_CAPSTAN_STATIC] * (1.0 + self.cone_slack)
-        if t_in <= limit * t_out and t_out <= limit * t_in:
-            y[self.ri[i, K.RI_OMEGA]] = self.ro[i, K.RO_WEB_SPEED] / self.ro[i, K.RO_RADIUS]
-            self.slip_mode[i] = 0
-            self.record(t, i, mode, 0, True)
+        limit = self.ro[i, K.RO_CAPSTAN_NOW_STATIC] * (1.0 + self.cone_slack)
+        new = 1 if t_out > limit * t_in else (-1 if t_in > limit * t_out else 0)
+        if new == 0:
             return None
-        self.slip_mode[i] = -mode
-        self.record(t, i, mode, -mode, True)
+        self.slip_mode[i] = new
+        self.record(t, i, 0, new, True)
         return i
 
     def resolve(self, t, y, strict):
@@ -275,7 +300,7 @@ class _AdaptiveRun:
                     t_in, t_out = self.tensions(i, y)
                     # after a located switch a ratio on the cone within the integration error
                     # stays stuck: its own switching function decides from there
-                    limit = self.rp[i, K.RP_CAPSTAN_STATIC] * (1.0 + self.cone_slack if strict else 1.0)
+                    limit = self.ro[i, K.RO_CAPSTAN_NOW_STATIC] * (1.0 + self.cone_slack if strict else 1.0)
                     new = 1 if t_out > limit * t_in else (-1 if t_out * limit < t_in else 0)
                     if new:
                         self.slip_mode[i] = new
@@ -300,7 +325,7 @@ class _AdaptiveRun:
                     new_direction = -1.0
                 else:
                     torque = self.ro[i, K.RO_TORQUE]
-                    if abs(torque) <= self.rp[i, K.RP_STATIC]:
+                    if abs(torque) <= breakaway_torque(i, t, torque, self.ri, self.rp):
                         new_stuck, new_direction = 1, 0.0
                     else:
                         new_direction = 1.0 if torque > 0.0 else -1.0
@@ -326,7 +351,7 @@ class _AdaptiveRun:
                 if mode == 0:
                     new = 1 if kind == SLOT_SLIP_POSITIVE else -1
                     t_in, t_out = self.tensions(i, y)
-                    limit = self.rp[i, K.RP_CAPSTAN_STATIC]
+                    limit = self.ro[i, K.RO_CAPSTAN_NOW_STATIC]
                     if not (t_out > limit * t_in if new > 0 else t_in > limit * t_out):
                         continue  # exactly on the cone: the kernel's test is strict; slips once past it
                     self.slip_mode[i] = new
@@ -338,7 +363,8 @@ class _AdaptiveRun:
                         entered.append(again)
             elif kind == SLOT_BEARING:
                 if self.stuck[i]:
-                    if abs(self.ro[i, K.RO_TORQUE]) <= self.rp[i, K.RP_STATIC]:
+                    torque = self.ro[i, K.RO_TORQUE]
+                    if abs(torque) <= breakaway_torque(i, t, torque, self.ri, self.rp):
                         continue  # exactly at breakaway: still held (the kernel's test is strict)
                     # breakaway: move off in the torque's direction
                     self.stuck[i] = 0

@@ -6,14 +6,15 @@ is written here as a scalar function of ``(t, y)`` that is negative while the
 current mode holds and reaches zero where the switch happens. Roller ``i`` owns
 three slots, so the slot of a switch names its roller and its kind:
 
-- ``EVENT_SLOTS * i + SLOT_SLIP_POSITIVE``: sticking: ``t_out - e^{mu_s theta} t_in``
+- ``EVENT_SLOTS * i + SLOT_SLIP_POSITIVE``: (``stick_slip`` and ``dwivedula_pagilla``) sticking: ``t_out - e^{mu_s theta} t_in``
   (slip+ when it reaches 0); slipping with mode ``m``: ``-m (v_web - v_roller)``
   (re-stick when the slip velocity reaches 0);
 - ``EVENT_SLOTS * i + SLOT_SLIP_NEGATIVE``: sticking: ``t_in - e^{mu_s theta} t_out``
   (slip- when it reaches 0);
 - ``EVENT_SLOTS * i + SLOT_BEARING``: a Coulomb bearing turning in ``direction``:
   ``-direction omega`` (stops when it reaches 0); held by stiction:
-  ``|torque| - M_s`` (breaks away when it exceeds 0).
+  ``|torque| - breakaway`` (bearing M_s plus a band brake's hold; breaks away when it
+  exceeds 0).
 
 Slots that cannot switch hold -1.
 """
@@ -22,12 +23,14 @@ from __future__ import annotations
 
 import numba
 
+from .friction import breakaway_torque
 from .integrate import check_state
 from .layout import (
     CTRL_IDEAL, RI_CONTROL, RI_HAS_COULOMB, RI_OMEGA, RI_SLIP_MODEL, RO_SPEED, RO_TORQUE,
-    RO_WEB_SPEED, RP_CAPSTAN_STATIC, RP_STATIC, SI_TENSION, SLIP_STICK_SLIP,
+    RO_WEB_SPEED, SI_TENSION, SLIP_DWIVEDULA_PAGILLA, SLIP_STICK_SLIP,
 )
 from .rhs import line_rhs
+from .slip import capstan_static
 
 EVENT_SLOTS = 3
 SLOT_SLIP_POSITIVE = 0
@@ -47,11 +50,12 @@ def switching_functions(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, st
         g[base + SLOT_SLIP_POSITIVE] = -1.0
         g[base + SLOT_SLIP_NEGATIVE] = -1.0
         g[base + SLOT_BEARING] = -1.0
-        if ri[i, RI_SLIP_MODEL] == SLIP_STICK_SLIP and 0 < i < n_r - 1:
+        model = ri[i, RI_SLIP_MODEL]
+        if (model == SLIP_STICK_SLIP or model == SLIP_DWIVEDULA_PAGILLA) and 0 < i < n_r - 1:
             mode = slip_mode[i]
             if mode == 0:
                 # the static capstan cone e^{-mu_s theta} <= t_out / t_in <= e^{mu_s theta}
-                limit = rp[i, RP_CAPSTAN_STATIC]
+                limit = capstan_static(i, ri, rp, ro)
                 t_in = y[si[i - 1, SI_TENSION]]
                 t_out = y[si[i, SI_TENSION]]
                 g[base + SLOT_SLIP_POSITIVE] = t_out - limit * t_in
@@ -60,7 +64,8 @@ def switching_functions(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, st
                 g[base + SLOT_SLIP_POSITIVE] = -mode * (ro[i, RO_WEB_SPEED] - ro[i, RO_SPEED])
         if ri[i, RI_HAS_COULOMB] != 0 and ri[i, RI_CONTROL] != CTRL_IDEAL:
             if stuck[i] != 0:
-                g[base + SLOT_BEARING] = abs(ro[i, RO_TORQUE]) - rp[i, RP_STATIC]
+                torque = ro[i, RO_TORQUE]
+                g[base + SLOT_BEARING] = abs(torque) - breakaway_torque(i, t, torque, ri, rp)
             elif direction[i] != 0.0:
                 g[base + SLOT_BEARING] = -direction[i] * y[ri[i, RI_OMEGA]]
     return check_state(y, ri, rp, si, gp, ro)
