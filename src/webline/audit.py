@@ -55,8 +55,13 @@ adding or removing each step. Assumptions:
   ``U = v``.
 - At ``v = 0`` the bearing's breakaway torque ``M_s`` opposes the start (the line about
   to move forward); at ``v > 0`` the running Coulomb torque ``M_c``.
-- The film height is computed with the incoming (entry-side) tension: air is dragged
-  in at the entry of the wrap.
+- The film height is computed with the mean of the two span tensions, ``T_w =
+  (t_in + t_out) / (2 width)``, as the engine's ``stick_slip`` model does
+  (``webline.kernel.slip.update_contact_limits``), so that the audit predicts the
+  simulation (physics-notes 4 names "the tension per width" without saying which; the
+  two differ by ``drag / (2 R)``, a fraction of a percent at the air critical speed,
+  up to ``(e^{mu theta} - 1) / 2`` at a dry acceleration limit). At a roller with one
+  span only, that span's tension.
 - Rollers and web with no roughness given (both 0) are not assessed for air: a
   roughness of 0 means "not given", and ``mu_eff = mu`` is used (``air assessed`` is
   False in the table).
@@ -68,8 +73,8 @@ With these, span tensions are affine in ``v`` and in ``a`` (the bearing drag is
 limits are found exactly. With air, ``f`` depends on the film and the critical speed
 is found by a scan and a bracketed root.
 
-What the audit does not do: compare with a simulation, which needs the slip models
-(physics-notes 3, 4) that the engine does not have yet.
+The audit is checked against simulations with the ``stick_slip`` model in
+``tests/test_audit_simulation.py`` (docs/audit.md, "Audit against simulation").
 """
 
 from __future__ import annotations
@@ -120,7 +125,7 @@ class RollerAudit:
     cof, effective_cof : float or None
         mu (static) and mu_eff under the air film.
     film_height : float or None
-        Foil-bearing film height h0 [m] at the incoming tension.
+        Foil-bearing film height h0 [m] at the mean of the two span tensions.
     roughness : float
         Combined roughness sigma [m] (0: not given).
     film_ratio : float or None
@@ -145,7 +150,7 @@ class RollerAudit:
         assessed.
     traction_fall_speed, traction_lost_speed : float or None
         Speeds [m/s] at which the film reaches sigma (traction starts to fall) and
-        3 sigma (traction gone), at the incoming tension of this point.
+        3 sigma (traction gone), at the film tension of this point (the mean of the two).
     max_acceleration : float or None
         Largest line acceleration [m/s^2] without slip at this speed (NaN: slips at any).
     max_deceleration : float or None
@@ -557,9 +562,10 @@ class _Auditor:
         n = len(rollers)
         spans, (viscous, coulomb, inertia, applied), drag, reference = self.tensions(speed, acceleration, tension)
         t_in, t_out = self._roller_tensions(spans, n)
-        factor, height, mu_eff = arrays.capacity_factor(speed, t_in, self.air)
-        # The film under a boundary or driven roller, where only its outgoing tension is known.
-        factor_out, height_out, mu_eff_out = arrays.capacity_factor(speed, t_out, self.air)
+        # The film forms under the mean of the two tensions (as in the engine); under a
+        # boundary roller, where only one span is known, under that span's tension.
+        t_film = np.where(np.isnan(t_in), t_out, np.where(np.isnan(t_out), t_in, 0.5 * (t_in + t_out)))
+        factor, height, mu_eff = arrays.capacity_factor(speed, t_film, self.air)
         t_low = np.minimum(t_in, t_out)  # NaN where a side is missing (end rollers)
 
         # Tensions and drags are affine in v (for v > 0) and in a: slopes by the linear walk.
@@ -582,15 +588,13 @@ class _Auditor:
                         roughness=float(arrays.roughness[i]))
             sigma = arrays.roughness[i]
             assessed = bool(self.air and sigma > 0)
-            side_height = height[i] if not math.isnan(t_in[i]) else height_out[i]
-            side_mu = mu_eff[i] if not math.isnan(t_in[i]) else mu_eff_out[i]
-            film = dict(film_height=_optional(side_height), air_assessed=assessed,
-                        film_ratio=_optional(side_height / sigma) if sigma > 0 else None,
-                        effective_cof=_optional(side_mu))
+            film = dict(film_height=_optional(height[i]), air_assessed=assessed,
+                        film_ratio=_optional(height[i] / sigma) if sigma > 0 else None,
+                        effective_cof=_optional(mu_eff[i]))
             empty = dict(drag_viscous=None, drag_coulomb=None, drag_inertia=None, applied_torque=None, drag=None,
                          safety_factor=None, critical_speed_bearing=None, critical_speed_air=None,
                          max_acceleration=None, max_deceleration=None)
-            side_tension = t_in[i] if not math.isnan(t_in[i]) else t_out[i]
+            side_tension = t_film[i]
             speeds = dict(traction_fall_speed=None, traction_lost_speed=None)
             if sigma > 0 and side_tension > 0:
                 for key, multiple in (("traction_fall_speed", 1.0), ("traction_lost_speed", TRACTION_LOST_AT)):
@@ -601,7 +605,7 @@ class _Auditor:
                 status = "boundary" if i in (0, n - 1) and roller.kind in AUDITED_KINDS else "driven"
                 # capacity only where both tensions are known (the far side is then an assumption)
                 capacity = None
-                cap_factor = _optional(factor[i]) if not math.isnan(t_in[i]) else _optional(factor_out[i])
+                cap_factor = _optional(factor[i])
                 if not math.isnan(t_low[i]) and cap_factor is not None:
                     capacity = float(roller.radius * max(t_low[i], 0.0) * factor[i])
                 audits.append(RollerAudit(status=status, capacity_factor=cap_factor, traction_capacity=capacity,
@@ -648,8 +652,9 @@ class _Auditor:
         arrays = self.arrays
         t_in = t0 + t1 * speeds
         drag = d0 + d1 * speeds
+        t_film = t_in + 0.5 * drag / arrays.radius[i]  # mean of t_in and t_out = t_in + drag / R
         with np.errstate(invalid="ignore", divide="ignore"):
-            height = film_height(arrays.radius[i], speeds, t_in / arrays.width, air_viscosity=arrays.air_viscosity)
+            height = film_height(arrays.radius[i], speeds, t_film / arrays.width, air_viscosity=arrays.air_viscosity)
         factor = np.expm1(effective_friction(arrays.cof[i], height, arrays.roughness[i]) * arrays.wrap[i])
         a, b = _margin_branches(arrays.radius[i], factor, np.maximum(t_in, 0.0), drag)
         margin = np.minimum(a, b)
@@ -683,8 +688,8 @@ class _Auditor:
             return _superlevel_interval(a0, a1, b0, b1)
 
         def factor_at(a):
-            # mu_eff depends on the film, i.e. on the incoming tension at that acceleration
-            tension = np.full(len(arrays.rollers), t0 + t_in_slope * a)
+            # mu_eff depends on the film, i.e. on the mean tension at that acceleration
+            tension = np.full(len(arrays.rollers), t0 + t_in_slope * a + 0.5 * (d0 + drag_slope * a) / radius)
             return arrays.capacity_factor(speed, tension, self.air)[0][i]
 
         limits = []
