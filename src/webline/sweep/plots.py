@@ -91,7 +91,8 @@ def sweep_plot(frame: pd.DataFrame, manifest: dict, output: str | Path, *, figur
         facet_values = sorted(data[facet].unique()) if facet else [None]
         columns = min(len(facet_values), 3)
         rows = math.ceil(len(facet_values) / columns)
-        fig, axes = plt.subplots(rows, columns, figsize=(4.2 * columns + 1.2, 3.6 * rows + 0.6), squeeze=False)
+        fig, axes = plt.subplots(rows, columns, figsize=(4.2 * columns + 1.2, 3.6 * rows + 0.6), squeeze=False,
+                                 layout="constrained")
         finite = data[figure].replace([np.inf, -np.inf], np.nan)
         vmin, vmax = float(np.nanmin(finite)) if finite.notna().any() else 0.0, float(np.nanmax(finite)) if finite.notna().any() else 1.0
         if vmax <= vmin:
