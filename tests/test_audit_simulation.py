@@ -35,6 +35,7 @@ seconds, most of it compiling.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -233,3 +234,66 @@ def test_air_entrainment_slips_just_above_the_audit_air_critical_speed(factor):
         assert during_ramp <= onset <= critical
         assert np.all(result.slip_mode("idler")[-100:] == 1)  # still slipping at the end of the hold
         assert result.speed("idler")[-1] == pytest.approx(2 * critical - top, abs=5e-3 * top)
+
+
+# -- the EWL start-up with air entrainment on a smooth idler 9 -------------------------------
+
+#: Idler 9's combined roughness, assumed: Rq 0.5 um is a ground steel face of Ra 0.4 um
+#: (ISO 1302 grade N5; Rq = 1.25 Ra for a Gaussian surface), a "smooth" idler. The web's
+#: roughness is not given (a PET film's few tens of nm would add under 1 % in quadrature).
+#: Not measured: the paper gives no roughness.
+SMOOTH_IDLER_ROUGHNESS = 0.5e-6
+
+
+def smooth_idler_ewl():
+    from webline.examples.ewl import ewl_line
+
+    base = ewl_line()
+    elements = [dataclasses.replace(e, roughness=SMOOTH_IDLER_ROUGHNESS) if e.name == "idler 9" else e
+                for e in base.elements]
+    return Line(web=base.web, elements=elements, name=base.name)
+
+
+def ewl_short_startup(line: Line, top_speed: float):
+    """The EWL start-up shortened: 0 to the top speed in 10 s (2 s rounding), run to 25 s
+    (14 s into the hold; the quasi-steady slip settles within 5 s).
+
+    Only idler 9 runs the stick/slip model with air entrainment (the others adhere, and
+    have no roughness given); the EWL example's controllers, tensions and step (1e-4 s)."""
+    from webline.examples.ewl import ewl_startup_scenario
+
+    profile = SpeedProfile.ramp_hold_stop(top_speed, ramp_time=10.0, hold_time=15.0, stop_time=8.0,
+                                          rounding=2.0, start=1.0)
+    scenario = ewl_startup_scenario(profile=profile, duration=25.0, slip_models={"idler 9": "stick_slip"},
+                                    air_entrainment=True, output_interval=0.01)
+    return simulate(line, scenario)
+
+
+def test_ewl_smooth_idler_loses_more_speed_at_higher_line_speeds():
+    """EWL start-ups to 200, 400 and 500 FPM with air entrainment on a smooth idler 9.
+
+    The audit puts idler 9's air critical speed at 255 FPM. At 200 FPM the idler never
+    slips (speed loss below 0.01 FPM: the speed loop's ripple). Above it, the idler slips
+    during the ramp and settles where the film under the mean of web and roller speeds
+    carries its drag again, ``(V + v_9) / 2 = v_crit``: a speed loss
+    ``V - v_9 = 2 (V - v_crit)``, 289 FPM at 400 FPM and 489 FPM at 500 FPM (the
+    idler nearly stops). Checked to 2 FPM: the slipping idler's viscous drag falls with
+    its speed (4 % of its drag), which the audit, at line speed, does not follow.
+    """
+    from webline.examples.ewl import FPM
+
+    line = smooth_idler_ewl()
+    losses = {}
+    for top_fpm in (200, 400, 500):
+        result = ewl_short_startup(line, top_fpm * FPM)
+        loss = (result.speed("lead 10")[-1] - result.speed("idler 9")[-1]) / FPM
+        slipped = any(e["roller"] == "idler 9" for e in result.slip_events())
+        critical = next(r for r in audit(line, speed=top_fpm * FPM).points[0].rollers
+                        if r.name == "idler 9").critical_speed_air / FPM
+        assert critical == pytest.approx(255.3, abs=0.5)
+        if top_fpm < critical:
+            assert not slipped and abs(loss) < 0.01
+        else:
+            assert slipped and loss == pytest.approx(2 * (top_fpm - critical), abs=2.0)
+        losses[top_fpm] = loss
+    assert losses[200] < losses[400] < losses[500]
