@@ -256,7 +256,8 @@ def smooth_idler_ewl():
 
 def ewl_short_startup(line: Line, top_speed: float):
     """The EWL start-up shortened: 0 to the top speed in 10 s (2 s rounding), run to 25 s
-    (14 s into the hold; the quasi-steady slip settles within 5 s).
+    (14 s into the hold; the quasi-steady slip settles within 7 s of reaching top speed,
+    benchmarks/audit_vs_simulation.py).
 
     Only idler 9 runs the stick/slip model with air entrainment (the others adhere, and
     have no roughness given); the EWL example's controllers, tensions and step (1e-4 s)."""
