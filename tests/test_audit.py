@@ -5,8 +5,8 @@ or the capstan limit t_high / t_low <= e^{mu theta} (paper {12}, {13}). The audi
 answers are linear walks and root finds on those formulas, so most tolerances are
 round-off (1e-12 relative); a root found by bracketing is held to its own tolerance.
 
-Not tested here, because it cannot be yet: the audit against a simulation with slip.
-The engine has no slip models (Scenario.slip_model is "none" only).
+The audit against simulations with the stick/slip model (bearing drag, inertia during a
+ramp, air entrainment) is in tests/test_audit_simulation.py.
 """
 
 from __future__ import annotations
@@ -293,6 +293,19 @@ def test_audit_command_json_csv_and_plots(tmp_path):
     assert (tmp_path / "audit.csv").is_file()
     for name in ("safety_along_line.png", "safety_against_speed.png"):
         assert (tmp_path / "plots" / name).read_bytes()[:4] == b"\x89PNG"
+
+
+def test_audit_command_terminal_tables_show_every_drag_part():
+    """One operating point in the terminal: the traction table, the limits, and the drag in
+    its parts (bearing viscous and Coulomb, inertia J a / R at the given acceleration, the
+    applied torque): idler 9 braked by 0.2 N m at 0.1 m/s^2 drags 0.22 N m."""
+    done = CliRunner().invoke(app, ["audit", str(EXAMPLES / "ewl" / "line.toml"), "--speed", "400 fpm",
+                                    "--accel", "0.1 m/s^2", "--torque", "idler 9=-0.2 N m"])
+    assert done.exit_code == 0, done.stderr
+    assert "limits: critical line speeds" in done.stdout and "drag the web must supply" in done.stdout
+    row = next(line for line in done.stdout.splitlines() if "idler 9" in line and "-0.2" in line)
+    inertia = ewl_parameter("idler inertia") * 0.1 / ewl_parameter("idler radius")
+    assert f"{inertia:.3g}" in row and "0.22" in row
 
 
 def test_audit_command_speed_range_table():

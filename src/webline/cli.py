@@ -509,6 +509,10 @@ def _print_point(point, air: bool) -> None:
     for column in ("roller", "h0 [um]", "h0/sigma", "v crit bearing [FPM]", "v crit air [FPM]",
                    "max accel [m/s^2]", "max decel [m/s^2]"):
         limits.add_column(escape(column), justify="left" if column == "roller" else "right", no_wrap=column == "roller")
+    drags = RichTable(title="drag the web must supply: bearing + inertia - applied torque [N m]",
+                      title_justify="left")
+    for column in ("roller", "bearing viscous", "bearing coulomb", "inertia J a/R", "applied", "drag"):
+        drags.add_column(escape(column), justify="left" if column == "roller" else "right", no_wrap=column == "roller")
     for r in point.rollers:
         mu = _fmt(r.cof, 3)
         if r.air_assessed and r.effective_cof is not None and r.cof is not None and r.effective_cof != r.cof:
@@ -522,8 +526,11 @@ def _print_point(point, air: bool) -> None:
                 escape(r.name), _fmt(None if r.film_height is None else r.film_height * 1e6, 3),
                 _fmt(r.film_ratio, 3), _speed_text(r.critical_speed_bearing), _speed_text(r.critical_speed_air),
                 _limit_text(r.max_acceleration), _limit_text(r.max_deceleration))
+            drags.add_row(escape(r.name), _fmt(r.drag_viscous, 3), _fmt(r.drag_coulomb, 3), _fmt(r.drag_inertia, 3),
+                          _fmt(r.applied_torque, 3), _fmt(r.drag, 3))
     console.print(traction)
     console.print(limits)
+    console.print(drags)
 
 
 def _print_audit_summary(result) -> None:
