@@ -738,9 +738,223 @@ def cof(
 from .sweep.cli import register as _register_sweep; _register_sweep(app)  # noqa: E402,E702 - webline sweep, sweep-plot
 
 
+# -- the parasitic-torque experiment and calibration (docs/experiments.md) -----------------------------
+
+experiment_app = typer.Typer(help="Run the paper's experiments on a line (docs/experiments.md).", no_args_is_help=True)
+app.add_typer(experiment_app, name="experiment")
+
+
+def _quantity_list(text: str, dimension: str, where: str) -> list[float]:
+    """'0, 1.745, 2.245 lbf': bare numbers take the unit of the items that have one (SI if none)."""
+    from .units import to_si
+
+    items = [item.strip() for item in text.split(",") if item.strip()]
+    if not items:
+        fail(f"{where}: give a comma-separated list, e.g. '0, 1.745, 2.245 lbf'")
+    units = {m.group(1).strip() for item in items if (m := re.match(r"^[-+0-9.eE]+\s*(.*)$", item)) and m.group(1).strip()}
+    if len(units) > 1:
+        fail(f"{where}: give every item in one unit, or the unit on each item ({', '.join(sorted(units))})")
+    unit = units.pop() if units else ""
+    return [to_si(item if not re.fullmatch(r"[-+0-9.eE]+", item) or not unit else f"{item} {unit}", dimension, where)
+            for item in items]
+
+
+def _path_value(text: str, where: str, *, bounds: bool = False) -> tuple[str, list[float]]:
+    """'idler 9.roughness=1 um:0.3 um:6 um' -> (path, [SI values])."""
+    from .units import parse_quantity
+
+    path, sep, rest = text.partition("=")
+    if not sep or not path.strip() or "." not in path:
+        fail(f"{where}: write PATH=VALUE{':LOWER:UPPER' if bounds else ''}, e.g. 'idler 9.band_brake.cof=0.4"
+             f"{':0.05:1.5' if bounds else ''}', got {text!r}")
+    parts = rest.split(":")
+    if len(parts) != (3 if bounds else 1):
+        fail(f"{where}: {'give start, lower and upper values, INITIAL:LOWER:UPPER' if bounds else 'give one value'}, got {text!r}")
+    values = []
+    for part in parts:
+        value, _ = parse_quantity(part.strip())
+        values.append(float(value))
+    return path.strip(), values
+
+
+def _load_for_experiment(file: Path):
+    from .files.load import load_scenario
+
+    return load_scenario(file)
+
+
+@experiment_app.command("parasitic")
+def parasitic_command(
+    file: Path = typer.Argument(..., help="Scenario file of the start-up, e.g. examples/ewl/startup.toml."),
+    weights: Optional[str] = typer.Option(None, "--weights", help="Hanging weights, e.g. '0, 1.745, 2.245, 2.569, 3.379 lbf' (the default)."),
+    models: str = typer.Option("whitworth,sfdr,stick_slip", "--models", help="Slip models of the braked roller, comma-separated."),
+    roller: str = typer.Option("idler 9", "--roller", help="The idler that carries the cloth."),
+    cloth_cof: Optional[float] = typer.Option(None, "--cloth-cof", help="Cloth-roller COF mu_c (default 0.5016, calibrated on the rusty roller)."),
+    cloth_wrap: Optional[str] = typer.Option(None, "--cloth-wrap", help="Cloth wrap theta_c (default '180 deg', assumed)."),
+    roughness: Optional[str] = typer.Option(None, "--roughness", help="Roller face Rq for air entrainment (default '1.39 um', calibrated; '0 um' turns air off)."),
+    cof: Optional[float] = typer.Option(None, "--cof", help="Web-roller COF of the roller (default the line's; 0.12 for the cleaned EWL roller)."),
+    dt: Optional[str] = typer.Option(None, "--dt", help="Fixed step (default: the engine's, half the stability limit; the file's dt is not used)."),
+    output: Optional[Path] = typer.Option(None, "-o", "--output", help="Folder for parasitic_<model>.png, parasitic_table.csv, parasitic_traces.csv."),
+    as_json: bool = typer.Option(False, "--json", help="Print the table and thresholds as JSON (only JSON on stdout)."),
+) -> None:
+    """Sweep hanging weights on a roller through the start-up, for each slip model (paper Figures 9-15)."""
+    with reported_errors():
+        from .experiments import parasitic as P
+        from .units import LBF, to_si
+
+        line, scenario = _load_for_experiment(file)
+        weight_list = _quantity_list(weights, "force", "--weights") if weights else None
+        model_list = [m.strip() for m in models.split(",") if m.strip()]
+        sweep = P.parasitic_sweep(
+            line, scenario, weights=weight_list, models=model_list, roller=roller, cloth_cof=cloth_cof,
+            cloth_wrap=to_si(cloth_wrap, "angle", "--cloth-wrap") if cloth_wrap else None,
+            roughness=to_si(roughness, "length", "--roughness") if roughness else None, cof=cof,
+            dt=to_si(dt, "time", "--dt") if dt else None)
+        say = _say(as_json)
+        if output is not None:
+            plots = P.plot_sweep(sweep, output)
+            sweep.to_pandas().to_csv(output / "parasitic_table.csv", index=False)
+            P.write_traces(sweep, output / "parasitic_traces.csv")
+            say.print(f"wrote {escape(str(output))}: {', '.join(p.name for p in plots)}, parasitic_table.csv, parasitic_traces.csv")
+        if as_json:
+            _print_json({"file": str(file), **sweep.to_dict()})
+            return
+        table = RichTable(title=f"parasitic torque on {escape(roller)}: {escape(str(file))}", title_justify="left")
+        for column in ("model", "weight [lbf]", "slips", "first slip [s]", "stops", "quasi-steady [FPM]", "meter [lbf]"):
+            table.add_column(escape(column), justify="left" if column == "model" else "right")
+        for run in sweep.runs:
+            table.add_row(run.model, f"{run.weight / LBF:.3f}", "yes" if run.slipped else "no",
+                          "" if run.first_slip is None else f"{run.first_slip:.2f}", "yes" if run.stopped else "no",
+                          f"{run.quasi_steady_speed / FPM_CLI:.1f}", f"{run.meter / LBF:.3f}")
+        console.print(table)
+        for model, events in sweep.thresholds().items():
+            parts = []
+            for event, bracket in events.items():
+                if bracket is None:
+                    parts.append(f"no {event} in the sweep")
+                elif bracket[0] is None:
+                    parts.append(f"{event} already at {bracket[1] / LBF:.3f} lbf")
+                else:
+                    parts.append(f"{event} between {bracket[0] / LBF:.3f} and {bracket[1] / LBF:.3f} lbf")
+            steady = sweep.steady.get(model)
+            if steady is not None:
+                stop = "" if steady.stop_weight is None else f", stop {steady.stop_weight / LBF:.3f} lbf"
+                parts.append(f"steady balance: slip {steady.slip_weight / LBF:.3f} lbf{stop}")
+            console.print(escape(f"{model}: " + "; ".join(parts)))
+
+
+FPM_CLI = 0.00508  # m/s per FPM (exact)
+
+
+@app.command("calibrate")
+def calibrate_command(
+    file: Path = typer.Argument(..., help="Scenario file, e.g. examples/ewl/startup.toml."),
+    fit: list[str] = typer.Option(..., "--fit", help="PATH=INITIAL:LOWER:UPPER, e.g. 'idler 9.band_brake.cof=0.4:0.05:1.5'; repeat."),
+    roller: str = typer.Option("idler 9", "--roller", help="The observed roller; it gets the cloth."),
+    slip_between: Optional[str] = typer.Option(None, "--slip-between", help="Weights without and with slip, e.g. '1.745 lbf:2.245 lbf'."),
+    stop_between: Optional[str] = typer.Option(None, "--stop-between", help="Weights without and with a stop, e.g. '2.245 lbf:2.569 lbf'."),
+    trace: Optional[Path] = typer.Option(None, "--trace", help="CSV of a measured speed trace of the roller to fit."),
+    time_column: str = typer.Option("time [s]", "--time-column", help="Time column of --trace."),
+    speed_column: str = typer.Option("speed [FPM]", "--speed-column", help="Speed column of --trace (unit in the name)."),
+    trace_weight: Optional[str] = typer.Option(None, "--trace-weight", help="Hanging weight of the trace, e.g. '2.245 lbf'."),
+    trace_sigma: str = typer.Option("2 fpm", "--trace-sigma", help="Noise of the trace's speeds."),
+    setting: list[str] = typer.Option([], "--set", help="PATH=VALUE fixed before fitting, e.g. 'idler 9.wrap=90 deg'; repeat."),
+    cloth_cof: float = typer.Option(0.4, "--cloth-cof", help="Cloth COF to start from (fit it with --fit)."),
+    cloth_wrap: str = typer.Option("180 deg", "--cloth-wrap", help="Cloth wrap (assumed 180 deg)."),
+    roughness: Optional[str] = typer.Option(None, "--roughness", help="Roller face Rq to start from (air entrainment in stick_slip)."),
+    cof: Optional[float] = typer.Option(None, "--cof", help="Web-roller COF of the roller (measured: 0.24 rusty EWL)."),
+    model: str = typer.Option("stick_slip", "--model", help="Slip model of the roller."),
+    method: str = typer.Option("steady", "--method", help="steady (capstan balance, fast) or simulate (bisection on full runs)."),
+    predict: list[str] = typer.Option([], "--predict", help="PATH=VALUE changed after the fit to predict the thresholds, e.g. 'idler 9.cof=0.12'."),
+    observed_slip: Optional[str] = typer.Option(None, "--observed-slip", help="Measured slip weight of the predicted case, to report the error."),
+    observed_stop: Optional[str] = typer.Option(None, "--observed-stop", help="Measured stop weight of the predicted case."),
+    validate: bool = typer.Option(False, "--validate", help="Check the fitted thresholds by bisection on full simulations."),
+    as_json: bool = typer.Option(False, "--json", help="Print the result as JSON (only JSON on stdout)."),
+) -> None:
+    """Fit parameters of a line to measured slip thresholds or speed traces (docs/experiments.md)."""
+    with reported_errors():
+        from .experiments import calibrate as C
+        from .experiments import parasitic as P
+        from .units import LBF, to_si
+
+        line, scenario = _load_for_experiment(file)
+        line = P.with_band_brake(line, roller, 0.0, cloth_cof=cloth_cof, cloth_wrap=to_si(cloth_wrap, "angle", "--cloth-wrap"),
+                                 cof=cof, roughness=to_si(roughness, "length", "--roughness") if roughness else None)
+        for item in setting:
+            path, (value,) = _path_value(item, "--set")
+            line = C.set_parameter(line, path, value)
+        parameters = []
+        for item in fit:
+            path, (initial, lower, upper) = _path_value(item, "--fit", bounds=True)
+            parameters.append(C.FitParameter(path, initial, lower, upper))
+        observations = []
+        for event, text in (("slip", slip_between), ("stop", stop_between)):
+            if text:
+                below, _, above = text.partition(":")
+                observations.append(C.ThresholdObservation(event, roller, to_si(below.strip(), "force", f"--{event}-between"),
+                                                           to_si(above.strip(), "force", f"--{event}-between")))
+        if trace is not None:
+            table = _csv_table(trace, [time_column, speed_column])
+            named = re.search(r"\[([^\]]+)\]\s*$", speed_column)
+            factor = to_si(f"1 {named.group(1)}", "speed", "--speed-column") if named else 1.0
+            settings = {f"{roller}.band_brake.weight": to_si(trace_weight, "force", "--trace-weight")} if trace_weight else {}
+            observations.append(C.TraceObservation(roller, table[time_column].to_numpy(), table[speed_column].to_numpy() * factor,
+                                                   to_si(trace_sigma, "speed", "--trace-sigma"), settings))
+        if not observations:
+            fail("give what to fit to: --slip-between, --stop-between and/or --trace")
+        result = C.calibrate(line, scenario, parameters, observations, model=model, method=method)
+        document: dict[str, Any] = {"file": str(file), **result.to_dict()}
+        if predict:
+            changes = dict(_path_value(item, "--predict") for item in predict)
+            changes = {k: v[0] for k, v in changes.items()}
+            events = [("slip", roller)] + ([("stop", roller)] if model == "stick_slip" else [])
+            predictions = result.predict(changes, events)
+            for p in predictions:
+                observed = observed_slip if p["event"] == "slip" else observed_stop
+                if observed:
+                    p["observed"] = to_si(observed, "force", f"--observed-{p['event']}")
+                    p["relative error"] = p["value"] / p["observed"] - 1.0
+            document["prediction"] = {"changes": changes, "thresholds": predictions}
+        if validate:
+            predictor = C.Predictor(scenario=scenario, model=model, method="simulate")
+            document["validation"] = [
+                {"event": t["event"], "steady": t["predicted"],
+                 "simulated between": list(predictor.bracket(result.line, t["event"], roller))}
+                for t in result.thresholds]
+        if as_json:
+            _print_json(document)
+            return
+        table = RichTable(title=f"calibration: {escape(str(file))} ({method}, {model})", title_justify="left")
+        for column in ("parameter", "fitted", "stderr", "feasible bracket"):
+            table.add_column(column, justify="left" if column == "parameter" else "right")
+        for path, value in result.parameters.items():
+            bracket = result.brackets.get(path)
+            table.add_row(escape(path), f"{value:.5g}", "-" if result.stderr[path] is None else f"{result.stderr[path]:.2g}",
+                          "-" if bracket is None else f"{bracket[0]:.4g} .. {bracket[1]:.4g}")
+        console.print(table)
+        for t in result.thresholds:
+            console.print(escape(f"{t['event']}: measured between {t['below'] / LBF:.3f} and {t['above'] / LBF:.3f} lbf, "
+                                 f"fitted {t['predicted'] / LBF:.3f} lbf ({'inside' if t['inside'] else 'OUTSIDE'})"))
+        console.print(escape(f"chi2 = {result.chi2:.3g} on {result.dof} degree(s) of freedom"))
+        for p in document.get("prediction", {}).get("thresholds", []):
+            line_text = f"predicted {p['event']}: {p['value'] / LBF:.3f} lbf"
+            if p["stderr"] is not None:
+                line_text += f" +/- {p['stderr'] / LBF:.3f}"
+            if p["feasible range"]:
+                line_text += f" (feasible {p['feasible range'][0] / LBF:.3f} .. {p['feasible range'][1] / LBF:.3f})"
+            if "observed" in p:
+                line_text += f"; measured {p['observed'] / LBF:.3f} lbf, error {100 * p['relative error']:+.1f} %"
+            console.print(escape(line_text))
+        for v in document.get("validation", []):
+            console.print(escape(f"validation, {v['event']}: steady {v['steady'] / LBF:.4f} lbf, full runs between "
+                                 f"{v['simulated between'][0] / LBF:.4f} and {v['simulated between'][1] / LBF:.4f} lbf"))
+        console.print(escape("note: " + C.UNCERTAINTY_NOTE))
+
+
 def main() -> None:  # pragma: no cover - console entry point alias
     """Run the command line (same as ``webline``)."""
     app()
 
 
-__all__ = ["app", "audit_command", "check", "cof", "draw", "line_report", "main", "run", "spindown"]
+__all__ = ["app", "audit_command", "calibrate_command", "check", "cof", "draw", "line_report", "main",
+           "parasitic_command", "run", "spindown"]

@@ -4,12 +4,17 @@
   (paper "Bearing Friction Experiment", physics-notes 5).
 * :mod:`~webline.experiments.cof`: web-roller coefficient of friction from capstan
   (belt) readings, R. J. Lynch's method (paper "Determining Coefficient of Friction").
+* :mod:`~webline.experiments.parasitic`: the parasitic-torque (hanging weight) sweep
+  of the EWL and the steady capstan thresholds (physics-notes 6).
+* :mod:`~webline.experiments.calibrate`: fit line parameters to measured thresholds
+  or traces, with uncertainties and feasible brackets.
 * :mod:`~webline.experiments.plots`: the paper's Figure 12 (data against the fits).
 
 Every entry point takes plain arrays or a table (DataFrame or CSV path with column
 names and units) and returns a dataclass with ``to_dict()`` for JSON.
 """
 
+from . import calibrate, parasitic
 from .cof import CapstanFrictionResult, capstan_friction, capstan_friction_table
 from .plots import plot_spindown
 from .spindown import (
@@ -23,7 +28,7 @@ from .spindown import (
 )
 
 __all__ = [
-    "CapstanFrictionResult", "SpinDownFit", "SpinDownResult", "SpinDownTrace",
+    "CapstanFrictionResult", "SpinDownFit", "calibrate", "parasitic", "SpinDownResult", "SpinDownTrace",
     "angular_speed_factor", "capstan_friction", "capstan_friction_table", "fit_spindown",
     "fit_spindown_table", "plot_spindown", "read_spindown_traces",
 ]
