@@ -233,7 +233,8 @@ class DaskExecutor:
     def map(self, plan: SweepPlan, chunks: list[tuple[int, list[int]]]) -> Iterator[ChunkOutput]:
         from dask.distributed import as_completed
 
-        plan_future = self.client.scatter(plan, broadcast=True)
+        # a fresh key per call (hash=False): releasing an earlier call's copy must not drop this one
+        plan_future = self.client.scatter(plan, broadcast=True, hash=False)
         futures = [self.client.submit(run_chunk, plan_future, index, ids, self.threads, pure=False)
                    for index, ids in chunks]
         for future in as_completed(futures):
