@@ -23,7 +23,7 @@ Why a simulation can honour it:
   incoming span (drag > 0) the lag raises it (safe: the run just above slips a little
   later); when it is the outgoing span (braking, deceleration) it lowers it, by
   1.9 % of T0 with 1 s rounding from 6 m/s. The deceleration case therefore uses
-  3 s rounding from 10 m/s and 0.5 m spans: 0.2 % of T0.
+  3 s rounding from 10 m/s and 0.5 m spans: 0.4 % of T0 (it slips 0.6 % early).
 - **Inertia of the ramp.** A ramp to a speed threshold adds ``J a / R`` to the drag;
   the ramps are slow enough (0.1 m/s^2) that the audit's critical speed at the ramp's
   acceleration lies within 1 % of the steady one, and at the target speed the
