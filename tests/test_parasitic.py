@@ -1,0 +1,130 @@
+"""The paper's parasitic-torque experiment on the EWL (physics-notes 6; paper Figures 9 to 15).
+
+One sweep of the paper's hanging weights (0, 1.745, 2.245, 2.569, 3.379 lbf) through the
+full 0 to 400 FPM start-up for the Whitworth, SFDR and stick/slip models is shared by
+the tests (15 runs at the engine's default 2 ms step, about 3 s), with the cloth and
+idler 9's roughness at their calibrated defaults.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from webline.cli import app
+from webline.examples.ewl import ewl_line, ewl_startup_scenario
+from webline.experiments import parasitic as P
+from webline.units import FPM, LBF
+
+
+@pytest.fixture(scope="module")
+def sweep():
+    return P.parasitic_sweep(ewl_line(), ewl_startup_scenario())
+
+
+def runs_of(sweep, model):
+    return {round(r.weight / LBF, 3): r for r in sweep.runs if r.model == model}
+
+
+def test_stick_slip_no_slip_at_low_weights_quasi_steady_slip_then_stop(sweep):
+    """Paper Figure 9: no slip up to 1.745 lbf; slip at 2.245 lbf with a quasi-steady speed
+    below the line's (the idler slows until the thinner air film at the lower mean speed
+    restores traction, physics-notes 4); at 2.569 and 3.379 lbf the idler stops."""
+    runs = runs_of(sweep, "stick_slip")
+    for weight in (0.0, 1.745):
+        assert not runs[weight].slipped and not runs[weight].stopped
+        # adhering: within 0.1 % of 400 FPM (the span strains differ by a few 1e-4)
+        assert runs[weight].quasi_steady_speed == pytest.approx(400 * FPM, rel=1e-3)
+    slipping = runs[2.245]
+    assert slipping.slipped and not slipping.stopped
+    assert 100 * FPM < slipping.quasi_steady_speed < 390 * FPM
+    for weight in (2.569, 3.379):
+        assert runs[weight].stopped
+        assert runs[weight].quasi_steady_speed == 0.0  # the cloth holds a stopped idler exactly
+
+
+def test_whitworth_loses_little_speed_where_sfdr_and_stick_slip_lose_much(sweep):
+    """Paper Figures 13 and 14: at the heaviest weight the Whitworth model's idler drops
+    less than the paper's 50 FPM, while SFDR slows it by more than 150 FPM and the
+    stick/slip model stops it (as the experiment did). Same ordering at 2.569 lbf."""
+    whitworth, sfdr, stick = (runs_of(sweep, m) for m in ("whitworth", "sfdr", "stick_slip"))
+    for weight in (2.569, 3.379):
+        assert whitworth[weight].slipped and sfdr[weight].slipped and stick[weight].slipped
+        loss = {name: 400 * FPM - runs[weight].quasi_steady_speed
+                for name, runs in (("whitworth", whitworth), ("sfdr", sfdr), ("stick", stick))}
+        assert loss["whitworth"] < loss["sfdr"] < loss["stick"]
+    assert 400 * FPM - whitworth[3.379].quasi_steady_speed < 50 * FPM
+    assert 400 * FPM - sfdr[3.379].quasi_steady_speed > 150 * FPM
+    assert stick[3.379].stopped and not whitworth[3.379].stopped and not sfdr[3.379].stopped
+
+
+def test_meter_reads_weight_times_cloth_capstan_while_turning(sweep):
+    """While idler 9 turns the meter reads W e^{mu_c theta_c} (band brake, physics-notes 6):
+    1e-12 relative (the same product, the hold's mean of a constant)."""
+    capstan = math.exp(P.default("cloth cof") * P.default("cloth wrap"))
+    for run in sweep.runs:
+        if not run.stopped and run.weight > 0:
+            assert run.meter == pytest.approx(run.weight * capstan, rel=1e-12)
+
+
+def test_steady_balance_matches_the_full_simulation():
+    """The steady capstan balance (what the calibration iterates on) against bisection on
+    full start-ups, with air entrainment at the calibrated roughness (slip then starts
+    near top speed, where the balance is taken): the slip and stop weights agree within
+    0.3 % (the balance ignores the small tension and speed transients of the run), and
+    the quasi-steady speed at 2.245 lbf within 2 FPM."""
+    line = ewl_line()
+    scenario = ewl_startup_scenario()
+    braked = P.with_band_brake(line, "idler 9", 0.0, roughness=P.default("roller roughness"))
+    steady = P.steady_thresholds(braked, "idler 9", 400 * FPM, scenario=scenario)
+    for event, predicted in (("slip", steady.slip_weight), ("stop", steady.stop_weight)):
+        low, high = P.simulated_threshold(braked, scenario, "idler 9", event, low=1.5 * LBF, high=3.0 * LBF,
+                                          tolerance=0.004 * LBF)
+        assert predicted == pytest.approx(0.5 * (low + high), rel=3e-3), event
+    _, run, _ = P.run_once(braked, scenario, "idler 9", "stick_slip", 2.245 * LBF)
+    speed = P.steady_slip_speed(braked, "idler 9", 400 * FPM, 2.245 * LBF, scenario=scenario)
+    assert run.quasi_steady_speed == pytest.approx(speed, abs=2 * FPM)
+
+
+def test_whitworth_onset_is_the_dry_capstan_limit():
+    """Whitworth and SFDR slip (criterion {13}, dry mu) when the cloth's drag plus the
+    bearing reaches R t_8 (e^{mu theta} - 1): W = (R t_8 (e^{mu theta} - 1) - M_c - B omega)
+    / (R (e^{mu_c theta_c} - 1)), computed here by hand (1e-9: one root solve)."""
+    braked = P.with_band_brake(ewl_line(), "idler 9", 0.0)
+    idler = braked.element("idler 9")
+    scenario = ewl_startup_scenario()
+    t8 = P.slack_side_tension(braked, "idler 9", 400 * FPM, scenario)
+    omega = 400 * FPM / idler.radius
+    torque = idler.radius * t8 * (math.exp(idler.cof * idler.wrap) - 1) - idler.bearing.coulomb - idler.bearing.viscous * omega
+    expected = torque / (idler.radius * (idler.band_brake.capstan - 1))
+    found = P.steady_thresholds(braked, "idler 9", 400 * FPM, model="whitworth", scenario=scenario)
+    assert found.slip_weight == pytest.approx(expected, rel=1e-9)
+    assert found.stop_weight is None
+
+
+def test_experiment_parasitic_command_json_and_files(tmp_path):
+    """`webline experiment parasitic FILE --json -o DIR` prints only JSON (runs and
+    thresholds) and writes one plot per model, the table and the traces."""
+    result = CliRunner().invoke(app, ["experiment", "parasitic", "examples/ewl/startup.toml", "--weights",
+                                      "0, 2.245, 2.569 lbf", "--models", "sfdr,stick_slip", "--json",
+                                      "-o", str(tmp_path)])
+    assert result.exit_code == 0, result.output
+    document = json.loads(result.stdout)
+    assert [r["weight [lbf]"] for r in document["runs"]] == pytest.approx([0, 2.245, 2.569] * 2)
+    assert document["thresholds"]["stick_slip"]["stop between [lbf]"] == pytest.approx([2.245, 2.569])
+    for name in ("parasitic_sfdr.png", "parasitic_stick_slip.png", "parasitic_table.csv", "parasitic_traces.csv"):
+        assert (tmp_path / name).stat().st_size > 0
+
+
+def test_experiment_parasitic_command_rejects_bad_input():
+    """Mixed units in --weights and an unknown slip model each end in one error line."""
+    runner = CliRunner()
+    mixed = runner.invoke(app, ["experiment", "parasitic", "examples/ewl/startup.toml", "--weights", "1 lbf, 2 N"])
+    assert mixed.exit_code == 1 and "one unit" in mixed.output
+    unknown = runner.invoke(app, ["experiment", "parasitic", "examples/ewl/startup.toml", "--weights", "1 lbf",
+                                  "--models", "whitwort"])
+    assert unknown.exit_code == 1 and "whitworth" in unknown.output
