@@ -418,12 +418,12 @@ def calibrate(line: Line, scenario: Scenario, parameters: Sequence[FitParameter]
     fit = least_squares(residuals, u0, bounds=(0.0, 1.0), diff_step=diff_step, x_scale=1.0,
                         xtol=1e-12 if smooth else 1e-6, ftol=1e-12 if smooth else 1e-8, gtol=1e-12 if smooth else 1e-8)
     values = values_of(fit.x)
-    jac = fit.jac / span[None, :]
     covariance = correlation = None
     stderr = {path: None for path in paths}
-    jtj = jac.T @ jac
-    if np.linalg.matrix_rank(jtj, tol=1e-10 * max(np.abs(jtj).max(), 1e-300)) == len(paths):
-        covariance = np.linalg.inv(jtj)
+    # identifiability in the normalised coordinates (parameters of very different sizes)
+    jtj = fit.jac.T @ fit.jac
+    if np.linalg.matrix_rank(fit.jac, tol=1e-8 * max(np.abs(fit.jac).max(), 1e-300)) == len(paths):
+        covariance = np.linalg.inv(jtj) * np.outer(span, span)
         sd = np.sqrt(np.diag(covariance))
         stderr = {path: float(s) for path, s in zip(paths, sd)}
         correlation = covariance / np.outer(sd, sd)
