@@ -32,7 +32,7 @@ def band_brake_drag(i, t, sense, ri, rp):
     return weight * (1.0 - 1.0 / capstan)
 
 
-@numba.njit(cache=True, error_model="numpy", inline="always")
+@numba.njit(cache=True, error_model="numpy")
 def running_friction(i, t, omega, sense, ri, rp):
     """Magnitude of the friction torque opposing a roller turning at ``omega`` in
     direction ``sense`` [N m]: Coulomb, or the Stribeck curve

@@ -67,6 +67,64 @@ def speed_loop_current(i, error, integral, feedforward, rp):
     return command, True
 
 
+@numba.njit(cache=True, error_model="numpy")
+def slip_fluxes(y, ri, rp, si, sp, ro, so, slip_mode):
+    """Web flux and speeds over rollers whose web moves independently of them.
+
+    Dwivedula-Pagilla rollers in slip take the web speed of {2}; regularized rollers
+    the web-on-the-arc state (always); slipping stick/slip rollers the flux that holds
+    their capstan constraint (jointly for neighbours), the web arriving at
+    ``q/(1 - e_in)`` and leaving at ``q/(1 - e_out)`` (the arc stretches it).
+
+    Kept out of line (not inlined) so that the adhesion hot loop stays small.
+    """
+    n_r = ri.shape[0]
+    for i in range(1, n_r - 1):
+        model = ri[i, RI_SLIP_MODEL]
+        web_speed = 0.0
+        if model == SLIP_DWIVEDULA_PAGILLA and slip_mode[i] != 0:
+            web_speed = dwivedula_pagilla_web_speed(
+                i, ro[i, RO_SPEED], y[si[i - 1, SI_TENSION]], y[si[i, SI_TENSION]], rp)
+        elif model == SLIP_REGULARIZED:
+            web_speed = y[ri[i, RI_WEB_SPEED]]
+        else:
+            continue
+        ro[i, RO_WEB_SPEED] = web_speed
+        ro[i, RO_FLUX] = web_speed * (1.0 - so[i - 1, SO_STRAIN])
+        ro[i, RO_WEB_SPEED_OUT] = ro[i, RO_FLUX] / (1.0 - so[i, SO_STRAIN])
+    solve_slip_fluxes(ri, rp, sp, ro, so, slip_mode)
+    for i in range(1, n_r - 1):
+        if ri[i, RI_SLIP_MODEL] == SLIP_STICK_SLIP and slip_mode[i] != 0:
+            ro[i, RO_WEB_SPEED] = ro[i, RO_FLUX] / (1.0 - so[i - 1, SO_STRAIN])
+            ro[i, RO_WEB_SPEED_OUT] = ro[i, RO_FLUX] / (1.0 - so[i, SO_STRAIN])
+
+
+@numba.njit(cache=True, error_model="numpy")
+def slipping_friction_force(i, t_in, t_out, y, dy, ri, rp, ro, slip_mode):
+    """Friction force the web exerts on a slipping (or regularized) roller's surface [N],
+    and the rates of its sliding distance, friction energy and arc web speed.
+
+    On a slipping roller ``t_out - t_in`` is exact for a massless web on the arc
+    (physics-notes 4); SFDR drives it by ``Ind mu_d F_n`` instead (paper {17}); the
+    regularized model by its tanh capstan traction, the arc web obeying
+    ``m dw/dt = t_out - t_in - traction``.
+    """
+    model = ri[i, RI_SLIP_MODEL]
+    slip_velocity = ro[i, RO_WEB_SPEED] - ro[i, RO_SPEED]
+    friction_force = t_out - t_in
+    if model == SLIP_SFDR or (model == SLIP_STICK_SLIP and ri[i, RI_SFDR_TORQUE] != 0):
+        normal, _, _ = web_force_on_roller(i, t_in, t_out, rp)
+        friction_force = slip_mode[i] * rp[i, RP_MU_KINETIC] * normal
+    elif model == SLIP_REGULARIZED:
+        friction_force = regularized_traction(i, slip_velocity, t_in, rp)
+        dy[ri[i, RI_WEB_SPEED]] = (t_out - t_in - friction_force) * rp[i, RP_INV_ARC_MASS]
+    k_slide = ri[i, RI_SLIDE]
+    if k_slide >= 0:
+        dy[k_slide] = abs(slip_velocity)
+        dy[ri[i, RI_ENERGY]] = abs(friction_force * slip_velocity)
+    return friction_force
+
+
 @numba.njit(cache=True, error_model="numpy", inline="always")
 def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so):
     """Evaluate dy/dt at (t, y) given the line speed and acceleration at t.
@@ -129,27 +187,7 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
             strain_up = so[i, SO_STRAIN]
     any_slip = gp[GP_ANY_SLIP] != 0.0
     if any_slip:
-        # Rollers whose web speed comes from their own law: Dwivedula-Pagilla {2} in
-        # slip, and the regularized model's web-on-the-arc state (always).
-        for i in range(1, n_r - 1):
-            model = ri[i, RI_SLIP_MODEL]
-            web_speed = 0.0
-            if model == SLIP_DWIVEDULA_PAGILLA and slip_mode[i] != 0:
-                web_speed = dwivedula_pagilla_web_speed(
-                    i, ro[i, RO_SPEED], y[si[i - 1, SI_TENSION]], y[si[i, SI_TENSION]], rp)
-            elif model == SLIP_REGULARIZED:
-                web_speed = y[ri[i, RI_WEB_SPEED]]
-            else:
-                continue
-            ro[i, RO_WEB_SPEED] = web_speed
-            ro[i, RO_FLUX] = web_speed * (1.0 - so[i - 1, SO_STRAIN])
-            ro[i, RO_WEB_SPEED_OUT] = ro[i, RO_FLUX] / (1.0 - so[i, SO_STRAIN])
-        solve_slip_fluxes(ri, rp, sp, ro, so, slip_mode)
-        for i in range(1, n_r - 1):
-            if ri[i, RI_SLIP_MODEL] == SLIP_STICK_SLIP and slip_mode[i] != 0:
-                # the web arrives at q/(1 - e_in) and leaves at q/(1 - e_out): the arc stretches it
-                ro[i, RO_WEB_SPEED] = ro[i, RO_FLUX] / (1.0 - so[i - 1, SO_STRAIN])
-                ro[i, RO_WEB_SPEED_OUT] = ro[i, RO_FLUX] / (1.0 - so[i, SO_STRAIN])
+        slip_fluxes(y, ri, rp, si, sp, ro, so, slip_mode)
 
     # Span tensions, paper {5} / {9} / {10} in flux form (physics-notes 7).
     for k in range(n_s):
@@ -184,19 +222,7 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
         # Ind mu_d F_n R instead (paper {17}).
         friction_force = t_out - t_in
         if any_slip and (slip_mode[i] != 0 or ri[i, RI_WEB_SPEED] >= 0):
-            model = ri[i, RI_SLIP_MODEL]
-            slip_velocity = ro[i, RO_WEB_SPEED] - ro[i, RO_SPEED]
-            if model == SLIP_SFDR or (model == SLIP_STICK_SLIP and ri[i, RI_SFDR_TORQUE] != 0):
-                normal, _, _ = web_force_on_roller(i, t_in, t_out, rp)
-                friction_force = slip_mode[i] * rp[i, RP_MU_KINETIC] * normal
-            elif model == SLIP_REGULARIZED:
-                # the web on the arc: m dw/dt = t_out - t_in - traction; the roller gets the traction
-                friction_force = regularized_traction(i, slip_velocity, t_in, rp)
-                dy[ri[i, RI_WEB_SPEED]] = (t_out - t_in - friction_force) * rp[i, RP_INV_ARC_MASS]
-            k_slide = ri[i, RI_SLIDE]
-            if k_slide >= 0:
-                dy[k_slide] = abs(slip_velocity)
-                dy[ri[i, RI_ENERGY]] = abs(friction_force * slip_velocity)
+            friction_force = slipping_friction_force(i, t_in, t_out, y, dy, ri, rp, ro, slip_mode)
         torque = radius * friction_force - rp[i, RP_VISCOUS] * omega
         if has_disturbances:
             for d in range(di.shape[0]):
@@ -206,8 +232,9 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
         if control == CTRL_NONE:
             ro[i, RO_TORQUE] = torque
             if stuck[i] == 0:
-                friction = running_friction(i, t, omega, direction[i], ri, rp)
-                dy[k_omega] = (torque - friction * direction[i]) * rp[i, RP_INV_INERTIA]
+                if direction[i] != 0.0:  # only rollers with Coulomb-type friction get a direction
+                    torque -= running_friction(i, t, omega, direction[i], ri, rp) * direction[i]
+                dy[k_omega] = torque * rp[i, RP_INV_INERTIA]
         else:
             speed = ro[i, RO_SPEED]
             inverse_inertia = roller_inverse_inertia(i, radius, rp)
@@ -246,8 +273,9 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
             if control == CTRL_IDEAL:
                 dy[k_omega] = rp[i, RP_SPEED_RATIO] * a_line / radius
             elif stuck[i] == 0:
-                friction = running_friction(i, t, omega, direction[i], ri, rp)
-                dy[k_omega] = (torque - friction * direction[i]) * inverse_inertia
+                if direction[i] != 0.0:
+                    torque -= running_friction(i, t, omega, direction[i], ri, rp) * direction[i]
+                dy[k_omega] = torque * inverse_inertia
 
             k_radius = ri[i, RI_RADIUS]
             if k_radius >= 0:
