@@ -160,3 +160,19 @@ def test_air_entrainment_cof_matches_the_air_module_and_lowers_the_slip_threshol
     assert np.allclose(wet.effective_cof("idler 1")[stick], expected_mu[stick], rtol=1e-12, atol=0)
     assert np.allclose(wet.film_height("idler 1")[~stick][1:], film[~stick][1:], rtol=1e-6, atol=0)
     assert wet.effective_cof("idler 1")[1] == pytest.approx(mu / 2, rel=0.1)
+
+
+def test_air_entrainment_leaves_rollers_without_roughness_dry_and_rejects_a_line_with_none():
+    """Air entrainment acts only where a roughness is given (the OSU rule needs sigma);
+    asking for it on a line where it reaches no roller is an error naming the field."""
+    line = braked_idler_line(0.24)  # no roughness anywhere
+    scenario = Scenario(profile=SpeedProfile([(0.0, V)]), duration=0.1, control=ideal_control(),
+                        initial_tension=T0, slip_model="stick_slip", air_entrainment=True)
+    with pytest.raises(LineDefinitionError, match="air_entrainment"):
+        simulate(line, scenario)
+    two = braked_idler_line(0.24, n_idlers=2)
+    elements = [Idler(name="idler 1", radius=R, inertia=3.5e-3, wrap=math.pi / 2, cof=0.24, roughness=1e-6,
+                      bearing=e.bearing) if e.name == "idler 1" else e for e in two.elements]
+    result = simulate(type(two)(web=two.web, elements=elements), scenario)
+    assert result.film_height("idler 1")[-1] > 0 and result.film_height("idler 2")[-1] == 0
+    assert result.effective_cof("idler 1")[-1] < 0.24

@@ -182,14 +182,11 @@ def _compile_contact(i, roller, n_r, line, scenario, slip_codes, ri, rp, new_sta
         if roller.cof_decay_speed is not None:
             rp[i, K.RP_COF_DECAY_SPEED] = roller.cof_decay_speed
             ri[i, K.RI_VARIABLE_COF] = 1
-        if scenario.air_entrainment:
-            sigma = math.hypot(line.web.roughness, roller.roughness)
-            if sigma <= 0.0:
-                raise LineDefinitionError(
-                    roller.name, "roughness",
-                    "air entrainment needs a surface roughness (Rq) of the roller or the web: "
-                    "with perfectly smooth surfaces any air film lifts the web off", roller.roughness,
-                )
+        sigma = math.hypot(line.web.roughness, roller.roughness)
+        # A roller with no roughness given (neither its own nor the web's) stays dry: the
+        # OSU rule needs sigma, and a perfectly smooth pair would lose all traction to
+        # any film. compile_line rejects air entrainment that reaches no roller at all.
+        if scenario.air_entrainment and sigma > 0.0:
             # h0 = 0.643 R (12 mu_air U / T_w)^(2/3), T_w = t / width  (physics-notes 4)
             rp[i, K.RP_AIR_FILM_COEF] = (
                 0.643 * roller.radius * (12.0 * scenario.air_viscosity * line.web.width) ** (2.0 / 3.0)
@@ -350,6 +347,12 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
     gp[K.GP_INFLOW] = new_state(rollers[0].name, "web paid out", 0.0)
     gp[K.GP_OUTFLOW] = new_state(rollers[-1].name, "web taken up", 0.0)
     gp[K.GP_ANY_SLIP] = float(np.any(ri[:, K.RI_SLIP_MODEL] != K.SLIP_NONE))
+    if scenario.air_entrainment and not np.any(rp[:, K.RP_AIR_FILM_COEF] > 0.0):
+        raise LineDefinitionError(
+            "scenario", "air_entrainment",
+            "reaches no roller: it acts on stick_slip rollers with a roughness (Rq) of their "
+            "own or of the web; give one, or turn air entrainment off", True,
+        )
 
     di = np.zeros((len(scenario.disturbances), K.N_DI), dtype=np.int64)
     df = np.zeros((len(scenario.disturbances), K.N_DF))

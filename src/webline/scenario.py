@@ -119,8 +119,9 @@ class Scenario:
         closer to true stick and the stiffer (the default step shrinks with it).
         Default 0.01 m/s (assumed: a cross-check setting, not a material property).
     air_entrainment : bool
-        Reduce the ``stick_slip`` model's COF by the air film (physics-notes 4):
-        needs the web's and/or the roller's roughness.
+        Reduce the ``stick_slip`` model's COF by the air film (physics-notes 4) on
+        every ``stick_slip`` roller with a roughness (its own or the web's); rollers
+        with neither stay dry. An error if it reaches no roller.
     air_viscosity : float
         [Pa s]; default 1.81e-5 (air at 20 degC, physics-notes 7).
     name : str
