@@ -15,8 +15,6 @@ from .profile import SpeedProfile
 
 #: Slip models the engine runs (docs/models.md).
 SLIP_MODELS = ("none", "whitworth", "sfdr", "stick_slip", "dwivedula_pagilla", "regularized")
-#: Slip models of the specification not implemented yet.
-PLANNED_SLIP_MODELS: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -170,12 +168,8 @@ class Scenario:
         for where, model in [("slip_model", self.slip_model)] + [
             (f"slip_models.{name}", model) for name, model in self.slip_models.items()
         ]:
-            if model in PLANNED_SLIP_MODELS:
-                raise LineDefinitionError(
-                    "scenario", where, f"'{model}' is not implemented yet; use one of {sorted(SLIP_MODELS)}", model
-                )
             if model not in SLIP_MODELS:
-                close = difflib.get_close_matches(str(model), list(SLIP_MODELS) + list(PLANNED_SLIP_MODELS), n=1)
+                close = difflib.get_close_matches(str(model), list(SLIP_MODELS), n=1)
                 hint = f" (did you mean '{close[0]}'?)" if close else ""
                 raise LineDefinitionError(
                     "scenario", where, f"must be one of {sorted(SLIP_MODELS)}{hint}", model
