@@ -89,22 +89,14 @@ def test_disturbance_rate_with_units(tmp_path):
 def test_slip_model_parameters_load(tmp_path):
     """The Scenario's slip parameters are reachable from the file, with units: the regularized
     model's velocity scale, air entrainment and the air's viscosity, and the Dwivedula-Pagilla
-    constants p and b."""
-    fields = {f.name for f in dataclasses.fields(Scenario)}
-    top = []
-    if "regularized_speed" in fields:
-        top.append('regularized_speed = "2 fpm"')
-    if "air_viscosity" in fields:
-        top += ["air_entrainment = true", 'air_viscosity = "1.8e-5 Pa s"']
-    if not top and "dwivedula_pagilla" not in fields:
-        pytest.skip("this Scenario has no slip-model parameters")
-    _, scenario = scenario_with(tmp_path, *top, tables=dp_tables())
-    if "regularized_speed" in fields:
-        assert scenario.regularized_speed == 2 * FPM
-    if "air_viscosity" in fields:
-        assert scenario.air_entrainment is True and scenario.air_viscosity == 1.8e-5
-    if "dwivedula_pagilla" in fields:
-        assert scenario.dwivedula_pagilla == scenario_module.DwivedulaPagilla(p=0.5, b=2000.0)
+    constants p and b. (Air entrainment needs a roughness on some slipping roller: idler 2 has one.)"""
+    top = ['slip_model = "stick_slip"', 'regularized_speed = "2 fpm"', "air_entrainment = true",
+           'air_viscosity = "1.8e-5 Pa s"']
+    rough = edit(SLIP_LINE, "kinetic_cof = 0.2\n", 'kinetic_cof = 0.2\nroughness = "0.4 um"\n')
+    _, scenario = scenario_with(tmp_path, *top, tables=dp_tables(), line=rough)
+    assert scenario.regularized_speed == 2 * FPM
+    assert scenario.air_entrainment is True and scenario.air_viscosity == 1.8e-5
+    assert scenario.dwivedula_pagilla == scenario_module.DwivedulaPagilla(p=0.5, b=2000.0)
 
 
 def test_roller_slip_inputs_load(tmp_path):
