@@ -53,6 +53,22 @@ def _failure_element(compiled: CompiledLine, status: int, index: int) -> str:
     return compiled.roller_names[index]
 
 
+def failure_message(compiled: CompiledLine, status: int, step: int, element_index: int, dt: float,
+                    max_dt: float | None) -> str:
+    """What went wrong, when, where, and what to try: the message of a failed run."""
+    element = _failure_element(compiled, status, element_index)
+    t_fail = step * dt
+    step_hint = f"try a smaller step, e.g. dt = {dt / 4:.3g} s"
+    if max_dt is not None:
+        step_hint += f" (estimated stability limit {max_dt:.3g} s)"
+    if status in (K.STATUS_NOT_FINITE, K.STATUS_RUNAWAY_TENSION, K.STATUS_RUNAWAY_SPEED):
+        hint = f"{step_hint}, or check this element's parameters"
+    else:
+        hint = (f"check the controller set points, the profile and this element's parameters; "
+                f"if the run oscillated before failing, {step_hint}")
+    return f"simulation stopped at t = {t_fail:.6g} s at '{element}': {_FAILURES[status]}; {hint}"
+
+
 def simulate(line: Line, scenario: Scenario, *, check_stability: bool = True) -> Result:
     """Simulate ``scenario`` on ``line`` with the compiled fixed-step RK4 engine.
 
@@ -111,17 +127,7 @@ def simulate(line: Line, scenario: Scenario, *, check_stability: bool = True) ->
     if status != K.STATUS_OK:
         element = _failure_element(compiled, int(status), int(element_index))
         t_fail = failed_step * dt
-        step_hint = f"try a smaller step, e.g. dt = {dt / 4:.3g} s"
-        if max_dt is not None:
-            step_hint += f" (estimated stability limit {max_dt:.3g} s)"
-        if status in (K.STATUS_NOT_FINITE, K.STATUS_RUNAWAY_TENSION, K.STATUS_RUNAWAY_SPEED):
-            hint = f"{step_hint}, or check this element's parameters"
-        else:
-            hint = (f"check the controller set points, the profile and this element's parameters; "
-                    f"if the run oscillated before failing, {step_hint}")
         stats.status = "failed"
-        stats.message = (
-            f"simulation stopped at t = {t_fail:.6g} s at '{element}': {_FAILURES[int(status)]}; {hint}"
-        )
+        stats.message = failure_message(compiled, int(status), int(failed_step), int(element_index), dt, max_dt)
         raise SimulationError(stats.message, time=t_fail, element=element, partial=result)
     return result

@@ -18,7 +18,8 @@ from ..compile import CompiledLine, compile_line
 from ..kernel import layout as K
 from ..line import Line
 from ..scenario import Scenario
-from ..simulate import _FAILURES, MAX_SLIP_EVENTS, _failure_element, choose_step
+from ..simulate import MAX_SLIP_EVENTS, choose_step
+from ..simulate import failure_message as simulate_failure_message
 from .batch import N_OC, N_RF, N_SF, run_batch
 
 
@@ -50,18 +51,8 @@ def prepare(line: Line, scenario: Scenario) -> Prepared:
 
 def failure_message(prepared: Prepared, status: int, step: int, index: int) -> str:
     """The message :func:`webline.simulate` raises for this failure, word for word."""
-    element = _failure_element(prepared.compiled, int(status), int(index))
-    dt, max_dt = prepared.dt, prepared.max_dt
-    t_fail = step * dt
-    step_hint = f"try a smaller step, e.g. dt = {dt / 4:.3g} s"
-    if max_dt is not None:
-        step_hint += f" (estimated stability limit {max_dt:.3g} s)"
-    if status in (K.STATUS_NOT_FINITE, K.STATUS_RUNAWAY_TENSION, K.STATUS_RUNAWAY_SPEED):
-        hint = f"{step_hint}, or check this element's parameters"
-    else:
-        hint = (f"check the controller set points, the profile and this element's parameters; "
-                f"if the run oscillated before failing, {step_hint}")
-    return f"simulation stopped at t = {t_fail:.6g} s at '{element}': {_FAILURES[int(status)]}; {hint}"
+    return simulate_failure_message(prepared.compiled, int(status), int(step), int(index), prepared.dt,
+                                    prepared.max_dt)
 
 
 def run_prepared(items: list[Prepared], threads: int | None = None) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
