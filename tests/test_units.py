@@ -98,3 +98,67 @@ def test_force_per_width_is_not_a_force():
     """'2 pli' is refused where a plain force (not a tension) is expected, such as EA."""
     with pytest.raises(UnitError, match="force per width"):
         to_si("2 pli", "force", "span.EA")
+
+
+# -- the dimensions of the slip inputs (torque rate, angular speed, force per speed, viscosity) --
+
+@pytest.mark.parametrize(
+    ("text", "dimension", "si"),
+    [
+        ("1 N m/s", "torque rate", 1.0),
+        ("1 lbf in/s", "torque rate", float(Fraction("4.4482216152605") * Fraction("0.0254"))),  # 0.11298482902761670
+        ("1 rad/s", "angular speed", 1.0),
+        ("1 rpm", "angular speed", 2 * math.pi / 60),     # 2 pi / 60 rad/s; 2 pi is exact in binary
+        ("1 revolution/minute", "angular speed", 2 * math.pi / 60),
+        ("1 deg/s", "angular speed", math.pi / 180),
+        ("1 N s/m", "force per speed", 1.0),
+        ("1 lbf/fpm", "force per speed", float(Fraction("4.4482216152605") / (Fraction("0.3048") / 60))),
+        ("1 Pa s", "viscosity", 1.0),
+        ("1 cP", "viscosity", 1e-3),                      # centipoise: 0.01 x 0.1 Pa s, exact
+        ("1 P", "viscosity", 0.1),
+    ],
+)
+def test_slip_input_dimensions_are_exact(text, dimension, si):
+    """The four dimensions of the slip inputs live in webline.units with exact factors: one unit
+    converts to its SI definition rounded once (==, no tolerance)."""
+    assert to_si(text, dimension) == si
+
+
+def test_slip_input_dimensions_are_registered_without_the_file_schema():
+    """webline.units lists the four dimensions itself (no import of webline.files needed), with
+    the SI unit a bare number is read in."""
+    import subprocess
+    import sys
+
+    code = ("import sys; from webline.units import DIMENSIONS, to_si; "
+            "assert 'webline.files' not in sys.modules; "
+            "print([DIMENSIONS[d].si_unit for d in ('torque rate', 'angular speed', 'force per speed', 'viscosity')]); "
+            "print(to_si('0.02 N m/s', 'torque rate'), to_si('200 rpm', 'angular speed'))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split("\n")
+    assert out[0] == "['N m/s', 'rad/s', 'N s/m', 'Pa s']"
+    assert out[1] == f"{0.02} {200 * (2 * math.pi / 60)}"
+
+
+@pytest.mark.parametrize(("text", "dimension", "name"), [
+    ("0.02 N m", "torque rate", "a torque"),
+    ("20 rad", "angular speed", "dimensionless"),
+    ("2000 N", "force per speed", "a force"),
+    ("1.8e-5 Pa", "viscosity", "a modulus"),
+    ("3 N m/s", "torque", "a torque rate"),
+])
+def test_slip_input_dimensions_are_checked(text, dimension, name):
+    """A value of another dimension is refused, naming what it is and what the field expects."""
+    with pytest.raises(UnitError) as info:
+        to_si(text, dimension, "field")
+    article = "an" if dimension[0] in "aeiou" else "a"
+    assert name in str(info.value) and f"this field is {article} {dimension}" in str(info.value)
+
+
+def test_a_weight_given_as_a_mass_says_to_use_pound_force():
+    """'2.245 lb' is pint's pound mass: a force field refuses it and suggests '2.245 lbf'."""
+    with pytest.raises(UnitError) as info:
+        to_si("2.245 lb", "force", "band_brake.weight")
+    message = str(info.value)
+    assert "'2.245 lb' is a mass, but this field is a force" in message
+    assert "'2.245 lbf'" in message and "pound-force" in message
+    assert to_si("2.245 lbf", "force") == 2.245 * 4.4482216152605

@@ -77,6 +77,7 @@ EXACT_SI_FACTORS: dict[str, Fraction] = {
     "pascal": Fraction(1),
     "pound_force_per_square_inch": Fraction("4.4482216152605") / Fraction("0.0254") ** 2,
     "bar": Fraction(10**5),
+    "poise": Fraction(1, 10),  # 1 P = 0.1 Pa s (CGS; "cP" with the prefix applied exactly)
     "joule": Fraction(1),
     "watt": Fraction(1),
     "ampere": Fraction(1),
@@ -159,6 +160,11 @@ DIMENSIONS: dict[str, Dimension] = {d.name: d for d in (
     Dimension("current per length", "A/m", "[current] / [length]", "'30 A/m'"),
     Dimension("speed per angle", "m/s/rad", "[length] / [time]", "'0.6 m/s/rad'"),
     Dimension("speed per angle time", "m/s^2/rad", "[length] / [time] ** 2", "'0.2 m/s^2/rad'"),
+    # slip inputs: a disturbance's torque rate, a Stribeck speed, paper {2}'s b, the air film
+    Dimension("torque rate", "N m/s", "[force] * [length] / [time]", "'0.02 N m/s' or '0.2 lbf in/s'"),
+    Dimension("angular speed", "rad/s", "1 / [time]", "'20 rad/s' or '200 rpm'"),
+    Dimension("force per speed", "N s/m", "[force] * [time] / [length]", "'2000 N s/m' or '10 lbf/fpm'"),
+    Dimension("viscosity", "Pa s", "[force] * [time] / [length] ** 2", "'1.81e-5 Pa s' or '0.0181 cP'"),
 )}
 
 
@@ -201,7 +207,8 @@ def _exact_factor(unit_name: str) -> Fraction:
 def _dimension_name(dimensionality) -> str:
     """A readable name for a pint dimensionality ("a force", "a speed")."""
     for candidate in ("length", "speed", "time", "force", "force per width", "torque", "inertia",
-                      "mass", "modulus", "current", "rotational damping", "density", "acceleration"):
+                      "mass", "modulus", "current", "rotational damping", "density", "acceleration",
+                      "torque rate", "angular speed", "force per speed", "viscosity"):
         if dimensionality == _dimensionality(DIMENSIONS[candidate].dimensionality):
             return f"a {candidate}"
     if not dimensionality:
@@ -301,7 +308,23 @@ def to_si(value: Any, dimension: str, where: str = "", *, width: float | None = 
         if width is None:
             raise UnitError(where, f"{value!r} is a tension per width; the web width is needed to convert it")
         return si * width
-    raise UnitError(where, f"{value!r} is {_dimension_name(found)}, but this field is {expected}")
+    hint = ""
+    if spec.dimensionality == "[force]" and found == _dimensionality("[mass]"):
+        # "2.245 lb" for a hanging weight: pint's lb is the pound mass
+        hint = ("; a weight here is a force: write it in pound-force or newtons, e.g. "
+                f"{_as_force(value)!r}, not lb (the pound mass)")
+    raise UnitError(where, f"{value!r} is {_dimension_name(found)}, but this field is {expected}{hint}")
+
+
+def _as_force(text: str) -> str:
+    """A mass string as the force a user probably meant ("2.245 lb" -> "2.245 lbf")."""
+    number, _, unit = text.strip().partition(" ")
+    unit = unit.strip()
+    if unit in ("lb", "lbs", "pound", "pounds", "lbm"):
+        return f"{number} lbf"
+    if unit in ("kg", "kilogram", "kilograms"):
+        return f"{number} kgf"
+    return f"{number} lbf"
 
 
 def describe(dimension: str) -> str:
