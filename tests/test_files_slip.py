@@ -13,11 +13,12 @@ import pytest
 from file_cases import LINE, SCENARIO, edit, write_case
 from webline import scenario as scenario_module
 from webline import simulate
-from webline.elements import Bearing, Roller
+from webline.elements import BandBrake, Bearing, Idler, Roller
 from webline.examples.ewl import ewl_line, ewl_startup_scenario
 from webline.files import FileFormatError, load_scenario
 from webline.files.schema import (
-    BearingTable, DisturbanceTable, DwivedulaPagillaTable, RollerTable, ScenarioFileTable,
+    BandBrakeTable, BearingTable, DisturbanceTable, DwivedulaPagillaTable, IdlerTable, RollerTable,
+    ScenarioFileTable,
 )
 from webline.scenario import SLIP_MODELS, Scenario, TorqueDisturbance
 
@@ -118,11 +119,14 @@ def test_roller_slip_inputs_load(tmp_path):
     (Scenario, ScenarioFileTable, {"disturbances": "disturbance"}),
     (TorqueDisturbance, DisturbanceTable, {}),
     (Roller, RollerTable, {}),
+    (Idler, IdlerTable, {}),
     (Bearing, BearingTable, {}),
+    (BandBrake, BandBrakeTable, {}),
 ])
 def test_every_python_field_is_reachable_from_files(python_class, table, file_only):
     """Each field of the Python classes behind the slip inputs (Scenario, TorqueDisturbance, every
-    roller, Bearing) has a file field: a parameter added in Python and not to the files fails here."""
+    roller, an idler with its band brake, Bearing, BandBrake) has a file field: a parameter added
+    in Python and not to the files fails here."""
     fields = {file_only.get(f.name, f.name) for f in dataclasses.fields(python_class)}
     missing = fields - set(table.model_fields)
     assert not missing, f"{python_class.__name__} fields without a file field: {sorted(missing)}"

@@ -25,7 +25,7 @@ from typing import Any
 from pydantic import BaseModel, ValidationError
 
 from ..control import DancerTrim, IdealSpeed, SpeedLoop, TorqueControl
-from ..elements import Bearing, Dancer, DrivenRoller, Idler, Motor, Rewind, Span, Unwind, Web
+from ..elements import BandBrake, Bearing, Dancer, DrivenRoller, Idler, Motor, Rewind, Span, Unwind, Web
 from ..errors import LineDefinitionError
 from ..geometry import SENSES, Circle, GeometryError, Layout, solve_layout
 from ..line import Line
@@ -44,6 +44,8 @@ _DATACLASSES = {
 _CONTROLLERS = {
     "speed_loop": SpeedLoop, "ideal": IdealSpeed, "dancer_trim": DancerTrim, "torque": TorqueControl,
 }
+_KIND_NAMES = {"unwind": "an unwind roll", "idler": "an idler", "dancer": "a dancer", "driven": "a driven roller",
+               "rewind": "a rewind roll", "span": "a span"}
 #: An explicit arm_length must agree with the positions to this [m] (a drawing's precision).
 ARM_LENGTH_TOLERANCE = 1e-6
 
@@ -257,6 +259,11 @@ def line_from_data(data: dict[str, Any], file: str | Path = "<input>", prefix: s
                                           f"{suggest(str(kind), list(ELEMENT_TABLES))} (kinds: {', '.join(ELEMENT_TABLES)})")])
         merged, rename = _merge_defaults(defaults.get(kind, {}), raw, kind)
         rename = {loc: at(path) for loc, path in rename.items()}
+        if "band_brake" in merged and kind != "idler":
+            where = rename.get(("band_brake",), join_path(label, ["band_brake"]))
+            raise FileFormatError(file, [(where, f"only an idler (kind = \"idler\") can carry a band brake, the "
+                                          f"hanging-weight cloth; {raw.get('name', 'this element')!r} is {_KIND_NAMES[kind]} (move the band_brake "
+                                          "to an idler or remove it)")])
         table = _validate(ELEMENT_TABLES[kind], merged, file, label, context=context, rename=rename)
         _collect_sources(table, label, sources)
         tables.append((label, table, merged))
@@ -370,7 +377,7 @@ def _place(tables: list[tuple[str, Table, dict]], file: str) -> tuple[list, Layo
 def _element(table: Table, raw: dict, file: str, label: str, geometry: dict[str, float]):
     """The dataclass of one element table, with the values computed from positions."""
     kwargs = {**_kwargs(table), **geometry}
-    for sub, cls in (("bearing", Bearing), ("motor", Motor)):
+    for sub, cls in (("bearing", Bearing), ("motor", Motor), ("band_brake", BandBrake)):
         if sub in kwargs:
             kwargs[sub] = _build(cls, _kwargs(kwargs[sub]), file, join_path(label, [sub]), raw.get(sub, {}))
     if isinstance(table, DancerTable):

@@ -23,16 +23,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, BeforeValidator, ConfigDict, StrictBool, StrictStr, ValidationInfo, model_validator
 
-from ..units import DIMENSIONS, Dimension, to_si
-
-# Dimensions of the slip inputs, beyond those webline.units lists.
-for _dimension in (
-    Dimension("torque rate", "N m/s", "[force] * [length] / [time]", "'0.02 N m/s' or '0.2 lbf in/s'"),
-    Dimension("angular speed", "rad/s", "1 / [time]", "'20 rad/s' or '200 rpm'"),
-    Dimension("force per speed", "N s/m", "[force] * [time] / [length]", "'2000 N s/m' or '10 lbf/fpm'"),
-    Dimension("viscosity", "Pa s", "[force] * [time] / [length] ** 2", "'1.81e-5 Pa s'"),
-):
-    DIMENSIONS.setdefault(_dimension.name, _dimension)
+from ..units import to_si
 
 
 class Dim:
@@ -110,6 +101,20 @@ class BearingTable(Table):
     stribeck_speed: Q("angular speed") = None
 
 
+class BandBrakeTable(Table):
+    """``band_brake``: a hanging-weight cloth over an idler (:class:`webline.BandBrake`).
+
+    ``weight`` is the hanging weight, a force ("2.245 lbf", not the mass "2.245 lb");
+    the cloth's drag at the roller surface is ``W (e^{cof wrap} - 1)`` while it turns.
+    """
+
+    weight: Q("force")
+    wrap: Q("angle")
+    cof: Q("dimensionless")
+    start: Q("time") = None
+    end: Q("time") = None
+
+
 class MotorTable(Table):
     """``motor``: a drive motor and gearbox (:class:`webline.Motor`)."""
 
@@ -144,6 +149,7 @@ class IdlerTable(RollerTable):
 
     kind: Literal["idler"]
     inertia: Q("inertia")
+    band_brake: BandBrakeTable | None = None
 
 
 class DrivenTable(RollerTable):
@@ -356,7 +362,7 @@ class ScenarioFileTable(Table):
 
 
 __all__ = [
-    "BearingTable", "CONTROLLER_TABLES", "DancerTable", "DancerTrimTable", "Dim", "DisturbanceTable",
+    "BandBrakeTable", "BearingTable", "CONTROLLER_TABLES", "DancerTable", "DancerTrimTable", "Dim", "DisturbanceTable",
     "DwivedulaPagillaTable",
     "DrivenTable", "ELEMENT_TABLES", "FILE_ONLY_FIELDS", "IdealSpeedTable", "IdlerTable",
     "LineFileTable", "MotorTable", "ProfileTable", "Q", "RewindTable", "RollerTable",
