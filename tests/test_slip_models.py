@@ -176,3 +176,27 @@ def test_air_entrainment_leaves_rollers_without_roughness_dry_and_rejects_a_line
     result = simulate(type(two)(web=two.web, elements=elements), scenario)
     assert result.film_height("idler 1")[-1] > 0 and result.film_height("idler 2")[-1] == 0
     assert result.effective_cof("idler 1")[-1] < 0.24
+
+
+def test_regularized_tends_to_adhesion_as_the_cof_grows():
+    """Below its capacity the regularized contact acts as a damper between web and roller,
+    c = t mu theta / v_s, not as a rigid stick: the idler's speed differs from the
+    adhesion run by an amount that falls as 1/mu (at least 1.6x per doubling of mu:
+    c doubles). (Its stiffness grows with mu too: the default step is 5e-8 s at mu = 5.)"""
+    disturbances = [TorqueDisturbance(element="idler 1", torque=-1.0, start=0.05, end=0.15)]
+    gaps = []
+    for mu in (1.25, 2.5, 5.0):
+        line = braked_idler_line(mu)
+        adhesion = run(line, "none", disturbances, duration=0.2, output_interval=1e-3)
+        regularized = _regularized(line, disturbances, 0.2, 0.04)
+        assert np.all(regularized.slip_mode("idler 1") == 0)  # |slip velocity| stays below 3 v_s
+        gaps.append(np.max(np.abs(regularized.speed("idler 1") - adhesion.speed("idler 1"))))
+    assert gaps[0] > 1.6 * gaps[1] > 1.6 ** 2 * gaps[2]
+
+
+def test_an_absurdly_stiff_regularized_run_is_refused_with_the_reason():
+    """A regularized model with a tiny velocity scale would need billions of fixed steps:
+    the run is refused with an error naming dt and the cause, not an overflow."""
+    line = braked_idler_line(50.0)
+    with pytest.raises(LineDefinitionError, match="regularized"):
+        _regularized(line, [], 10.0, 1e-4)

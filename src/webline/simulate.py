@@ -16,6 +16,9 @@ from .result import Result, RunStatistics
 from .scenario import Scenario
 from .stability import estimate_stable_step
 
+#: Longest fixed-step run accepted (about an hour of compute at the engine's speed).
+MAX_STEPS = 5_000_000_000
+
 #: Slip events kept in a result; later ones are counted in ``statistics.slip_events``.
 MAX_SLIP_EVENTS = 100_000
 
@@ -100,6 +103,14 @@ def simulate(line: Line, scenario: Scenario, *, check_stability: bool = True) ->
         if dt is None:
             raise LineDefinitionError("scenario", "dt", "must be given when check_stability=False")
     n_steps = max(1, int(math.ceil(scenario.duration / dt - 1e-9)))
+    if n_steps > MAX_STEPS:
+        raise LineDefinitionError(
+            "scenario", "dt",
+            f"would need {n_steps:.3g} steps of {dt:.3g} s for {scenario.duration:g} s (at most "
+            f"{MAX_STEPS:.0e}): the line is too stiff for a fixed step; a 'regularized' slip model is "
+            "the usual cause (raise regularized_speed, or use simulate_adaptive with an implicit method)",
+            dt,
+        )
     interval = scenario.output_interval or max(dt, scenario.duration / 2000.0)
     save_every = max(1, int(round(interval / dt)))
     n_rows = n_steps // save_every + 2

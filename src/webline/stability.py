@@ -32,10 +32,14 @@ def rk4_amplification(z: np.ndarray) -> np.ndarray:
 
 
 def operating_state(compiled: CompiledLine, speed: float) -> np.ndarray:
-    """State with every roller at surface speed ``speed`` and spans at the initial tension."""
+    """State with every roller at surface speed ``speed`` and spans at the initial tension;
+    the web on a regularized roller's arc moves with it (no slip)."""
     y = compiled.y0.copy()
     for i, roller in enumerate(compiled.line.rollers):
-        y[compiled.ri[i, K.RI_OMEGA]] = compiled.rp[i, K.RP_SPEED_RATIO] * speed / roller.radius
+        surface_speed = compiled.rp[i, K.RP_SPEED_RATIO] * speed
+        y[compiled.ri[i, K.RI_OMEGA]] = surface_speed / roller.radius
+        if compiled.ri[i, K.RI_WEB_SPEED] >= 0:
+            y[compiled.ri[i, K.RI_WEB_SPEED]] = surface_speed
     return y
 
 
