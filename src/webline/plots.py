@@ -216,9 +216,11 @@ def plot_tension_ratio(result: Result, path: str | Path) -> Path | None:
     """Tension ratio t_out / t_in of each slipping roller against its capstan limits.
 
     The static limits e^{+/- mu_s theta} bound stick; the kinetic ones e^{+/- mu_k theta}
-    hold in the ``stick_slip`` model's slip (physics-notes 3, 4). None if nothing slipped.
+    hold in the ``stick_slip`` model's slip (physics-notes 3, 4). The limits are drawn as
+    the run computed them (:meth:`Result.capstan_limits`), so they move where air
+    entrainment or a ``cof_decay_speed`` changes the COF. None if nothing slipped.
     """
-    import math
+    import numpy as np
 
     from .outputs import slipping_rollers
 
@@ -233,18 +235,18 @@ def plot_tension_ratio(result: Result, path: str | Path) -> Path | None:
     panels = fig.subplots(len(names), 1, sharex=True, squeeze=False)[:, 0]
     for ax, name in zip(panels, names):
         index = line.roller_index(name)
-        roller = line.rollers[index]
         span_in, span_out = line.spans[index - 1].name, line.spans[index].name
         ratio = frame[f"tension {span_out} [N]"].to_numpy() / frame[f"tension {span_in} [N]"].to_numpy()
         ax.plot(time, ratio, linewidth=1.2, label=f"t({span_out}) / t({span_in})")
-        mu_s = roller.cof
-        mu_k = roller.kinetic_cof if roller.kinetic_cof is not None else mu_s
+        static, kinetic = result.capstan_limits(name)
+        varies = bool(np.ptp(static) > 0 or np.ptp(kinetic) > 0)
+        note = ", moving with the COF" if varies else ""
         for sign in (1, -1):
-            ax.axhline(math.exp(sign * mu_s * roller.wrap), color="tab:red", linestyle="--", linewidth=0.9,
-                       label="static limits e^(+/- mu_s theta)" if sign == 1 else None)
-            if mu_k != mu_s:
-                ax.axhline(math.exp(sign * mu_k * roller.wrap), color="tab:orange", linestyle=":", linewidth=0.9,
-                           label="kinetic limits e^(+/- mu_k theta)" if sign == 1 else None)
+            ax.plot(time, static ** sign, color="tab:red", linestyle="--", linewidth=0.9,
+                    label=f"static limits e^(+/- mu_s theta){note}" if sign == 1 else None)
+            if not np.array_equal(kinetic, static):
+                ax.plot(time, kinetic ** sign, color="tab:orange", linestyle=":", linewidth=0.9,
+                        label="kinetic limits e^(+/- mu_k theta)" if sign == 1 else None)
         ax.set_ylabel(f"{name}\nt_out / t_in [-]")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize="x-small", loc="best")

@@ -124,6 +124,20 @@ class Result:
         """Static COF after air entrainment (variable-COF rollers) [-]."""
         return self.roller_outputs[:, self._roller(roller), K.RO_MU_EFF]
 
+    def capstan_limits(self, roller: str) -> tuple[np.ndarray, np.ndarray]:
+        """The roller's current capstan ratios, static and kinetic [-].
+
+        ``(e^{mu_s,eff theta}, e^{mu_k,eff theta})`` at each sample: the tension ratio
+        t_out / t_in stays within ``[1 / static, static]`` in stick, and the ``stick_slip``
+        model holds it at ``kinetic`` (or its inverse) in slip (paper {13}, physics-notes 4).
+        Constant unless air entrainment or ``cof_decay_speed`` moves the COF (refreshed
+        at each step start). 0 for a roller that cannot slip (no ``cof``, or the first or
+        last roller of the line): no capstan limit applies there.
+        """
+        i = self._roller(roller)
+        return (self.roller_outputs[:, i, K.RO_CAPSTAN_NOW_STATIC],
+                self.roller_outputs[:, i, K.RO_CAPSTAN_NOW_KINETIC])
+
     def slip_events(self) -> list[dict]:
         """Slip-mode changes: time [s], roller, from and to mode."""
         names = self.compiled.roller_names
@@ -163,6 +177,9 @@ class Result:
                 out[f"traction capacity {roller.name} [N m]"] = ro[:, K.RO_CAPACITY]
                 out[f"traction margin {roller.name} [N m]"] = ro[:, K.RO_MARGIN]
                 out[f"friction force {roller.name} [N]"] = ro[:, K.RO_FRICTION_FORCE]
+            if c.ri[i, K.RI_SLIP_MODEL] != K.SLIP_NONE:
+                out[f"capstan limit static {roller.name} [-]"] = ro[:, K.RO_CAPSTAN_NOW_STATIC]
+                out[f"capstan limit kinetic {roller.name} [-]"] = ro[:, K.RO_CAPSTAN_NOW_KINETIC]
             if c.ri[i, K.RI_BAND_BRAKE] == 1:
                 out[f"meter force {roller.name} [N]"] = ro[:, K.RO_BRAKE_METER]
             if c.rp[i, K.RP_AIR_FILM_COEF] > 0:
