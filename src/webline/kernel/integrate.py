@@ -10,6 +10,7 @@ next step then decides whether stiction holds it.
 from __future__ import annotations
 
 import math
+import os
 
 import numba
 import numpy as np
@@ -32,6 +33,7 @@ from .layout import (
 from .friction import band_brake_meter, breakaway_torque
 from .profile import profile_speed_accel
 from .rhs import line_rhs_at
+from .specialise import specialised_kernel
 from .slip import (
     capstan_kinetic, capstan_static, update_contact_limits, web_force_on_roller,
     whitworth_redistribute,
@@ -305,7 +307,52 @@ def record_roller_outputs(t, y, ri, rp, si, gp, ro, stuck, slip_mode):
 
 
 @numba.njit(cache=True, error_model="numpy")
+def refresh_outputs(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so):
+    """The per-roller and per-span outputs at a save point, as the general kernel has
+    them there: its right-hand side at (t, y), then :func:`record_roller_outputs`.
+    The generated kernels keep their intermediates in scalars and call this (out of
+    line) only when they save."""
+    line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
+    record_roller_outputs(t, y, ri, rp, si, gp, ro, stuck, slip_mode)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def check_outputs(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so):
+    """:func:`check_state` on the general kernel's outputs at (t, y): the generated
+    kernels call it when their own branch-free test flags a possible failure."""
+    line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
+    return check_state(y, ri, rp, si, gp, ro)
+
+
+#: Runs this long (or longer) use the generated kernel by default: at about 0.5 us
+#: saved per step, 100,000 steps are worth a compilation that is then cached.
+SPECIALISE_FROM_STEPS = 100_000
+
+
 def integrate_rk4(
+    y0, t0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,
+    out_t, out_y, out_roller, out_span, events, event_count,
+):
+    """Integrate ``n_steps`` RK4 steps: the kernel generated for this line's topology
+    where there is one (:mod:`webline.kernel.specialise`: adhesion runs; the same
+    numbers, faster and independent of memory placement), else
+    :func:`integrate_rk4_general`. Same arguments and result as the latter.
+
+    A new topology's kernel takes 5 to 30 s to compile (once: it is cached on disk),
+    so by default only runs of at least ``SPECIALISE_FROM_STEPS`` steps use it.
+    ``WEBLINE_KERNEL=general`` or ``=specialised`` in the environment forces one."""
+    choice = os.environ.get("WEBLINE_KERNEL", "auto")
+    kernel = None
+    if choice == "specialised" or (choice != "general" and n_steps >= SPECIALISE_FROM_STEPS):
+        kernel = specialised_kernel(ri, si, gp, di, y0.shape[0])
+    if kernel is None:
+        kernel = integrate_rk4_general
+    return kernel(y0, t0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,
+                  out_t, out_y, out_roller, out_span, events, event_count)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def integrate_rk4_general(
     y0, t0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,
     out_t, out_y, out_roller, out_span, events, event_count,
 ):

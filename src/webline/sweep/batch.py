@@ -20,7 +20,7 @@ import math
 import numba
 import numpy as np
 
-from ..kernel.integrate import integrate_rk4
+from ..kernel.integrate import integrate_rk4_general as integrate_rk4
 from ..kernel.layout import RI_ENERGY, RI_SLIDE, RO_MARGIN, RO_SLIP_VELOCITY, RO_SPEED, SI_TENSION, STATUS_OK
 
 # --- per-roller key figures (columns of ``roller_figures``) ------------------------
