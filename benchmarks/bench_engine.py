@@ -3,7 +3,8 @@
 Case: the Euclid Web Line unwind section, 0 to 400 FPM start-up, hold, stop (120 s
 simulated). In one run:
 
-1. webline's compiled RK4 at dt = 1e-4 s (steps per second after compilation);
+1. webline's compiled RK4 at dt = 1e-4 s (steps per second after compilation; the
+   kernel generated for the EWL's topology, webline.kernel.specialise);
 2. scipy ``solve_ivp`` RK45 and LSODA, rtol 1e-6, on the same equations with a plain
    Python right-hand side (``line_rhs_at.py_func``, the kernel's own source run as
    Python);
@@ -87,7 +88,9 @@ def main(argv=None):
     line = ewl_line()
     scenario = ewl_startup_scenario(dt=1e-4, duration=args.duration, output_interval=0.01)
 
-    simulate(line, ewl_startup_scenario(dt=1e-4, duration=0.01))  # compile (or load the cache)
+    # compile (or load from the cache) the kernel the timed runs use: 10 s = 100,000
+    # steps, so that simulate picks the one generated for this topology, as for 120 s
+    simulate(line, ewl_startup_scenario(dt=1e-4, duration=10.0))
     best = None
     for _ in range(3):
         result = simulate(line, scenario)

@@ -86,4 +86,27 @@ def test_slip_models_use_the_general_kernel():
     assert not specialisable(compiled.ri, compiled.si, compiled.gp, compiled.di, compiled.y0.shape[0])
     plain = compile_line(ewl_line(), ewl_startup_scenario())
     source = generate_source(plain.ri, plain.si, plain.gp, plain.di, plain.y0.shape[0])
-    assert "def integrate_rk4_specialised(" in source and "rp[" not in source.split("for n in range")[1]
+    loop = source.split("for n in range")[1].split("def run_batch_specialised")[0]  # no parameter loads in it
+    assert "def integrate_rk4_specialised(" in source and "rp[" not in loop
+
+
+def test_batched_sweep_with_the_generated_kernel_is_bit_identical(monkeypatch):
+    """The sweep's batch loop over the generated kernel (one shared topology: the EWL
+    at three top speeds) equals the general batch and the
+    single runs, figure for figure."""
+    from webline.examples.ewl import ewl_startup_profile
+    from webline.sweep.batch import figures_from_result
+    from webline.sweep.engine import prepare, run_prepared
+
+    scenarios = [ewl_startup_scenario(duration=0.8, profile=ewl_startup_profile(top_speed=speed))
+                 for speed in (1.0, 1.5, 2.0)]
+    runs = {}
+    for kernel in ("general", "specialised"):
+        monkeypatch.setenv("WEBLINE_KERNEL", kernel)
+        runs[kernel] = run_prepared([prepare(ewl_line(), s) for s in scenarios], threads=2)
+    monkeypatch.setenv("WEBLINE_KERNEL", "general")
+    singles = [figures_from_result(simulate(ewl_line(), s)) for s in scenarios]
+    for general, specialised, single in zip(runs["general"], runs["specialised"], singles):
+        for a, b, c in zip(general[:2], specialised[:2], single[:2]):
+            assert np.array_equal(a, b, equal_nan=True) and np.array_equal(b, c, equal_nan=True)
+        assert np.array_equal(general[2], specialised[2])

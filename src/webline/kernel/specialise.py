@@ -115,7 +115,6 @@ def _emit_rhs(src: _Source, ind: int, ri, si, gp, disturbed, y, dy, t, v, a, tag
     e = lambda text: src.emit(ind, text)  # noqa: E731
     n_r, n_s = ri.shape[0], si.shape[0]
     coulomb = set(_coulomb_rollers(ri))
-    n_y = None
     written = set()
 
     def put(j, expr):
@@ -210,14 +209,14 @@ def _emit_rhs(src: _Source, ind: int, ri, si, gp, disturbed, y, dy, t, v, a, tag
         else:
             speed = f"V{i}{tag}"
             inv_j = f"IJ{i}{tag}"
-            if True:  # roller_inverse_inertia: 1 / J(R) (physics-notes 2)
-                coef = src.rp(i, K.RP_WOUND_COEF)
-                e(f"if {coef} == 0.0:")
-                e(f"    {inv_j} = {src.rp(i, K.RP_INV_INERTIA)}")
-                e("else:")
-                e(f"    r2 = {radius} * {radius}")
-                e(f"    c2 = {src.rp(i, K.RP_CORE_RADIUS)} * {src.rp(i, K.RP_CORE_RADIUS)}")
-                e(f"    {inv_j} = 1.0 / ({src.rp(i, K.RP_INERTIA)} + {coef} * (r2 * r2 - c2 * c2))")
+            # rhs.roller_inverse_inertia: 1 / J(R), J(R) = J_const + (pi/2) rho w (R^4 - R_core^4)
+            coef = src.rp(i, K.RP_WOUND_COEF)
+            e(f"if {coef} == 0.0:")
+            e(f"    {inv_j} = {src.rp(i, K.RP_INV_INERTIA)}")
+            e("else:")
+            e(f"    r2 = {radius} * {radius}")
+            e(f"    c2 = {src.rp(i, K.RP_CORE_RADIUS)} * {src.rp(i, K.RP_CORE_RADIUS)}")
+            e(f"    {inv_j} = 1.0 / ({src.rp(i, K.RP_INERTIA)} + {coef} * (r2 * r2 - c2 * c2))")
             current = f"C{i}{tag}"
             if control in (K.CTRL_SPEED_PI, K.CTRL_DANCER_TRIM):
                 e(f"ref = {src.rp(i, K.RP_SPEED_RATIO)} * {v}")
@@ -308,7 +307,7 @@ def generate_source(ri, si, gp, di, n_y) -> str:
         body.emit(ind, "changed = False")
         for i in coulomb:
             omega = y(ri[i, K.RI_OMEGA])
-            body.emit(ind, f"new_stuck = 0")
+            body.emit(ind, "new_stuck = 0")
             body.emit(ind, f"if {omega} > 0.0:")
             body.emit(ind, "    new_direction = 1.0")
             body.emit(ind, f"elif {omega} < 0.0:")
@@ -409,6 +408,7 @@ def generate_source(ri, si, gp, di, n_y) -> str:
     for i in range(n_r):
         head.append(f"  roller {i}: kind {ri[i, K.RI_KIND]} control {ri[i, K.RI_CONTROL]} "
                     f"omega y{ri[i, K.RI_OMEGA]} coulomb {ri[i, K.RI_HAS_COULOMB]}")
+    batch = _batch_source()
     head += ['"""', "", "import math", "", "import numba", "import numpy as np", "",
              "from webline.kernel.friction import band_brake_drag, breakaway_torque",
              "from webline.kernel.integrate import check_outputs, refresh_outputs",
@@ -420,14 +420,14 @@ def generate_source(ri, si, gp, di, n_y) -> str:
              "    out_t, out_y, out_roller, out_span, events, event_count,",
              "):",
              "    # arrays of the general kernel, used at save points and failures only",
-             f"    n_r = ri.shape[0]",
-             f"    y = y0.copy()",
+             "    n_r = ri.shape[0]",
+             "    y = y0.copy()",
              f"    k_work = np.empty({n_y})",
              f"    ro = np.zeros((n_r, {K.N_RO}))",
              f"    so = np.zeros((si.shape[0], {K.N_SO}))",
-             f"    stuck = np.zeros(n_r, dtype=np.int64)",
-             f"    direction = np.zeros(n_r)",
-             f"    slip_mode = np.zeros(n_r, dtype=np.int64)",
+             "    stuck = np.zeros(n_r, dtype=np.int64)",
+             "    direction = np.zeros(n_r)",
+             "    slip_mode = np.zeros(n_r, dtype=np.int64)",
              "    for i in range(n_r):",
              f"        ro[i, {K.RO_CAPSTAN_NOW_STATIC}] = rp[i, {K.RP_CAPSTAN_STATIC}]",
              f"        ro[i, {K.RO_CAPSTAN_NOW_KINETIC}] = rp[i, {K.RP_CAPSTAN_KINETIC}]",
@@ -439,7 +439,22 @@ def generate_source(ri, si, gp, di, n_y) -> str:
              "    # parameter values, read once (the topology is in the code, the values are not)"]
     for name, expr in sorted(src.params.items()):
         head.append(f"    {name} = {expr}")
-    return "\n".join(head + body.lines) + "\n"
+    return "\n".join(head + body.lines) + "\n\n\n" + batch
+
+
+def _batch_source() -> str:
+    """The sweep's batch loop (webline.sweep.batch.run_batch_general) calling the
+    generated integrator: its own source with one name changed, so that the two
+    loops cannot drift apart."""
+    import inspect
+
+    from ..sweep import batch
+
+    text = inspect.getsource(batch.run_batch_general)
+    text = text.replace("def run_batch_general(", "def run_batch_specialised(")
+    text = text.replace("integrate_rk4(", "integrate_rk4_specialised(")
+    names = ", ".join(n for n in ("OC_ELEMENT", "OC_EVENTS", "OC_ROWS", "OC_STATUS", "OC_STEP", "reduce_traces"))
+    return f"from webline.sweep.batch import {names}  # noqa: E402\n\n\n" + text
 
 
 def _kernel_dir() -> Path:
@@ -462,12 +477,34 @@ def _kernel_dir() -> Path:
 
 def specialised_kernel(ri, si, gp, di, n_y):
     """The generated kernel for this line's topology, or None if it is not covered."""
+    module = _module(ri, si, gp, di, n_y)
+    return None if module is None else module.integrate_rk4_specialised
+
+
+def specialised_batch_kernel(ri, si, gp, di, n_y, n_steps):
+    """The generated batch loop for a stack of scenarios (leading axis: scenario), or
+    None: when the scenarios do not all share one covered topology, when
+    ``WEBLINE_KERNEL=general``, or (by default) when the stack has fewer than
+    ``SPECIALISE_FROM_STEPS`` scenario-steps in all."""
+    from .integrate import SPECIALISE_FROM_STEPS
+
+    choice = os.environ.get("WEBLINE_KERNEL", "auto")
+    if choice == "general" or (choice != "specialised" and int(np.sum(n_steps)) < SPECIALISE_FROM_STEPS):
+        return None
+    key = topology_key(ri[0], si[0], gp[0], di[0], n_y)
+    if any(topology_key(ri[s], si[s], gp[s], di[s], n_y) != key for s in range(1, ri.shape[0])):
+        return None
+    module = _module(ri[0], si[0], gp[0], di[0], n_y)
+    return None if module is None else module.run_batch_specialised
+
+
+def _module(ri, si, gp, di, n_y):
     if not specialisable(ri, si, gp, di, n_y):
         return None
     key = topology_key(ri, si, gp, di, n_y)
-    kernel = _loaded.get(key)
-    if kernel is not None:
-        return kernel
+    module = _loaded.get(key)
+    if module is not None:
+        return module
     source = generate_source(ri, si, gp, di, n_y)
     digest = hashlib.sha256(source.encode()).hexdigest()[:16]
     folder = _kernel_dir()
@@ -484,6 +521,5 @@ def specialised_kernel(ri, si, gp, di, n_y):
         module = importlib.util.module_from_spec(spec)
         sys.modules[name] = module
         spec.loader.exec_module(module)
-    kernel = module.integrate_rk4_specialised
-    _loaded[key] = kernel
-    return kernel
+    _loaded[key] = module
+    return module

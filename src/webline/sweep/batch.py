@@ -21,6 +21,7 @@ import numba
 import numpy as np
 
 from ..kernel.integrate import integrate_rk4_general as integrate_rk4
+from ..kernel.specialise import specialised_batch_kernel
 from ..kernel.layout import RI_ENERGY, RI_SLIDE, RO_MARGIN, RO_SLIP_VELOCITY, RO_SPEED, SI_TENSION, STATUS_OK
 
 # --- per-roller key figures (columns of ``roller_figures``) ------------------------
@@ -97,8 +98,20 @@ def reduce_traces(rows, out_y, out_roller, ri, si, events, n_events, roller_figu
         span_figures[k, SF_FINAL_TENSION] = out_y[rows - 1, column]
 
 
-@numba.njit(cache=True, error_model="numpy", parallel=True)
 def run_batch(
+    y0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,
+    max_rows, n_ro, n_so, max_events, lanes, roller_figures, span_figures, outcome,
+):
+    """:func:`run_batch_general`, or the same loop over the kernel generated for the
+    stack's topology when every scenario shares one (adhesion runs; the same numbers,
+    see :mod:`webline.kernel.specialise`). Same arguments."""
+    kernel = specialised_batch_kernel(ri, si, gp, di, y0.shape[1], n_steps) or run_batch_general
+    kernel(y0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,
+           max_rows, n_ro, n_so, max_events, lanes, roller_figures, span_figures, outcome)
+
+
+@numba.njit(cache=True, error_model="numpy", parallel=True)
+def run_batch_general(
     y0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,
     max_rows, n_ro, n_so, max_events, lanes, roller_figures, span_figures, outcome,
 ):
