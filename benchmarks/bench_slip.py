@@ -9,8 +9,10 @@ slip), run in one process
    sliding-distance and friction-energy states);
 2. with ``slip_model = "none"`` on the same line and scenario (adhesion only).
 
-Both are compiled first (a short run each), then timed over the whole run, best of
-``--repeat``. Issue 4's target: (1) keeps at least half the steps per second of (2).
+Both are compiled first (a short run each), then timed over the whole run
+``--repeat`` times each, the two interleaved (other work on the machine hits both
+alike); the rates are the medians. Issue 4's target: (1) keeps at least half the
+steps per second of (2).
 
 Ends with one line: ``slip steps/s: <N>  adhesion steps/s: <M>  ratio: <N/M>``.
 """
@@ -19,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import statistics
 import time
 from pathlib import Path
 
@@ -28,19 +31,16 @@ from webline.files import load_scenario
 EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "ewl" / "parasitic.toml"
 
 
-def timed(line, scenario, repeat):
-    """Best wall time of ``repeat`` runs, and the last result."""
-    best, result = float("inf"), None
-    for _ in range(repeat):
-        start = time.perf_counter()
-        result = simulate(line, scenario)
-        best = min(best, time.perf_counter() - start)
-    return best, result
+def timed(line, scenario):
+    """Wall time of one run, and its result."""
+    start = time.perf_counter()
+    result = simulate(line, scenario)
+    return time.perf_counter() - start, result
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--repeat", type=int, default=5)
     parser.add_argument("--duration", type=float, default=None, help="simulated time [s] (default: the file's)")
     args = parser.parse_args()
 
@@ -49,13 +49,21 @@ def main() -> None:
     for scenario in (slipping, adhesion):  # compile (cached after the first time)
         simulate(line, dataclasses.replace(scenario, duration=0.01))
 
+    cases = (("stick_slip", slipping), ("none", adhesion))
+    walls = {label: [] for label, _ in cases}
+    results = {}
+    for _ in range(args.repeat):
+        for label, scenario in cases:
+            wall, results[label] = timed(line, scenario)
+            walls[label].append(wall)
     rates = {}
-    for label, scenario in (("stick_slip", slipping), ("none", adhesion)):
-        wall, result = timed(line, scenario, args.repeat)
+    for label, _ in cases:
+        result = results[label]
         steps = result.statistics.steps
+        wall = statistics.median(walls[label])
         rates[label] = steps / wall
-        print(f"{label:>10}: {steps} steps in {wall:.3f} s = {rates[label] / 1e6:.2f} M steps/s, "
-              f"{result.statistics.slip_events} slip events, "
+        print(f"{label:>10}: {steps} steps in {wall:.3f} s (median of {args.repeat}, best {min(walls[label]):.3f} s)"
+              f" = {rates[label] / 1e6:.2f} M steps/s, {result.statistics.slip_events} slip events, "
               f"min idler 9 speed {result.speed('idler 9').min() / 0.00508:.0f} FPM")
     ratio = rates["stick_slip"] / rates["none"]
     print(f"target: slip >= 0.5 x adhesion steps/s -> {'met' if ratio >= 0.5 else 'NOT met'}")

@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 
 from conftest import WEB, ideal_control, ideal_roller, idler_section
-from webline import BandBrake, Bearing, Idler, Line, Scenario, SimulationError, Span, SpeedProfile
+from test_slip import braked_idler_line
+from webline import BandBrake, Bearing, DwivedulaPagilla, Idler, Line, Scenario, SimulationError, Span, SpeedProfile
 from webline import TorqueDisturbance, simulate
 from webline.examples.ewl import ewl_line, ewl_startup_scenario
 from webline.compile import compile_line
@@ -40,8 +41,9 @@ def assert_identical(general, specialised):
         assert str(general) == str(specialised)
         general, specialised = general.partial, specialised.partial
     assert general.statistics.steps == specialised.statistics.steps
-    for name in ("time", "states", "roller_outputs", "span_outputs"):
+    for name in ("time", "states", "roller_outputs", "span_outputs", "events"):
         assert np.array_equal(getattr(general, name), getattr(specialised, name)), name
+    assert general.statistics.slip_events == specialised.statistics.slip_events
 
 
 def test_ewl_start_up_is_bit_identical(monkeypatch):
@@ -81,13 +83,68 @@ def test_a_failure_is_reported_identically(monkeypatch):
     assert_identical(general, specialised)
 
 
-def test_slip_models_use_the_general_kernel():
-    compiled = compile_line(ewl_line(idler9_cof=0.12), ewl_startup_scenario(slip_model="stick_slip"))
-    assert not specialisable(compiled.ri, compiled.si, compiled.gp, compiled.di, compiled.y0.shape[0])
+def test_which_slip_models_use_the_generated_kernel():
+    """stick_slip and dwivedula_pagilla with constant capstan limits are generated (a
+    fast adhesion path, the general step while slipping); Whitworth, SFDR, regularized
+    and variable-COF rollers keep the general kernel."""
+    def covered(line, scenario=None, **options):
+        c = compile_line(line, scenario or ewl_startup_scenario(**options))
+        return specialisable(c.ri, c.si, c.gp, c.di, c.y0.shape[0])
+
+    line = ewl_line(idler9_cof=0.12)
+    assert covered(line, slip_model="stick_slip")
+    assert covered(braked_idler_line(0.24, n_idlers=2), slip_scenario(
+        "dwivedula_pagilla", [], 0.1, dwivedula_pagilla=DwivedulaPagilla(p=0.5, b=2000.0)))
+    for model in ("whitworth", "sfdr", "regularized"):
+        assert not covered(line, slip_model=model), model
     plain = compile_line(ewl_line(), ewl_startup_scenario())
     source = generate_source(plain.ri, plain.si, plain.gp, plain.di, plain.y0.shape[0])
     loop = source.split("for n in range")[1].split("def run_batch_specialised")[0]  # no parameter loads in it
-    assert "def integrate_rk4_specialised(" in source and "rp[" not in loop
+    assert "def integrate_rk4_specialised(" in source and "rp[" not in loop and "general_step" not in loop
+    slip = compile_line(line, ewl_startup_scenario(slip_model="stick_slip"))
+    source = generate_source(slip.ri, slip.si, slip.gp, slip.di, slip.y0.shape[0])
+    loop = source.split("for n in range")[1].split("def run_batch_specialised")[0]
+    assert "general_step(" in loop and "rp[" not in loop
+
+
+def test_ewl_parasitic_slip_is_bit_identical(monkeypatch):
+    """examples/ewl/parasitic.toml: idler 9 slips under its braking torque and re-sticks
+    (stick_slip on every idler and the dancer); every saved array and the event table."""
+    from webline.files import load_scenario
+    line, scenario = load_scenario(EXAMPLES / "ewl" / "parasitic.toml", duration=16.0)
+    general, specialised = both(monkeypatch, line, scenario)
+    assert general.statistics.slip_events >= 2
+    assert_identical(general, specialised)
+
+
+def slip_scenario(model, disturbances, duration, **extra):
+    return Scenario(profile=SpeedProfile([(0.0, 2.0)]), duration=duration, control=ideal_control(),
+                    initial_tension=90.0, dt=1e-4, output_interval=1e-3, disturbances=disturbances,
+                    slip_model=model, **extra)
+
+
+def test_two_adjacent_slipping_rollers_are_bit_identical(monkeypatch):
+    """Two neighbouring braked idlers slip together (the joint flux solve, the joint
+    projection at onset)."""
+    line = braked_idler_line(0.24, n_idlers=2)
+    scenario = slip_scenario("stick_slip", [TorqueDisturbance(element="idler 1", torque=-1.0, start=0.05),
+                                            TorqueDisturbance(element="idler 2", torque=-1.2, start=0.05)], 0.4)
+    general, specialised = both(monkeypatch, line, scenario)
+    assert np.any((general.slip_mode("idler 1") != 0) & (general.slip_mode("idler 2") != 0))
+    assert_identical(general, specialised)
+
+
+@pytest.mark.parametrize("model", ["stick_slip", "dwivedula_pagilla"])
+def test_short_overload_with_re_stick_is_bit_identical(monkeypatch, model):
+    """A 0.1 s overload: stick, slip, re-stick, stick again (the fast path resumes)."""
+    line = braked_idler_line(0.24, kinetic=0.2)
+    extra = {"dwivedula_pagilla": DwivedulaPagilla(p=0.5, b=2000.0)} if model == "dwivedula_pagilla" else {}
+    scenario = slip_scenario(model, [TorqueDisturbance(element="idler 1", torque=-2.0, start=0.2, end=0.3)],
+                             1.0, **extra)
+    general, specialised = both(monkeypatch, line, scenario)
+    modes = [(e["from"], e["to"]) for e in general.slip_events()]
+    assert modes[0] == (0, 1) and modes[-1] == (1, 0)
+    assert_identical(general, specialised)
 
 
 def test_batched_sweep_with_the_generated_kernel_is_bit_identical(monkeypatch):

@@ -324,6 +324,63 @@ def check_outputs(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, d
     return check_state(y, ri, rp, si, gp, ro)
 
 
+@numba.njit(cache=True, error_model="numpy")
+def general_step(
+    n, n_steps, save_every, t0, dt, half, sixth, t, v0, a0, row, y, stage, k1, k2, k3, k4,
+    ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, slip_mode, ro, so,
+    out_t, out_y, out_roller, out_span, events, event_count,
+):
+    """One step of :func:`integrate_rk4_general` on its arrays, from the state ``y`` at
+    ``t = t0 + n dt`` (``v0``, ``a0``: the profile there): the slip and friction mode
+    updates, the first stage, the check, the save (row ``row`` of ``out_*`` when due or
+    on failure), and unless it failed or ``n == n_steps`` the four RK4 stages, the
+    zero-crossing clamp and Whitworth's projection, ``y`` becoming the state at
+    ``t0 + (n + 1) dt``. Returns (status, element, rows written, v0, a0 at the next step).
+
+    The general kernel's loop body, shared with the generated kernels (their slow path:
+    steps that start with a roller slipping or entering slip) so that the two cannot
+    drift apart. Out of line (numba cannot inline a function of this many arguments),
+    which also keeps it off the register allocation of the generated fast path."""
+    n_y = y.shape[0]
+    any_slip = gp[GP_ANY_SLIP] != 0.0
+    rounding = gp[GP_ROUNDING]
+    line_rhs_at(t, v0, a0, y, k1, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
+    changed = False
+    if any_slip:
+        changed = update_stick_slip_modes(t, y, ri, rp, si, sp, so, ro, slip_mode, events, event_count)
+    if update_friction_modes(t, y, ri, rp, ro, stuck, direction) or changed:
+        line_rhs_at(t, v0, a0, y, k1, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
+    status, element = check_state(y, ri, rp, si, gp, ro)
+    if n % save_every == 0 or status != STATUS_OK:
+        record_roller_outputs(t, y, ri, rp, si, gp, ro, stuck, slip_mode)
+        out_t[row] = t
+        out_y[row, :] = y
+        out_roller[row, :, :] = ro
+        out_span[row, :, :] = so
+        row += 1
+    if status != STATUS_OK or n == n_steps:
+        return status, element, row, v0, a0
+    t_half = t + half
+    t_next = t0 + (n + 1) * dt
+    v_half, a_half = profile_speed_accel(t_half, knot_t, knot_v, rounding)
+    v0, a0 = profile_speed_accel(t_next, knot_t, knot_v, rounding)
+    for j in range(n_y):
+        stage[j] = y[j] + half * k1[j]
+    line_rhs_at(t_half, v_half, a_half, stage, k2, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
+    for j in range(n_y):
+        stage[j] = y[j] + half * k2[j]
+    line_rhs_at(t_half, v_half, a_half, stage, k3, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
+    for j in range(n_y):
+        stage[j] = y[j] + dt * k3[j]
+    line_rhs_at(t_next, v0, a0, stage, k4, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
+    for j in range(n_y):
+        y[j] += sixth * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j])
+    stop_at_zero_crossing(y, ri, stuck, direction)
+    if any_slip:
+        whitworth_projection(t_next, y, ri, rp, si, sp, so, slip_mode, events, event_count)
+    return status, element, row, v0, a0
+
+
 #: Runs this long (or longer) use the generated kernel by default: at about 0.5 us
 #: saved per step, 100,000 steps are worth a compilation that is then cached.
 SPECIALISE_FROM_STEPS = 100_000
@@ -334,8 +391,10 @@ def integrate_rk4(
     out_t, out_y, out_roller, out_span, events, event_count,
 ):
     """Integrate ``n_steps`` RK4 steps: the kernel generated for this line's topology
-    where there is one (:mod:`webline.kernel.specialise`: adhesion runs; the same
-    numbers, faster and independent of memory placement), else
+    where there is one (:mod:`webline.kernel.specialise`: adhesion runs, and stick/slip
+    and Dwivedula-Pagilla runs with constant capstan limits, which take the general
+    step while a roller slips; the same numbers, faster and independent of memory
+    placement), else
     :func:`integrate_rk4_general`. Same arguments and result as the latter.
 
     A new topology's kernel takes 5 to 30 s to compile (once: it is cached on disk),
@@ -383,7 +442,6 @@ def integrate_rk4_general(
     stuck = np.zeros(n_r, dtype=np.int64)
     direction = np.zeros(n_r)
     slip_mode = np.zeros(n_r, dtype=np.int64)
-    any_slip = gp[GP_ANY_SLIP] != 0.0
     half = 0.5 * dt
     sixth = dt / 6.0
     row = 0
@@ -398,40 +456,12 @@ def integrate_rk4_general(
 
     for n in range(n_steps + 1):
         t = t0 + n * dt
-        line_rhs_at(t, v0, a0, y, k1, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
-        changed = False
-        if any_slip:
-            changed = update_stick_slip_modes(t, y, ri, rp, si, sp, so, ro, slip_mode, events, event_count)
-        if update_friction_modes(t, y, ri, rp, ro, stuck, direction) or changed:
-            line_rhs_at(t, v0, a0, y, k1, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
-        status, element = check_state(y, ri, rp, si, gp, ro)
-        if n % save_every == 0 or status != STATUS_OK:
-            record_roller_outputs(t, y, ri, rp, si, gp, ro, stuck, slip_mode)
-            out_t[row] = t
-            out_y[row, :] = y
-            out_roller[row, :, :] = ro
-            out_span[row, :, :] = so
-            row += 1
+        status, element, row, v0, a0 = general_step(
+            n, n_steps, save_every, t0, dt, half, sixth, t, v0, a0, row, y, stage, k1, k2, k3, k4,
+            ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, slip_mode, ro, so,
+            out_t, out_y, out_roller, out_span, events, event_count)
         if status != STATUS_OK:
             return status, n, element, row
         if n == n_steps:
             break
-        t_half = t + half
-        t_next = t0 + (n + 1) * dt
-        v_half, a_half = profile_speed_accel(t_half, knot_t, knot_v, rounding)
-        v0, a0 = profile_speed_accel(t_next, knot_t, knot_v, rounding)
-        for j in range(n_y):
-            stage[j] = y[j] + half * k1[j]
-        line_rhs_at(t_half, v_half, a_half, stage, k2, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
-        for j in range(n_y):
-            stage[j] = y[j] + half * k2[j]
-        line_rhs_at(t_half, v_half, a_half, stage, k3, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
-        for j in range(n_y):
-            stage[j] = y[j] + dt * k3[j]
-        line_rhs_at(t_next, v0, a0, stage, k4, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
-        for j in range(n_y):
-            y[j] += sixth * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j])
-        stop_at_zero_crossing(y, ri, stuck, direction)
-        if any_slip:
-            whitworth_projection(t_next, y, ri, rp, si, sp, so, slip_mode, events, event_count)
     return STATUS_OK, n_steps, -1, row

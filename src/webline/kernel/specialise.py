@@ -1,4 +1,4 @@
-"""A fixed-step RK4 kernel generated for one line topology (adhesion runs).
+"""A fixed-step RK4 kernel generated for one line topology (adhesion and stick/slip runs).
 
 Why it exists: the general kernel (:func:`webline.kernel.integrate.integrate_rk4_general`)
 passes every intermediate through small arrays (``ro``, ``so``, ``k1`` ... ``k4``):
@@ -19,8 +19,19 @@ the same operands in the same order; only indexing is resolved at generation tim
 Save points, failures and the per-roller outputs are computed by the general code
 itself (:func:`webline.kernel.integrate.refresh_outputs`), on the same state.
 
-Scope: lines without slip models (``GP_ANY_SLIP == 0``); everything else runs the
-general kernel. The generated module is written to a cache folder (named by a hash
+Scope: lines whose rollers adhere or use the ``stick_slip`` / ``dwivedula_pagilla``
+models with constant capstan limits (no air film, no slip-speed dependent COF);
+Whitworth, SFDR and regularized rollers, and variable limits, run the general kernel.
+Slip lines take a hybrid path. Every step that starts with all slip-capable rollers
+sticking and each one's tension ratio inside its static cone (update_stick_slip_modes'
+test, the same expressions on the scalar tensions) is the scalar adhesion step: there
+the general kernel's equations are adhesion too (slip_fluxes and solve_slip_fluxes
+change nothing, sliding-distance and energy rates are 0, the mode update writes
+nothing, Whitworth's projection has no roller to act on). Every other step (a roller
+slipping, or entering slip) stores the scalars into the general kernel's arrays, runs
+the general kernel's own step (:func:`webline.kernel.integrate.general_step`: mode
+update, first stage, check, save, four stages, clamp, projection) and loads them back.
+The generated module is written to a cache folder (named by a hash
 of its source, so layout edits regenerate it) and compiled by numba with
 ``cache=True`` like every other kernel.
 """
@@ -39,7 +50,7 @@ import numpy as np
 from . import layout as K
 
 #: Bump when the generator's output changes in a way the source hash would not show.
-GENERATOR_VERSION = 1
+GENERATOR_VERSION = 2
 
 _loaded: dict[str, object] = {}
 
@@ -80,22 +91,35 @@ class _Source:
 
 
 def specialisable(ri, si, gp, di, n_y) -> bool:
-    """True if the generated kernel covers this line: adhesion only, spans between
-    consecutive rollers, every state written by one equation."""
-    if gp[K.GP_ANY_SLIP] != 0.0:
-        return False
+    """True if the generated kernel covers this line: spans between consecutive
+    rollers, every state written by one equation, and slip models (if any) only
+    ``stick_slip`` and ``dwivedula_pagilla`` with constant capstan limits (no air film,
+    no slip-speed dependent COF). Whitworth, SFDR and regularized rollers keep the
+    general kernel."""
     n_r, n_s = ri.shape[0], si.shape[0]
     if n_r < 2 or n_s != n_r - 1:
         return False
-    if np.any(ri[:, K.RI_SLIP_MODEL] != K.SLIP_NONE) or np.any(ri[:, K.RI_WEB_SPEED] >= 0):
+    models = ri[:, K.RI_SLIP_MODEL]
+    if np.any((models != K.SLIP_NONE) & (models != K.SLIP_STICK_SLIP) & (models != K.SLIP_DWIVEDULA_PAGILLA)):
+        return False
+    if np.any(ri[:, K.RI_WEB_SPEED] >= 0) or np.any(ri[:, K.RI_VARIABLE_COF] != 0):
         return False
     return True
+
+
+def _slip_rollers(ri, gp) -> list[int]:
+    """Rollers whose stick/slip modes update_stick_slip_modes decides (interior
+    rollers with the stick_slip or dwivedula_pagilla model, on a line with slip on)."""
+    if gp[K.GP_ANY_SLIP] == 0.0:
+        return []
+    return [i for i in range(1, ri.shape[0] - 1)
+            if ri[i, K.RI_SLIP_MODEL] in (K.SLIP_STICK_SLIP, K.SLIP_DWIVEDULA_PAGILLA)]
 
 
 def topology_key(ri, si, gp, di, n_y) -> tuple:
     """Everything the generated source depends on (not the parameter values)."""
     return (GENERATOR_VERSION, n_y, ri.tobytes(), ri.shape, si.tobytes(), si.shape,
-            int(gp[K.GP_INFLOW]), int(gp[K.GP_OUTFLOW]), tuple(sorted(set(di[:, K.DI_ROLLER].tolist()))))
+            int(gp[K.GP_INFLOW]), int(gp[K.GP_OUTFLOW]), gp[K.GP_ANY_SLIP] != 0.0, tuple(sorted(set(di[:, K.DI_ROLLER].tolist()))))
 
 
 def _coulomb_rollers(ri) -> list[int]:
@@ -287,6 +311,7 @@ def generate_source(ri, si, gp, di, n_y) -> str:
     si = np.asarray(si)
     n_r = ri.shape[0]
     coulomb = _coulomb_rollers(ri)
+    slip_rollers = _slip_rollers(ri, gp)
     disturbed = set(int(d) for d in di[:, K.DI_ROLLER])
     src = _Source()
     body = _Source()
@@ -340,8 +365,36 @@ def generate_source(ri, si, gp, di, n_y) -> str:
     b(1, "v0, a0 = profile_speed_accel(t0, knot_t, knot_v, rounding)")
     rhs(1, y, lambda j: f"k1_{j}", "t0", "v0", "a0", "")
     friction_modes(1, "t0")
+    b(1, "slipping = False")
     b(1, "for n in range(n_steps + 1):")
     b(2, "t = t0 + n * dt")
+    if slip_rollers:
+        # Slow path: a step that starts with a roller slipping, or with a sticking
+        # roller's tension ratio outside its static capstan cone (update_stick_slip_modes'
+        # test, same expressions), runs the general kernel's step on its arrays. Every
+        # other step is adhesion for the general kernel too: the fast path below.
+        enter = []
+        for i in slip_rollers:
+            t_in, t_out = y(si[i - 1, K.SI_TENSION]), y(si[i, K.SI_TENSION])
+            limit = src.rp(i, K.RP_CAPSTAN_STATIC)
+            enter.append(f"({t_out} > {limit} * {t_in}) | ({t_out} * {limit} < {t_in})")
+        b(2, "if slipping or " + " or ".join(enter) + ":")
+        store_state(3)
+        b(3, "status, element, row, v0, a0 = general_step(")
+        b(4, "n, n_steps, save_every, t0, dt, half, sixth, t, v0, a0, row, y, w_stage, w_k1, w_k2, w_k3, w_k4,")
+        b(4, "ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, slip_mode, ro, so,")
+        b(4, "out_t, out_y, out_roller, out_span, events, event_count)")
+        b(3, "if status != STATUS_OK:")
+        b(4, "return status, n, element, row")
+        b(3, "if n == n_steps:")
+        b(4, "break")
+        for j in range(n_y):
+            b(3, f"x{j} = y[{j}]")
+        for i in coulomb:
+            b(3, f"st{i} = stuck[{i}]")
+            b(3, f"dr{i} = direction[{i}]")
+        b(3, "slipping = " + " or ".join(f"slip_mode[{i}] != 0" for i in slip_rollers))
+        b(3, "continue")
     rhs(2, y, lambda j: f"k1_{j}", "t", "v0", "a0", "")
     friction_modes(2, "t")
     b(2, "if changed:")
@@ -411,7 +464,7 @@ def generate_source(ri, si, gp, di, n_y) -> str:
     batch = _batch_source()
     head += ['"""', "", "import math", "", "import numba", "import numpy as np", "",
              "from webline.kernel.friction import band_brake_drag, breakaway_torque",
-             "from webline.kernel.integrate import check_outputs, refresh_outputs",
+             "from webline.kernel.integrate import check_outputs, general_step, refresh_outputs",
              "from webline.kernel.profile import profile_speed_accel",
              "", f"STATUS_OK = {K.STATUS_OK}", "", "",
              '@numba.njit(cache=True, error_model="numpy")',
@@ -423,6 +476,11 @@ def generate_source(ri, si, gp, di, n_y) -> str:
              "    n_r = ri.shape[0]",
              "    y = y0.copy()",
              f"    k_work = np.empty({n_y})",
+             f"    w_stage = np.empty({n_y})  # the general step's stage arrays (slow path)",
+             f"    w_k1 = np.empty({n_y})",
+             f"    w_k2 = np.empty({n_y})",
+             f"    w_k3 = np.empty({n_y})",
+             f"    w_k4 = np.empty({n_y})",
              f"    ro = np.zeros((n_r, {K.N_RO}))",
              f"    so = np.zeros((si.shape[0], {K.N_SO}))",
              "    stuck = np.zeros(n_r, dtype=np.int64)",
