@@ -63,7 +63,7 @@ def main() -> None:
           f"{prepared[0].compiled.y0.size} states) = {steps / 1e6:.3g} million scenario-steps; cores: {os.cpu_count()}")
 
     simulate(*built[0])  # warm-up (load the compiled kernels)
-    run_prepared(prepared[:2], threads=2)
+    run_prepared(prepared, threads=2)  # the whole stack: it picks the same (generated) kernel as the timed runs
     rates = {}
 
     start = time.perf_counter()
