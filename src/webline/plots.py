@@ -146,6 +146,16 @@ def _window_note(window: tuple[float, float] | None) -> str:
     return "" if window is None else f" (t = {window[0]:.4g} to {window[1]:.4g} s, around the slip)"
 
 
+def _save_panels(fig, panels, window, title: str, xlabel: str, result: Result, path: str | Path) -> Path:
+    """Stacked per-roller panels: zoom, the shared x label, the title with the run's name; saved."""
+    _zoomed(panels[-1], window)
+    panels[-1].set_xlabel(xlabel)
+    panels[0].set_title(f"{title}{_window_note(window)}\n{result.compiled.scenario.name}", fontsize=10)
+    path = Path(path)
+    fig.savefig(path)
+    return path
+
+
 def plot_slip_velocity(result: Result, path: str | Path) -> Path | None:
     """Slip velocity (web minus roller surface speed) of each slipping roller [FPM], m/s on the right.
 
@@ -203,13 +213,8 @@ def plot_slip_modes(result: Result, path: str | Path) -> Path | None:
         ax.set_ylim(-1.4, 1.4)
         ax.set_ylabel(name, rotation=0, ha="right", va="center")
         ax.grid(True, alpha=0.3)
-    _zoomed(panels[-1], window)
-    panels[-1].set_xlabel("time [s]  (red: located mode changes)")
-    panels[0].set_title(f"Slip mode (slip+: web faster than the roller){_window_note(window)}\n"
-                        f"{result.compiled.scenario.name}", fontsize=10)
-    path = Path(path)
-    fig.savefig(path)
-    return path
+    return _save_panels(fig, panels, window, "Slip mode (slip+: web faster than the roller)",
+                        "time [s]  (red: located mode changes)", result, path)
 
 
 def plot_tension_ratio(result: Result, path: str | Path) -> Path | None:
@@ -250,13 +255,8 @@ def plot_tension_ratio(result: Result, path: str | Path) -> Path | None:
         ax.set_ylabel(f"{name}\nt_out / t_in [-]")
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize="x-small", loc="best")
-    _zoomed(panels[-1], window)
-    panels[-1].set_xlabel("time [s]")
-    panels[0].set_title(f"Tension ratio across the slipping rollers and the capstan limits{_window_note(window)}\n"
-                        f"{result.compiled.scenario.name}", fontsize=10)
-    path = Path(path)
-    fig.savefig(path)
-    return path
+    return _save_panels(fig, panels, window, "Tension ratio across the slipping rollers and the capstan limits",
+                        "time [s]", result, path)
 
 
 def plot_result(result: Result, folder: str | Path) -> dict[str, Path]:
