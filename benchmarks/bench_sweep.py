@@ -86,7 +86,9 @@ def main() -> None:
         for workers in (1, 2):
             executor = DaskExecutor(local_workers=workers, threads=1)
             try:
-                list(executor.map(plan, chunks[:workers]))  # warm-up: each worker loads the engine
+                # warm-up: the whole sweep once, so that every worker has loaded the engine (the
+                # scheduler may give a short warm-up to one worker only)
+                list(executor.map(plan, chunks))
                 start = time.perf_counter()
                 list(executor.map(plan, chunks))
                 rates[f"Dask LocalCluster, {workers} worker{'s' if workers > 1 else ''}"] = steps / (time.perf_counter() - start)
