@@ -26,5 +26,5 @@ __all__ = [
     "BandBrake", "Bearing", "Dancer", "DwivedulaPagilla", "DancerTrim", "DrivenRoller", "Idler", "IdealSpeed", "Line",
     "LineDefinitionError", "Motor", "Result", "Rewind", "Scenario", "SimulationError",
     "Span", "SpeedLoop", "SpeedProfile", "TorqueControl", "TorqueDisturbance", "Unwind",
-    "Web", "WeblineError", "simulate",
+    "Web", "WeblineError", "simulate", "simulate_adaptive",
 ]

@@ -18,15 +18,12 @@ import numpy as np
 from .layout import (
     CTRL_IDEAL, GP_ANY_SLIP, GP_EXIT_TENSION, GP_ROUNDING, GP_SPEED_RUNAWAY, GP_TENSION_RUNAWAY,
     KIND_DANCER, KIND_REWIND, KIND_UNWIND, N_RO, N_SO,
-    RI_CONTROL, RI_GAMMA, RI_HAS_COULOMB, RI_KIND, RI_OMEGA, RI_RADIUS, RI_SFDR_TORQUE,
-    RI_SLIP_MODEL, RI_VARIABLE_COF, RI_WEB_SPEED, RO_BRAKE_METER, RO_CAPSTAN_NOW_KINETIC,
+    RI_CONTROL, RI_GAMMA, RI_HAS_COULOMB, RI_KIND, RI_OMEGA, RI_RADIUS, RI_SLIP_MODEL, RI_VARIABLE_COF, RI_WEB_SPEED, RO_BRAKE_METER, RO_CAPSTAN_NOW_KINETIC,
     RO_CAPSTAN_NOW_STATIC, RP_REG_SPEED,
     SLIP_DWIVEDULA_PAGILLA,
     RO_CAPACITY, RO_FRICTION_FORCE, RO_LOAD_X, RO_LOAD_Y, RO_MARGIN, RO_NORMAL_FORCE, RO_RADIUS,
     RO_SLIP_MODE, RO_SLIP_VELOCITY, RO_SPEED, RO_TORQUE, RO_WEB_SPEED,
-    RP_ANGLE_LIMIT, RP_CAPSTAN_KINETIC, RP_CAPSTAN_STATIC, RP_CORE_RADIUS, RP_MU_KINETIC,
-    RP_MU_STATIC, RP_STATIC,
-    SI_TENSION, SLIP_SFDR, SLIP_STICK_SLIP, SLIP_WHITWORTH, SO_LENGTH, SP_EA,
+    RP_ANGLE_LIMIT, RP_CAPSTAN_KINETIC, RP_CAPSTAN_STATIC, RP_CORE_RADIUS, RP_MU_STATIC, SI_TENSION, SLIP_SFDR, SLIP_STICK_SLIP, SLIP_WHITWORTH, SO_LENGTH, SP_EA,
     STATUS_CORE_REACHED, STATUS_DANCER_STOP, STATUS_NOT_FINITE, STATUS_OK,
     STATUS_RUNAWAY_SPEED, STATUS_RUNAWAY_TENSION, STATUS_SLACK,
 )
@@ -35,8 +32,8 @@ from .profile import profile_speed_accel
 from .rhs import line_rhs_at
 from .specialise import specialised_kernel
 from .slip import (
-    capstan_kinetic, capstan_static, update_contact_limits, web_force_on_roller,
-    whitworth_redistribute,
+    capstan_kinetic, capstan_static, flux_held_by_capstan, sliding_friction_force,
+    update_contact_limits, web_force_on_roller, whitworth_redistribute,
 )
 
 
@@ -222,12 +219,12 @@ def update_stick_slip_modes(t, y, ri, rp, si, sp, so, ro, slip_mode, events, eve
     if project:
         i = 1
         while i < n_r - 1:
-            if not (ri[i, RI_SLIP_MODEL] == SLIP_STICK_SLIP and slip_mode[i] != 0):
+            if not flux_held_by_capstan(i, ri, slip_mode):
                 i += 1
                 continue
             first = i
             marked = False
-            while i < n_r - 1 and ri[i, RI_SLIP_MODEL] == SLIP_STICK_SLIP and slip_mode[i] != 0:
+            while i < n_r - 1 and flux_held_by_capstan(i, ri, slip_mode):
                 if ro[i, RO_SLIP_MODE] == 2.0:
                     marked = True
                     ro[i, RO_SLIP_MODE] = slip_mode[i]
@@ -289,11 +286,7 @@ def record_roller_outputs(t, y, ri, rp, si, gp, ro, stuck, slip_mode):
         ro[i, RO_LOAD_Y] = fy
         ro[i, RO_NORMAL_FORCE] = normal
         radius = ro[i, RO_RADIUS]
-        friction = t_out - t_in
-        model = ri[i, RI_SLIP_MODEL]
-        if slip_mode[i] != 0 and (model == SLIP_SFDR or (model == SLIP_STICK_SLIP and ri[i, RI_SFDR_TORQUE] != 0)):
-            friction = slip_mode[i] * rp[i, RP_MU_KINETIC] * normal
-        ro[i, RO_FRICTION_FORCE] = friction
+        ro[i, RO_FRICTION_FORCE] = sliding_friction_force(i, t_in, t_out, slip_velocity, ri, rp, slip_mode)
         if rp[i, RP_MU_STATIC] > 0.0 and 0 < i < ri.shape[0] - 1:
             # capstan: the tight side can exceed the slack side by t_low (e^{mu theta} - 1)
             capacity = radius * min(t_in, t_out) * (capstan_static(i, ri, rp, ro) - 1.0)

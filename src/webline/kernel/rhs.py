@@ -23,22 +23,21 @@ from .layout import (
     GP_ANY_SLIP, GP_EXIT_TENSION, GP_INFLOW, GP_OUTFLOW, GP_ROUNDING, GP_WOUND_STRAIN,
     KIND_DANCER, KIND_REWIND, KIND_UNWIND,
     RI_CONTROL, RI_GAMMA, RI_GAMMA_RATE, RI_KIND, RI_OMEGA, RI_RADIUS, RI_SPEED_INT,
-    RI_ENERGY, RI_SFDR_TORQUE, RI_SLIDE, RI_SLIP_MODEL, RI_TRIM_DANCER, RI_TRIM_INT, RI_WEB_SPEED,
+    RI_ENERGY, RI_SLIDE, RI_SLIP_MODEL, RI_TRIM_DANCER, RI_TRIM_INT, RI_WEB_SPEED,
     RO_COS_GAMMA, RO_CURRENT, RO_RADIUS, RO_SIN_GAMMA, RO_SPEED, RO_SPEED_REF, RO_STUCK,
     RO_FLUX, RO_TORQUE, RO_WEB_SPEED, RO_WEB_SPEED_OUT,
-    RP_ARM_IN, RP_ARM_INERTIA, RP_ARM_OUT, RP_CORE_RADIUS, RP_COULOMB, RP_CURRENT_LIMIT,
+    RP_ARM_IN, RP_ARM_INERTIA, RP_ARM_OUT, RP_CORE_RADIUS, RP_CURRENT_LIMIT,
     RP_FEEDFORWARD, RP_GRAVITY, RP_HOLD_TENSION, RP_INERTIA, RP_INV_INERTIA,
     RP_INV_TORQUE_PER_AMP, RP_KI, RP_KP, RP_LOADING, RP_PIVOT_DAMPING, RP_RADIUS,
     RP_RADIUS_RATE, RP_SPEED_RATIO, RP_SPRING, RP_TORQUE_PER_AMP, RP_TRIM_KI, RP_TRIM_KP,
-    RP_INV_ARC_MASS, RP_MU_KINETIC, RP_TRIM_SETPOINT, RP_VISCOUS, RP_WOUND_COEF,
-    SLIP_DWIVEDULA_PAGILLA, SLIP_REGULARIZED, SLIP_SFDR, SLIP_STICK_SLIP,
-    SI_DANCER_DOWN, SI_DANCER_UP, SI_TENSION, SO_LENGTH, SO_LENGTH_RATE, SO_STRAIN,
+    RP_INV_ARC_MASS, RP_TRIM_SETPOINT, RP_VISCOUS, RP_WOUND_COEF,
+    SLIP_DWIVEDULA_PAGILLA, SLIP_REGULARIZED, SI_DANCER_DOWN, SI_DANCER_UP, SI_TENSION, SO_LENGTH, SO_LENGTH_RATE, SO_STRAIN,
     SP_EA, SP_INV_EA, SP_INV_LENGTH, SP_LENGTH,
 )
 from .profile import profile_speed_accel
 from .friction import running_friction
 from .slip import (
-    dwivedula_pagilla_web_speed, regularized_traction, solve_slip_fluxes, web_force_on_roller,
+    dwivedula_pagilla_web_speed, flux_held_by_capstan, sliding_friction_force, solve_slip_fluxes,
 )
 
 
@@ -94,7 +93,7 @@ def slip_fluxes(y, ri, rp, si, sp, ro, so, slip_mode):
         ro[i, RO_WEB_SPEED_OUT] = ro[i, RO_FLUX] / (1.0 - so[i, SO_STRAIN])
     solve_slip_fluxes(ri, rp, sp, ro, so, slip_mode)
     for i in range(1, n_r - 1):
-        if ri[i, RI_SLIP_MODEL] == SLIP_STICK_SLIP and slip_mode[i] != 0:
+        if flux_held_by_capstan(i, ri, slip_mode):
             ro[i, RO_WEB_SPEED] = ro[i, RO_FLUX] / (1.0 - so[i - 1, SO_STRAIN])
             ro[i, RO_WEB_SPEED_OUT] = ro[i, RO_FLUX] / (1.0 - so[i, SO_STRAIN])
 
@@ -109,14 +108,9 @@ def slipping_friction_force(i, t_in, t_out, y, dy, ri, rp, ro, slip_mode):
     regularized model by its tanh capstan traction, the arc web obeying
     ``m dw/dt = t_out - t_in - traction``.
     """
-    model = ri[i, RI_SLIP_MODEL]
     slip_velocity = ro[i, RO_WEB_SPEED] - ro[i, RO_SPEED]
-    friction_force = t_out - t_in
-    if model == SLIP_SFDR or (model == SLIP_STICK_SLIP and ri[i, RI_SFDR_TORQUE] != 0):
-        normal, _, _ = web_force_on_roller(i, t_in, t_out, rp)
-        friction_force = slip_mode[i] * rp[i, RP_MU_KINETIC] * normal
-    elif model == SLIP_REGULARIZED:
-        friction_force = regularized_traction(i, slip_velocity, t_in, rp)
+    friction_force = sliding_friction_force(i, t_in, t_out, slip_velocity, ri, rp, slip_mode)
+    if ri[i, RI_SLIP_MODEL] == SLIP_REGULARIZED:
         dy[ri[i, RI_WEB_SPEED]] = (t_out - t_in - friction_force) * rp[i, RP_INV_ARC_MASS]
     k_slide = ri[i, RI_SLIDE]
     if k_slide >= 0:

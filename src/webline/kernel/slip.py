@@ -22,10 +22,10 @@ import numba
 
 from .layout import (
     RO_CAPSTAN_NOW_KINETIC, RO_CAPSTAN_NOW_STATIC, RO_FILM, RO_FLUX, RO_MU_EFF, RO_SPEED,
-    RO_TRI_C, RO_TRI_D, RO_WEB_SPEED, RI_SLIP_MODEL, RI_VARIABLE_COF,
+    RO_TRI_C, RO_TRI_D, RO_WEB_SPEED, RI_SFDR_TORQUE, RI_SLIP_MODEL, RI_VARIABLE_COF,
     RP_AIR_FILM_COEF, RP_BISECTOR_X, RP_BISECTOR_Y, RP_CAPSTAN_KINETIC, RP_CAPSTAN_STATIC,
     RP_COF_DECAY_SPEED, RP_COS_IN, RP_COS_OUT, RP_DP_B, RP_DP_P, RP_MU_KINETIC, RP_MU_STATIC,
-    RP_REG_SPEED, RP_ROUGHNESS, RP_SIN_IN, RP_SIN_OUT, RP_WRAP, SLIP_STICK_SLIP,
+    RP_REG_SPEED, RP_ROUGHNESS, RP_SIN_IN, RP_SIN_OUT, RP_WRAP, SLIP_REGULARIZED, SLIP_SFDR, SLIP_STICK_SLIP,
     SO_LENGTH, SO_LENGTH_RATE, SO_STRAIN, SP_EA,
 )
 
@@ -89,9 +89,37 @@ def update_contact_limits(i, t_in, t_out, rp, ro):
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
+def flux_held_by_capstan(i, ri, slip_mode):
+    """True for a slipping stick/slip roller: its web flux is the algebraic variable
+    that holds the capstan constraint (solved jointly with slipping neighbours)."""
+    return ri[i, RI_SLIP_MODEL] == SLIP_STICK_SLIP and slip_mode[i] != 0
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def sliding_friction_force(i, t_in, t_out, slip_velocity, ri, rp, slip_mode):
+    """Friction force of the web on roller i's surface [N], as its slip model has it.
+
+    ``t_out - t_in`` (adhesion, and a slipping roller under a massless web: exact,
+    physics-notes 4); SFDR's ``Ind mu_d F_n`` while an SFDR roller (or a stick/slip one
+    with ``stick_slip_torque = "sfdr"``) slips (paper {17}); the regularized model's
+    tanh capstan traction at its slip velocity, always.
+    """
+    model = ri[i, RI_SLIP_MODEL]
+    if slip_mode[i] != 0 and (model == SLIP_SFDR or (model == SLIP_STICK_SLIP and ri[i, RI_SFDR_TORQUE] != 0)):
+        normal, _, _ = web_force_on_roller(i, t_in, t_out, rp)
+        return slip_mode[i] * rp[i, RP_MU_KINETIC] * normal
+    if model == SLIP_REGULARIZED:
+        return regularized_traction(i, slip_velocity, t_in, rp)
+    return t_out - t_in
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def dwivedula_pagilla_web_speed(i, roller_speed, t_in, t_out, rp):
     """Web speed over a slipping roller from paper {2},
-    ``v_r = v + (t_in / b) [1 - p (1 - e^{-mu theta}) - t_out / t_in]``, solved for v."""
+    ``v_r = v + (t_in / b) [1 - p (1 - e^{-mu theta}) - t_out / t_in]``, solved for v.
+
+    The paper's single ``mu`` is taken as the kinetic COF (the web is sliding); the
+    model's switching (webline's choice, docs/models.md) uses the static one."""
     retained = 1.0 - rp[i, RP_DP_P] * (1.0 - 1.0 / rp[i, RP_CAPSTAN_KINETIC])
     return roller_speed + (t_out - retained * t_in) / rp[i, RP_DP_B]
 
@@ -146,11 +174,11 @@ def solve_slip_fluxes(ri, rp, sp, ro, so, slip_mode):
     n_r = ri.shape[0]
     i = 1
     while i < n_r - 1:
-        if not (ri[i, RI_SLIP_MODEL] == SLIP_STICK_SLIP and slip_mode[i] != 0):
+        if not flux_held_by_capstan(i, ri, slip_mode):
             i += 1
             continue
         first = i
-        while i < n_r - 1 and ri[i, RI_SLIP_MODEL] == SLIP_STICK_SLIP and slip_mode[i] != 0:
+        while i < n_r - 1 and flux_held_by_capstan(i, ri, slip_mode):
             a = i - 1
             b = i
             k = capstan_kinetic(i, ri, rp, ro)
@@ -173,7 +201,7 @@ def solve_slip_fluxes(ri, rp, sp, ro, so, slip_mode):
                 c_prev = ro[i - 1, RO_TRI_C]
                 d_prev = ro[i - 1, RO_TRI_D]
                 denom = diag - lower * c_prev
-            if i + 1 >= n_r - 1 or not (ri[i + 1, RI_SLIP_MODEL] == SLIP_STICK_SLIP and slip_mode[i + 1] != 0):
+            if i + 1 >= n_r - 1 or not flux_held_by_capstan(i + 1, ri, slip_mode):
                 rhs -= upper * ro[i + 1, RO_FLUX]  # adhering downstream neighbour
                 upper = 0.0
             ro[i, RO_TRI_C] = upper / denom
