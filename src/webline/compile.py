@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .air import FOIL_BEARING_CONSTANT
 from .control import DancerTrim, IdealSpeed, SpeedLoop, TorqueControl
 from .elements import STANDARD_GRAVITY, Dancer, DrivenRoller, Idler, Rewind, Unwind, WoundRoll
 from .errors import LineDefinitionError
@@ -187,9 +188,10 @@ def _compile_contact(i, roller, n_r, line, scenario, slip_codes, ri, rp, new_sta
         # OSU rule needs sigma, and a perfectly smooth pair would lose all traction to
         # any film. compile_line rejects air entrainment that reaches no roller at all.
         if scenario.air_entrainment and sigma > 0.0:
-            # h0 = 0.643 R (12 mu_air U / T_w)^(2/3), T_w = t / width  (physics-notes 4)
+            # h0 = 0.643 R (12 mu_air U / T_w)^(2/3) with T_w = t / width (physics-notes 4,
+            # webline.air): the kernel multiplies this coefficient by (U / t)^(2/3)
             rp[i, K.RP_AIR_FILM_COEF] = (
-                0.643 * roller.radius * (12.0 * scenario.air_viscosity * line.web.width) ** (2.0 / 3.0)
+                FOIL_BEARING_CONSTANT * roller.radius * (12.0 * scenario.air_viscosity * line.web.width) ** (2.0 / 3.0)
             )
             rp[i, K.RP_ROUGHNESS] = sigma
             ri[i, K.RI_VARIABLE_COF] = 1

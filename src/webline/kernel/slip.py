@@ -20,6 +20,7 @@ import math
 
 import numba
 
+from ..air import TRACTION_LOST_AT  # film height, in roughnesses, where traction is gone
 from .layout import (
     RO_CAPSTAN_NOW_KINETIC, RO_CAPSTAN_NOW_STATIC, RO_FILM, RO_FLUX, RO_MU_EFF, RO_SPEED,
     RO_TRI_C, RO_TRI_D, RO_WEB_SPEED, RI_SFDR_TORQUE, RI_SLIP_MODEL, RI_VARIABLE_COF,
@@ -29,8 +30,6 @@ from .layout import (
     SO_LENGTH, SO_LENGTH_RATE, SO_STRAIN, SP_EA,
 )
 
-#: Film height, in combined roughnesses, where traction is gone (OSU rule, physics-notes 4).
-TRACTION_LOST_AT = 3.0
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
@@ -51,7 +50,10 @@ def capstan_kinetic(i, ri, rp, ro):
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
 def air_traction_factor(film, roughness):
-    """mu_eff / mu: 1 up to h0 = sigma, falling linearly to 0 at 3 sigma (physics-notes 4)."""
+    """mu_eff / mu: 1 up to h0 = sigma, falling linearly to 0 at 3 sigma (physics-notes 4).
+
+    The compiled scalar form of :func:`webline.air.traction_fraction` (vectorised NumPy,
+    which numba cannot call); tests/test_slip_models.py checks the two agree."""
     if film <= roughness:
         return 1.0
     if film >= TRACTION_LOST_AT * roughness:
