@@ -9,7 +9,8 @@ friction has spun it back up to web speed. The torque has no jump, so the only
 first-order error source of the fixed-step engine is its per-step mode switching.
 The steps are powers of two, so every kink of the torque lies on every step grid.
 
-Reference: ``simulate_adaptive`` at rtol 1e-12 (switches bracketed to 1e-12 s).
+Reference: ``simulate_adaptive`` at rtol 1e-12 and atol 1e-13 (absolute, in each
+state's SI unit; switches bracketed to 1e-12 s).
 Columns: the fixed-step onset and re-stick times minus the reference (in units of
 dt: the fixed-step engine applies a switch at the first step start after it, so a
 timing error in [0, 1) dt is the method's resolution), and the largest idler-speed

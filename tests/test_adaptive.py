@@ -194,7 +194,8 @@ def test_restick_after_short_overload_located_to_tolerance():
     after = tight.time >= t_tight
     assert np.all(tight.slip_velocity("idler 1")[after] == 0.0)
     assert np.all(tight.slip_velocity("idler 1")[(tight.time > 0.21) & ~after] > 0.0)  # web faster: slip+
-    # the fixed-step engine re-sticks in the step after (1e-4 s)
+    # the fixed-step engine re-sticks in the step after (1e-4 s); the extra 2e-5 s is the
+    # fixed-step trajectory's own first-order error, as in the two-roller test below
     fixed = simulate(line, sc)
     assert 0.0 <= fixed.slip_events()[1]["time [s]"] - t_tight < 1e-4 + 2e-5
 
@@ -206,7 +207,10 @@ def test_two_adjacent_rollers_slip_together():
     same order, taken at the first step start after the located time (0 to dt late,
     plus 2e-5 s for the fixed-step trajectory's own first-order error). While both slip
     each holds its kinetic capstan ratio to the solver's accuracy (rtol 1e-10 -> 1e-8),
-    and the web inventory (physics-notes 7) holds to 1e-9 m."""
+    and the web inventory (physics-notes 7) holds to 1e-9 m. (Measured 1e-15 m: the
+    inventory is linear in the states (no dancer: the span lengths are fixed), which a Runge-Kutta step keeps exactly, and the
+    projection keeps the spans' elongation; so 1e-9 m is loose on purpose and fails
+    only if a switch or the flux solve breaks the balance.)"""
     mu = 0.24
     line = braked_idlers(cof=mu, n_idlers=2)
     brakes = [TorqueDisturbance(element="idler 1", torque=-1.0, start=0.05),
@@ -243,6 +247,9 @@ def test_stiction_breakaway_located_and_held_roller_exactly_at_rest():
                   initial_tension=T0, output_interval=1e-3, disturbances=push)
     result = simulate_adaptive(line, sc, event_tolerance=1e-9)
     events = result.statistics.bearing_events
+    # 2e-9 s: the bracket is 1e-9 s wide and the held roller's switching function is the
+    # linear torque ramp (no integration error), so 2e-9 is the bracket width with a
+    # margin of 2
     # held from t = 0, then freed (after that the spans wind up and the bearing stick-slips)
     assert [(i, a, b) for _, i, a, b in events[:2]] == [(1, 0, 1), (1, 1, 0)]
     assert events[1][0] == pytest.approx(0.5, abs=2e-9)

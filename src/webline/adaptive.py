@@ -55,7 +55,7 @@ from .errors import LineDefinitionError, SimulationError
 from .kernel import layout as K
 from .kernel.events import EVENT_SLOTS, SLOT_BEARING, SLOT_SLIP_NEGATIVE, SLOT_SLIP_POSITIVE, switching_functions
 from .kernel.friction import breakaway_torque
-from .kernel.integrate import project_slipping_run, record_roller_outputs
+from .kernel.integrate import project_slipping_run, record_roller_outputs, update_friction_modes
 from .kernel.rhs import line_rhs
 from .line import Line
 from .result import Result, RunStatistics
@@ -178,6 +178,11 @@ class _AdaptiveRun:
         self.solver_class = _METHODS[method]
         self.rtol, self.atol, self.max_step = rtol, atol, max_step
         self.tol = event_tolerance
+        # Relative slack on the static cone when deciding right after a switch: a ratio held
+        # on the kinetic limit by the flux (on the static cone itself when mu_k = mu_s)
+        # drifts from it by the integration error, of order rtol per step. 100 rtol is a
+        # chosen margin over that drift (not derived); the 1e-9 floor keeps it clear of
+        # round-off at very tight rtol. docs/integrators.md, "Settling".
         self.cone_slack = max(1e-9, 100.0 * rtol)
         self.args = compiled.kernel_args()
         self.ri, self.rp, self.si, self.sp, self.gp = self.args[:5]
@@ -205,8 +210,6 @@ class _AdaptiveRun:
         self.slipping_rollers = [i for i in range(1, n_r - 1)
                                  if self.ri[i, K.RI_SLIP_MODEL] in (K.SLIP_STICK_SLIP, K.SLIP_DWIVEDULA_PAGILLA)]
         self.constrained = {i for i in self.slipping_rollers if self.ri[i, K.RI_SLIP_MODEL] == K.SLIP_STICK_SLIP}
-        self.coulomb_rollers = [i for i in range(n_r) if self.ri[i, K.RI_HAS_COULOMB] != 0
-                                and self.ri[i, K.RI_CONTROL] != K.CTRL_IDEAL]
 
     # -- compiled calls ------------------------------------------------------------
     def fun(self, t, y):
@@ -289,6 +292,16 @@ class _AdaptiveRun:
         ``strict``: after a located switch the state sits on a switching surface, so a
         slipping roller re-sticks only if its slip velocity has the wrong sign (not at
         exactly zero, which is where a roller that just entered slip tangentially is).
+
+        The stick/slip part is written out here rather than calling the kernel's
+        ``update_stick_slip_modes``, on purpose: it differs where a located switch needs
+        it (the cone slack and the zero slip velocity under ``strict``, and a re-stick
+        that re-checks the cone at once, :meth:`restick`), and each switch is recorded
+        per roller for the Zeno check. Entry and re-stick otherwise test the kernel's
+        inequalities, and the projection is the kernel's ``project_slipping_run``. The
+        Coulomb part is the kernel's ``update_friction_modes`` itself. As in the kernel's
+        step, both parts decide from the outputs at ``(t, y)`` before any of this
+        round's changes.
         """
         for _ in range(MAX_CASCADE):
             self.outputs(t, y)
@@ -316,24 +329,14 @@ class _AdaptiveRun:
                         changed = True
             if entered:
                 self.project(y, entered)
-            for i in self.coulomb_rollers:
-                omega = y[self.ri[i, K.RI_OMEGA]]
-                new_stuck = 0
-                if omega > 0.0:
-                    new_direction = 1.0
-                elif omega < 0.0:
-                    new_direction = -1.0
-                else:
-                    torque = self.ro[i, K.RO_TORQUE]
-                    if abs(torque) <= breakaway_torque(i, t, torque, self.ri, self.rp):
-                        new_stuck, new_direction = 1, 0.0
-                    else:
-                        new_direction = 1.0 if torque > 0.0 else -1.0
-                if new_stuck != self.stuck[i] or new_direction != self.direction[i]:
-                    if new_stuck != self.stuck[i]:
-                        self.record(t, i, int(self.stuck[i]), new_stuck, False)
-                    self.stuck[i], self.direction[i] = new_stuck, new_direction
-                    changed = True
+            # Coulomb stiction and breakaway: the kernel's own rule, on the same arrays; it
+            # reports only whether anything changed, so the stiction changes to record are
+            # read off the difference of ``stuck``
+            stuck_before = self.stuck.copy()
+            if update_friction_modes(t, y, self.ri, self.rp, self.ro, self.stuck, self.direction):
+                changed = True
+                for i in np.nonzero(self.stuck != stuck_before)[0]:
+                    self.record(t, int(i), int(stuck_before[i]), int(self.stuck[i]), False)
             if not changed:
                 return
         raise SimulationError(
@@ -341,7 +344,12 @@ class _AdaptiveRun:
         )
 
     def apply(self, t, y, slots):
-        """Apply the located switches of ``slots`` at ``(t, y)``, then settle the rest."""
+        """Apply the located switches of ``slots`` at ``(t, y)``, then settle the rest.
+
+        ``t`` is the right end of the located bracket, so every switch is taken at or
+        just after its time, never before. A slot whose function is back below zero there
+        is not in ``slots``; one exactly on its surface is skipped below, because the
+        kernel's tests are strict."""
         self.outputs(t, y)
         entered = []
         for slot in slots:
@@ -529,7 +537,7 @@ def simulate_adaptive(line: Line, scenario: Scenario, *, rtol: float = 1e-8, ato
             solver = run.solver_class(run.fun, t, y, seg_end, rtol=rtol, atol=atol, max_step=max_step,
                                       first_step=first)
             stats.restarts += 1
-            status, element = run.evaluate(t, y)
+            run.evaluate(t, y)  # the switching functions at the segment's start
             g_old = run.g.copy()
             # a function on its surface (within the slack resolve() allows) switches as soon
             # as it turns positive
@@ -575,6 +583,8 @@ def simulate_adaptive(line: Line, scenario: Scenario, *, rtol: float = 1e-8, ato
                     t, y = seg_end, solver.y.copy()
                     run.t_left = math.inf
                     if t < duration:
+                        # the decisions at a break see the right-hand side after it (the
+                        # segment just ended on its left limit)
                         run.resolve(t, y, strict=True)
                     break
             run.rhs_calls += solver.nfev
