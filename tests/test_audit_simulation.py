@@ -35,7 +35,6 @@ seconds, most of it compiling.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
@@ -199,7 +198,10 @@ def air_case():
 
 def test_air_critical_speed_of_the_test_line_lies_just_below_traction_lost():
     """The film law puts traction at zero at 3 sigma; the drag needs a few thousandths of
-    mu_eff, so v_crit air sits within 1 % below that speed, far below the bearing's."""
+    mu_eff, so v_crit air sits within 1 % below that speed, far below the bearing's.
+    The last check pins the value quoted above and in docs/audit.md (3.6474 m/s) to 1 %,
+    a guard against a changed film law, not a precision claim (the slip runs below test
+    the audit's value itself)."""
     _, r = air_case()
     assert r.traction_fall_speed < r.critical_speed_air < r.traction_lost_speed < 1.01 * r.critical_speed_air
     assert r.critical_speed_bearing > 1e3 * r.critical_speed_air
@@ -247,11 +249,9 @@ SMOOTH_IDLER_ROUGHNESS = 0.5e-6
 
 def smooth_idler_ewl():
     from webline.examples.ewl import ewl_line
+    from webline.experiments.calibrate import set_parameter
 
-    base = ewl_line()
-    elements = [dataclasses.replace(e, roughness=SMOOTH_IDLER_ROUGHNESS) if e.name == "idler 9" else e
-                for e in base.elements]
-    return Line(web=base.web, elements=elements, name=base.name)
+    return set_parameter(ewl_line(), "idler 9.roughness", SMOOTH_IDLER_ROUGHNESS)
 
 
 def ewl_short_startup(line: Line, top_speed: float):
@@ -280,6 +280,8 @@ def test_ewl_smooth_idler_loses_more_speed_at_higher_line_speeds():
     ``V - v_9 = 2 (V - v_crit)``, 289 FPM at 400 FPM and 489 FPM at 500 FPM (the
     idler nearly stops). Checked to 2 FPM: the slipping idler's viscous drag falls with
     its speed (4 % of its drag), which the audit, at line speed, does not follow.
+    The audit's 255.3 FPM is pinned to 0.5 FPM, a guard against a changed film law, not a
+    precision claim (the runs test the value itself).
     """
     from webline.examples.ewl import FPM
 

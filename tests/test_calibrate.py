@@ -54,7 +54,12 @@ def test_recovers_the_cloth_cof_from_a_noisy_speed_trace():
     """A synthetic idler speed trace (true mu_c = 0.9, Gaussian noise 0.01 m/s, seed 1),
     fitted from mu_c = 0.6 by full simulations: the fit lies within 4 standard errors of
     the truth and the standard error is that of least squares (chi2 / dof near 1, within
-    0.6 to 1.5 for 60 samples)."""
+    0.6 to 1.5 for 60 samples).
+
+    Why these bounds: with 59 degrees of freedom chi2 / dof has a standard deviation of
+    sqrt(2 / 59) = 0.18, so 0.6 to 1.5 is about -2.2 to +2.7 of them; 4 standard errors
+    leave room for the finite-difference Jacobian (step 2 % of the bound range) of a
+    fixed-step simulation. The noise has a fixed seed, so the test is deterministic."""
     scenario = Scenario(profile=SpeedProfile([(0.0, 2.0), (1.0, 2.0)]), duration=0.6, control=ideal_control(),
                         initial_tension=90.0, dt=1e-4, output_interval=1e-3)
     from webline import simulate
@@ -78,7 +83,11 @@ def test_ewl_rusty_fit_is_exact_and_the_cleaned_prediction_falls_short():
     (COF 0.12) is then predicted with the cloth unchanged: a capstan model makes the
     rusty/cleaned slip-onset ratio at least (e^{0.24 theta} - 1)/(e^{0.12 theta} - 1) > 2,
     so the prediction falls below the paper's 1.419 lbf (the paper's ratio is 1.58); the
-    errors are what docs/validation.md reports (to 0.005 lbf)."""
+    errors are what docs/validation.md reports (to 0.005 lbf, half a unit in the last
+    digit of the reported 0.860 and 1.082 lbf).
+
+    The experiment's defaults (:data:`CLOTH_DEFAULTS`) are this fit rounded for the docs
+    (0.5016, 1.39 um: up to 0.4 % from rounding alone), hence 0.5 %."""
     calibration, predictions = C.calibrate_ewl(brackets=False)
     assert calibration.chi2 < 1e-12
     slip, stop = predictions
@@ -106,7 +115,8 @@ def test_parameter_paths_set_nested_fields_and_explain_mistakes():
 
 def test_calibrate_command_json_with_prediction():
     """`webline calibrate ... --json` prints only JSON: the fitted parameters with brackets,
-    the thresholds inside their intervals, and the prediction with its error."""
+    the thresholds inside their intervals, and the prediction with its error (tolerances
+    as in the EWL fit above: the defaults and the documented 0.860 lbf are rounded)."""
     result = CliRunner().invoke(app, [
         "calibrate", "examples/ewl/startup.toml", "--cof", "0.24",
         "--fit", "idler 9.band_brake.cof=0.4:0.05:1.5", "--fit", "idler 9.roughness=1 um:0.3 um:6 um",

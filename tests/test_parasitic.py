@@ -33,7 +33,11 @@ def runs_of(sweep, model):
 def test_stick_slip_no_slip_at_low_weights_quasi_steady_slip_then_stop(sweep):
     """Paper Figure 9: no slip up to 1.745 lbf; slip at 2.245 lbf with a quasi-steady speed
     below the line's (the idler slows until the thinner air film at the lower mean speed
-    restores traction, physics-notes 4); at 2.569 and 3.379 lbf the idler stops."""
+    restores traction, physics-notes 4); at 2.569 and 3.379 lbf the idler stops.
+
+    The slipping run's window, 100 to 390 FPM: at least 10 FPM below the line (a real
+    speed loss, 25 times the 0.4 FPM the adhering runs are held to) and well clear of a stop; the paper
+    reports a quasi-steady speed below the line's, not its value."""
     runs = runs_of(sweep, "stick_slip")
     for weight in (0.0, 1.745):
         assert not runs[weight].slipped and not runs[weight].stopped
@@ -76,7 +80,11 @@ def test_steady_balance_matches_the_full_simulation():
     full start-ups, with air entrainment at the calibrated roughness (slip then starts
     near top speed, where the balance is taken): the slip and stop weights agree within
     0.3 % (the balance ignores the small tension and speed transients of the run), and
-    the quasi-steady speed at 2.245 lbf within 2 FPM."""
+    the quasi-steady speed at 2.245 lbf within 2 FPM.
+
+    Measured: 0.08 % (slip), 0.005 % (stop), 0.4 FPM. The 0.3 % covers that plus the
+    bisection's bracket, 0.004 lbf wide (its midpoint within 0.1 % of the threshold at
+    2 lbf); 2 FPM covers a step-size change of the quasi-steady mean."""
     line = ewl_line()
     scenario = ewl_startup_scenario()
     braked = P.with_band_brake(line, "idler 9", 0.0, roughness=P.default("roller roughness"))

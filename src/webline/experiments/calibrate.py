@@ -241,13 +241,8 @@ class Predictor:
             return low, low
         if not self.happens(set_parameter(line, variable, high), event, roller):
             return high, high
-        while high - low > self.tolerance:
-            middle = 0.5 * (low + high)
-            if self.happens(set_parameter(line, variable, middle), event, roller):
-                high = middle
-            else:
-                low = middle
-        return low, high
+        return P.narrow_bracket(lambda value: self.happens(set_parameter(line, variable, value), event, roller),
+                                low, high, self.tolerance)
 
     def bracket(self, line: Line, event: str, roller: str, variable: str | None = None) -> tuple[float, float]:
         """(no event, event) values by bisection on full runs."""
@@ -557,11 +552,9 @@ def ewl_calibration_line(line: Line | None = None, *, wrap: float | None = None,
     line = P.with_band_brake(line, "idler 9", 0.0, cloth_cof=EWL_FIT[0].initial, cloth_wrap=cloth_wrap,
                              cof=P.PAPER_RESULTS["rusty"]["cof"], roughness=EWL_FIT[1].initial)
     if wrap is not None:
-        element = line.element("idler 9")
         line = set_parameter(line, "idler 9.wrap", wrap)
         line = set_parameter(line, "idler 9.angle_in", -0.5 * wrap)
         line = set_parameter(line, "idler 9.angle_out", 0.5 * wrap)
-        del element
     if coulomb is not None:
         line = set_parameter(line, "idler 9.bearing.coulomb", coulomb)
     return line

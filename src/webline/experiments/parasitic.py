@@ -30,6 +30,7 @@ from typing import Iterable, Mapping, Sequence
 
 import numpy as np
 
+from ..air import AIR_VISCOSITY, combined_roughness
 from ..elements import BandBrake, Idler
 from ..errors import LineDefinitionError
 from ..line import Line
@@ -139,7 +140,7 @@ def experiment_scenario(scenario: Scenario, roller: str, model: str, *, line: Li
         air = False
         if model == "stick_slip" and line is not None:
             element = line.element(roller)
-            air = math.hypot(line.web.roughness, element.roughness) > 0
+            air = combined_roughness(line.web.roughness, element.roughness) > 0
     return dataclasses.replace(scenario, slip_model="none", slip_models={roller: model},
                                air_entrainment=bool(air and model == "stick_slip"), dt=dt)
 
@@ -197,7 +198,9 @@ class RunSummary:
 
 
 def hold_window(scenario: Scenario, times: np.ndarray) -> np.ndarray:
-    """Samples where the line runs at its top speed (within 0.1 %)."""
+    """Samples where the line runs at its top speed (within 0.1 %, a margin so that
+    round-off in the profile does not cut the hold short; the paper reads its speeds off
+    the hold without saying where it begins)."""
     speed = scenario.profile(times)
     return speed >= 0.999 * scenario.profile.top_speed
 
@@ -291,7 +294,7 @@ class _Balance:
         self.speed = speed
         self.t_in = tension_in
         self.width = line.web.width
-        self.sigma = math.hypot(line.web.roughness, element.roughness) if air else 0.0
+        self.sigma = float(combined_roughness(line.web.roughness, element.roughness)) if air else 0.0
         self._film = lambda u, t_mean: float(film_height(self.R, u, t_mean / self.width,
                                                          air_viscosity=air_viscosity))
         self._fraction = lambda h: float(traction_fraction(h, self.sigma))
@@ -342,7 +345,12 @@ class _Balance:
 def slack_side_tension(line: Line, roller: str, speed: float, scenario: Scenario | None = None) -> float:
     """Tension of the roller's incoming span at steady ``speed`` [N], from the audit's walk
     of the line (dancer balance and the idlers' steady tension steps, physics-notes 7),
-    without the band brake (it only raises the tensions downstream of the roller)."""
+    without the band brake (it only raises the tensions downstream of the roller).
+
+    A choice the paper leaves open: on a line without a dancer the walk needs a reference
+    tension, taken as the scenario's initial tension, else its exit tension (the audit's
+    own default, docs/audit.md); with a dancer the dancer's balance sets it.
+    """
     from ..audit import audit
     from ..elements import Dancer
 
@@ -361,7 +369,7 @@ def slack_side_tension(line: Line, roller: str, speed: float, scenario: Scenario
 
 def steady_thresholds(line: Line, roller: str, speed: float, *, model: str = "stick_slip",
                       air: bool = True, tension_in: float | None = None, scenario: Scenario | None = None,
-                      air_viscosity: float = 1.81e-5) -> SteadyThresholds:
+                      air_viscosity: float = AIR_VISCOSITY) -> SteadyThresholds:
     """Slip-onset and stop weights of a band-braked roller from the steady balance at ``speed``.
 
     * **Slip** (every model: the capstan criterion, paper {13}): the drag
@@ -375,6 +383,13 @@ def steady_thresholds(line: Line, roller: str, speed: float, *, model: str = "st
 
     ``t_in`` is the slack-side tension of the steady walk (:func:`slack_side_tension`).
     The roller's band brake supplies mu_c theta_c; its weight is ignored.
+
+    Choices the paper leaves open (docs/experiments.md, section 5): the film tension is
+    the mean of ``t_in`` and ``t_out`` (as the kernel's ``stick_slip`` model); slip onset
+    uses the static mu (``cof``), the stop the kinetic one (``kinetic_cof``, else ``cof``);
+    the bearing torque of a roller at rest is its running Coulomb torque (the roller runs
+    down to rest, so not the breakaway torque the audit uses at ``v = 0``); the balance is
+    taken at ``speed`` with no acceleration (the ramp's inertia and transients ignored).
     """
     if tension_in is None:
         tension_in = slack_side_tension(line, roller, speed, scenario)
@@ -396,7 +411,7 @@ def steady_thresholds(line: Line, roller: str, speed: float, *, model: str = "st
 
 
 def steady_slip_speed(line: Line, roller: str, speed: float, weight: float, *, tension_in: float | None = None,
-                      scenario: Scenario | None = None, air_viscosity: float = 1.81e-5) -> float:
+                      scenario: Scenario | None = None, air_viscosity: float = AIR_VISCOSITY) -> float:
     """Quasi-steady surface speed [m/s] of a slipping ``stick_slip`` roller under ``weight``:
     the roller speed at which the kinetic web torque (film at the mean speed) equals the
     drag; ``speed`` if it does not slip, 0 if it stops."""
@@ -438,6 +453,12 @@ def simulated_threshold(line: Line, scenario: Scenario, roller: str, event: str,
                                   f"at {low / LBF:.4g} lbf: give a lower start", low)
     if not happens(high):
         raise LineDefinitionError("threshold", "high", f"no {event} up to {high / LBF:.4g} lbf: give a higher end", high)
+    return narrow_bracket(happens, low, high, tolerance)
+
+
+def narrow_bracket(happens, low: float, high: float, tolerance: float) -> tuple[float, float]:
+    """Bisect ``(low, high)``, the event absent at ``low`` and present at ``high``, until
+    narrower than ``tolerance``; ``happens(value)`` runs the experiment at ``value``."""
     while high - low > tolerance:
         middle = 0.5 * (low + high)
         if happens(middle):
@@ -561,6 +582,12 @@ def parasitic_sweep(line: Line, scenario: Scenario, *, weights: Iterable[float] 
     runs, traces, steady = [], {}, {}
     line_speed = None
     used_dt = None
+    # The steady balance does not depend on the weight, and its slack-side tension (an
+    # audit of the line) not on the model either: walk the line once for all models.
+    braked = with_band_brake(line, roller, 0.0, cloth_cof=cloth_cof, cloth_wrap=cloth_wrap, cof=cof,
+                             roughness=roughness)
+    top_speed = scenario.profile.top_speed
+    tension_in = None
     for model in models:
         for weight in weights:
             result, summary, used = run_once(line, scenario, roller, model, weight, cloth_cof=cloth_cof,
@@ -572,11 +599,11 @@ def parasitic_sweep(line: Line, scenario: Scenario, *, weights: Iterable[float] 
                 t = result.time[::every]
                 line_speed = (t.copy(), scenario.profile(t))
             runs.append(summary)
-        braked = with_band_brake(line, roller, 0.0, cloth_cof=cloth_cof, cloth_wrap=cloth_wrap, cof=cof,
-                                 roughness=roughness)
         if model in ("whitworth", "sfdr", "stick_slip"):
-            steady[model] = steady_thresholds(braked, roller, scenario.profile.top_speed, model=model,
-                                              air=roughness > 0 or line.web.roughness > 0, scenario=scenario,
+            if tension_in is None:
+                tension_in = slack_side_tension(braked, roller, top_speed, scenario)
+            steady[model] = steady_thresholds(braked, roller, top_speed, model=model,
+                                              air=roughness > 0 or line.web.roughness > 0, tension_in=tension_in,
                                               air_viscosity=scenario.air_viscosity)
     settings = {"cloth cof": cloth_cof, "cloth wrap [rad]": cloth_wrap, "roller roughness [m]": roughness,
                 "roller cof": element.cof if cof is None else cof, "dt [s]": used_dt,
