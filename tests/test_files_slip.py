@@ -47,20 +47,15 @@ def scenario_error(tmp_path, *top: str, tables: str = "", line: str = SLIP_LINE)
     return str(caught.value)
 
 
-def dp_tables() -> str:
-    """The [dwivedula_pagilla] table, if this webline has the model's constants."""
-    return DP_TABLE if hasattr(scenario_module, "DwivedulaPagilla") else ""
-
-
 # -- every model, every field ------------------------------------------------------------
 
 @pytest.mark.parametrize("model", SLIP_MODELS)
 def test_every_slip_model_loads_from_a_file(tmp_path, model):
     """Each model the engine runs (scenario.SLIP_MODELS, read at test time) is accepted as the
     scenario's slip_model and as a per-roller override, and compiles with the line."""
-    _, scenario = scenario_with(tmp_path, f'slip_model = "{model}"', tables=dp_tables())
+    _, scenario = scenario_with(tmp_path, f'slip_model = "{model}"', tables=DP_TABLE)
     assert scenario.slip_model == model
-    _, scenario = scenario_with(tmp_path, tables=f'\n[slip_models]\n"idler 2" = "{model}"\n' + dp_tables())
+    _, scenario = scenario_with(tmp_path, tables=f'\n[slip_models]\n"idler 2" = "{model}"\n' + DP_TABLE)
     assert scenario.slip_model == "none" and scenario.slip_models == {"idler 2": model}
 
 
@@ -94,25 +89,23 @@ def test_slip_model_parameters_load(tmp_path):
     top = ['slip_model = "stick_slip"', 'regularized_speed = "2 fpm"', "air_entrainment = true",
            'air_viscosity = "1.8e-5 Pa s"']
     rough = edit(SLIP_LINE, "kinetic_cof = 0.2\n", 'kinetic_cof = 0.2\nroughness = "0.4 um"\n')
-    _, scenario = scenario_with(tmp_path, *top, tables=dp_tables(), line=rough)
+    _, scenario = scenario_with(tmp_path, *top, tables=DP_TABLE, line=rough)
     assert scenario.regularized_speed == 2 * FPM
     assert scenario.air_entrainment is True and scenario.air_viscosity == 1.8e-5
     assert scenario.dwivedula_pagilla == scenario_module.DwivedulaPagilla(p=0.5, b=2000.0)
 
 
 def test_roller_slip_inputs_load(tmp_path):
-    """Per-roller slip inputs on the line: cof, kinetic_cof, roughness and (where the core has it)
-    the slip-speed COF decay, with units."""
-    extra = 'roughness = "0.4 um"\n'
-    has_decay = "cof_decay_speed" in {f.name for f in dataclasses.fields(Roller)}
-    if has_decay:
-        extra += 'cof_decay_speed = "10 fpm"\n'
+    """Per-roller slip inputs on the line: cof, kinetic_cof, roughness and the slip-speed COF
+    decay, with units."""
+    extra = 'roughness = "0.4 um"\ncof_decay_speed = "10 fpm"\n'
     line_text = edit(SLIP_LINE, "kinetic_cof = 0.2\n", "kinetic_cof = 0.2\n" + extra)
     line, _ = scenario_with(tmp_path, line=line_text)
     idler = line.element("idler 2")
+    # 1e-15: '0.4 um' is 0.4 times the micrometre's factor, which may round one ulp (2.2e-16) off
+    # the literal 0.4e-6
     assert idler.roughness == pytest.approx(0.4e-6, rel=1e-15)
-    if has_decay:
-        assert idler.cof_decay_speed == 10 * FPM
+    assert idler.cof_decay_speed == 10 * FPM
 
 
 @pytest.mark.parametrize("python_class, table, file_only", [
@@ -134,8 +127,6 @@ def test_every_python_field_is_reachable_from_files(python_class, table, file_on
 
 def test_dwivedula_pagilla_constants_are_reachable():
     """DwivedulaPagilla's fields (p, b) are the [dwivedula_pagilla] table's."""
-    if not hasattr(scenario_module, "DwivedulaPagilla"):
-        pytest.skip("this webline has no Dwivedula-Pagilla constants")
     fields = {f.name for f in dataclasses.fields(scenario_module.DwivedulaPagilla)}
     assert fields <= set(DwivedulaPagillaTable.model_fields)
 
@@ -238,8 +229,6 @@ def test_dwivedula_pagilla_needs_its_constants(tmp_path):
     """The Dwivedula-Pagilla model without p and b is an error saying what to add (no defaults
     exist); p out of [0, 1] is the core's error at dwivedula_pagilla.p; b in the wrong unit names
     its dimension."""
-    if "dwivedula_pagilla" not in SLIP_MODELS or not hasattr(scenario_module, "DwivedulaPagilla"):
-        pytest.skip("this webline has no Dwivedula-Pagilla model")
     message = scenario_error(tmp_path, 'slip_model = "dwivedula_pagilla"')
     assert "needs its constants: add [dwivedula_pagilla] with p" in message
     message = scenario_error(tmp_path, 'slip_model = "dwivedula_pagilla"',

@@ -113,5 +113,6 @@ def test_tension_ratio_plot_draws_the_limits_as_they_move(parasitic_brake, tmp_p
     red = [np.asarray(l.get_ydata()) for l in lines if l.get_color() == "tab:red"]
     assert len(red) == 2
     np.testing.assert_array_equal(red[0], static)
+    # 1e-15: the plot draws static ** -1, which may differ from 1 / static in the last bit
     np.testing.assert_allclose(red[1], 1 / static, rtol=1e-15)
     assert np.ptp(red[0]) > 0.01

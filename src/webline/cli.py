@@ -848,12 +848,6 @@ def _path_value(text: str, where: str, *, bounds: bool = False) -> tuple[str, li
     return path.strip(), values
 
 
-def _load_for_experiment(file: Path):
-    from .files.load import load_scenario
-
-    return load_scenario(file)
-
-
 @experiment_app.command("parasitic")
 def parasitic_command(
     file: Path = typer.Argument(..., help="Scenario file of the start-up, e.g. examples/ewl/startup.toml."),
@@ -871,9 +865,10 @@ def parasitic_command(
     """Sweep hanging weights on a roller through the start-up, for each slip model (paper Figures 9-15)."""
     with reported_errors():
         from .experiments import parasitic as P
-        from .units import LBF, to_si
+        from .files.load import load_scenario
+        from .units import FPM, LBF, to_si
 
-        line, scenario = _load_for_experiment(file)
+        line, scenario = load_scenario(file)
         weight_list = _quantity_list(weights, "force", "--weights") if weights else None
         model_list = [m.strip() for m in models.split(",") if m.strip()]
         sweep = P.parasitic_sweep(
@@ -896,7 +891,7 @@ def parasitic_command(
         for run in sweep.runs:
             table.add_row(run.model, f"{run.weight / LBF:.3f}", "yes" if run.slipped else "no",
                           "" if run.first_slip is None else f"{run.first_slip:.2f}", "yes" if run.stopped else "no",
-                          f"{run.quasi_steady_speed / FPM_CLI:.1f}", f"{run.meter / LBF:.3f}")
+                          f"{run.quasi_steady_speed / FPM:.1f}", f"{run.meter / LBF:.3f}")
         console.print(table)
         for model, events in sweep.thresholds().items():
             parts = []
@@ -912,9 +907,6 @@ def parasitic_command(
                 stop = "" if steady.stop_weight is None else f", stop {steady.stop_weight / LBF:.3f} lbf"
                 parts.append(f"steady balance: slip {steady.slip_weight / LBF:.3f} lbf{stop}")
             console.print(escape(f"{model}: " + "; ".join(parts)))
-
-
-FPM_CLI = 0.00508  # m/s per FPM (exact)
 
 
 @app.command("calibrate")
@@ -946,9 +938,10 @@ def calibrate_command(
     with reported_errors():
         from .experiments import calibrate as C
         from .experiments import parasitic as P
+        from .files.load import load_scenario
         from .units import LBF, to_si
 
-        line, scenario = _load_for_experiment(file)
+        line, scenario = load_scenario(file)
         line = P.with_band_brake(line, roller, 0.0, cloth_cof=cloth_cof, cloth_wrap=to_si(cloth_wrap, "angle", "--cloth-wrap"),
                                  cof=cof, roughness=to_si(roughness, "length", "--roughness") if roughness else None)
         for item in setting:
@@ -976,8 +969,7 @@ def calibrate_command(
         result = C.calibrate(line, scenario, parameters, observations, model=model, method=method)
         document: dict[str, Any] = {"file": str(file), **result.to_dict()}
         if predict:
-            changes = dict(_path_value(item, "--predict") for item in predict)
-            changes = {k: v[0] for k, v in changes.items()}
+            changes = {path: value for path, (value,) in (_path_value(item, "--predict") for item in predict)}
             events = [("slip", roller)] + ([("stop", roller)] if model == "stick_slip" else [])
             predictions = result.predict(changes, events)
             for p in predictions:

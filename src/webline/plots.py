@@ -156,10 +156,10 @@ def _save_panels(fig, panels, window, title: str, xlabel: str, result: Result, p
     return path
 
 
-def plot_slip_velocity(result: Result, path: str | Path) -> Path | None:
-    """Slip velocity (web minus roller surface speed) of each slipping roller [FPM], m/s on the right.
+def _slip_plot_inputs(result: Result):
+    """What every slip plot starts from: the slipping rollers, the table, its time [s], the zoom window.
 
-    With a short slip in a long run, a second panel zooms onto it. None if nothing slipped.
+    None when no roller slipped (the slip plots are then not drawn).
     """
     from .outputs import slipping_rollers
 
@@ -167,14 +167,23 @@ def plot_slip_velocity(result: Result, path: str | Path) -> Path | None:
     if not names:
         return None
     frame = result.to_pandas()
-    time = frame["time [s]"].to_numpy()
-    window = slip_window(result)
+    return names, frame, frame["time [s]"].to_numpy(), slip_window(result)
+
+
+def plot_slip_velocity(result: Result, path: str | Path) -> Path | None:
+    """Slip velocity (web minus roller surface speed) of each slipping roller [FPM], m/s on the right.
+
+    With a short slip in a long run, a second panel zooms onto it. None if nothing slipped.
+    """
+    inputs = _slip_plot_inputs(result)
+    if inputs is None:
+        return None
+    names, frame, time, window = inputs
     fig = _figure(9.0, 7.0 if window is not None else 5.0)
     panels = fig.subplots(2 if window is not None else 1, 1, squeeze=False)[:, 0]
     for k, ax in enumerate(panels):
         for name in names:
-            ax.plot(time, frame[f"slip velocity {name} [m/s]"].to_numpy() / FPM, label=name, linewidth=1.2,
-                    drawstyle="default")
+            ax.plot(time, frame[f"slip velocity {name} [m/s]"].to_numpy() / FPM, label=name, linewidth=1.2)
         ax.axhline(0.0, color="0.5", linewidth=0.8)
         ax.set_xlabel("time [s]")
         ax.set_ylabel("slip velocity [FPM]")
@@ -194,19 +203,18 @@ def plot_slip_velocity(result: Result, path: str | Path) -> Path | None:
 
 def plot_slip_modes(result: Result, path: str | Path) -> Path | None:
     """Slip mode of each slipping roller against time, one panel each; None if nothing slipped."""
-    from .outputs import SLIP_MODE_NAMES, slipping_rollers
+    from .outputs import SLIP_MODE_NAMES
 
-    names = slipping_rollers(result)
-    if not names:
+    inputs = _slip_plot_inputs(result)
+    if inputs is None:
         return None
-    frame = result.to_pandas()
-    time = frame["time [s]"].to_numpy()
-    window = slip_window(result)
+    names, frame, time, window = inputs
     fig = _figure(9.0, min(12.0, 1.5 + 1.6 * len(names)))
     panels = fig.subplots(len(names), 1, sharex=True, squeeze=False)[:, 0]
+    events = result.slip_events()
     for ax, name in zip(panels, names):
         ax.step(time, frame[f"slip mode {name} [-]"].to_numpy(), where="post", linewidth=1.2)
-        for event in result.slip_events():
+        for event in events:
             if event["roller"] == name:
                 ax.axvline(event["time [s]"], color="tab:red", linewidth=0.6, alpha=0.5)
         ax.set_yticks([-1, 0, 1], [SLIP_MODE_NAMES[m] for m in (-1, 0, 1)])
@@ -227,15 +235,11 @@ def plot_tension_ratio(result: Result, path: str | Path) -> Path | None:
     """
     import numpy as np
 
-    from .outputs import slipping_rollers
-
-    names = slipping_rollers(result)
-    if not names:
+    inputs = _slip_plot_inputs(result)
+    if inputs is None:
         return None
-    frame = result.to_pandas()
+    names, frame, time, window = inputs
     line = result.compiled.line
-    time = frame["time [s]"].to_numpy()
-    window = slip_window(result)
     fig = _figure(9.0, min(12.0, 1.5 + 2.2 * len(names)))
     panels = fig.subplots(len(names), 1, sharex=True, squeeze=False)[:, 0]
     for ax, name in zip(panels, names):

@@ -317,12 +317,13 @@ def to_si(value: Any, dimension: str, where: str = "", *, width: float | None = 
 
 
 def _as_force(text: str) -> str:
-    """A mass string as the force a user probably meant ("2.245 lb" -> "2.245 lbf")."""
+    """A mass string as the force a user probably meant ("2.245 lb" -> "2.245 lbf", "1 kg" -> "1 kgf").
+
+    Any mass unit other than the kilogram is taken for the pound (a hanging weight in these
+    files is given in lbf), so the hint names pound-force.
+    """
     number, _, unit = text.strip().partition(" ")
-    unit = unit.strip()
-    if unit in ("lb", "lbs", "pound", "pounds", "lbm"):
-        return f"{number} lbf"
-    if unit in ("kg", "kilogram", "kilograms"):
+    if unit.strip() in ("kg", "kilogram", "kilograms"):
         return f"{number} kgf"
     return f"{number} lbf"
 

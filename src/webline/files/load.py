@@ -499,12 +499,9 @@ def _slip_model_problem(model: str) -> str | None:
     from .. import scenario as scenario_module
 
     models = list(scenario_module.SLIP_MODELS)
-    planned = [m for m in getattr(scenario_module, "PLANNED_SLIP_MODELS", ()) if m not in models]
     if model in models:
         return None
-    if model in planned:
-        return f"{model!r} is not implemented yet; use one of {', '.join(models)}"
-    return f"unknown slip model {model!r}{suggest(model, models + planned)} (models: {', '.join(models)})"
+    return f"unknown slip model {model!r}{suggest(model, models)} (models: {', '.join(models)})"
 
 
 def _slip_settings(table: ScenarioFileTable, data: dict[str, Any], line: Line, file: str) -> dict[str, Any]:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 from typing import Optional
 
@@ -24,7 +25,7 @@ def sweep_command(
     threads: Optional[int] = typer.Option(None, "--threads", help="numba threads per worker (default: cores / workers)."),
     dask: Optional[str] = typer.Option(None, "--dask", help="Run on the Dask scheduler at this address."),
     dask_local: Optional[int] = typer.Option(None, "--dask-local", help="Start a Dask LocalCluster of N workers."),
-    chunk_size: Optional[int] = typer.Option(None, "--chunk-size", help="Scenarios per chunk (default: the file's, else 16)."),
+    chunk_size: Optional[int] = typer.Option(None, "--chunk-size", help="Scenarios per chunk (default: the file's, else 16; ignored with --resume)."),
 ) -> None:
     """Run every scenario of a sweep file; key figures per chunk into OUTPUT (docs/sweeps.md)."""
     from ..cli import console, fail, reported_errors
@@ -63,8 +64,6 @@ def sweep_command(
             TextColumn("{task.fields[rate]}"), TimeElapsedColumn(), TextColumn("left"), TimeRemainingColumn(),
             console=console, transient=False,
         )
-        import time
-
         state = {"start": time.perf_counter(), "first": None}
         with progress:
             task = progress.add_task("running", total=plan.size, rate="")
@@ -80,7 +79,8 @@ def sweep_command(
                 store = SweepStore(output)
                 if resume:
                     store.check_resumable(plan)
-                    already = sum(len(plan.chunks()[i]) for i in store.finished_chunks() if i < len(plan.chunks()))
+                    chunks = plan.chunks()
+                    already = sum(len(chunks[i]) for i in store.finished_chunks() if i < len(chunks))
                     progress.update(task, completed=already)
                 report = run_sweep(plan, output, resume=resume, overwrite=overwrite, executor=executor,
                                    on_chunk=on_chunk)

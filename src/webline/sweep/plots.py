@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import difflib
 import math
 from pathlib import Path
 
@@ -10,6 +9,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import WeblineError
+from ..files.errors import suggest
 
 _PREFERRED = ("sliding distance", "max slip velocity", "slip onset time", "min traction margin")
 
@@ -28,15 +28,10 @@ def _pick(name: str | None, columns: list[str], what: str, default: str | None =
     matches = [c for c in columns if c.startswith(name) or c.split(" [")[0] == name]
     if len(matches) == 1:
         return matches[0]
-    close = difflib.get_close_matches(name, columns, n=3, cutoff=0.5)
-    hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else f" (one of: {', '.join(columns)})"
+    hint = suggest(name, columns) or f" (one of: {', '.join(columns)})"
     if len(matches) > 1:
         hint = f": it matches {', '.join(repr(c) for c in matches)}; give the full name"
     raise SweepPlotError(f"the sweep has no {what} {name!r}{hint}")
-
-
-def _label(column: str) -> str:
-    return column
 
 
 def sweep_plot(frame: pd.DataFrame, manifest: dict, output: str | Path, *, figure: str | None = None,
@@ -45,7 +40,12 @@ def sweep_plot(frame: pd.DataFrame, manifest: dict, output: str | Path, *, figur
     map over ``x`` and ``y`` (one panel per value of a third parameter, if the sweep has one).
 
     Failed scenarios are left blank (NaN) and counted in the title. Several scenarios
-    at one point (random parameters beyond the axes) are combined with ``reduce``.
+    at one point are combined with ``reduce``: random parameters beyond the axes, and
+    every parameter not drawn. A line plot draws one line per value of the first other
+    parameter only; a heat map makes panels of the first other parameter only when it
+    has at most 6 values (else its values are reduced into one panel too). The colour
+    scale is shared by the panels. ``figure`` and the parameters may be given by the
+    start of their column name, or without the unit.
     """
     import matplotlib
 
@@ -82,8 +82,8 @@ def sweep_plot(frame: pd.DataFrame, manifest: dict, output: str | Path, *, figur
         else:
             series = data.groupby(x)[figure].agg(reduce)
             ax.plot(series.index, series.values, marker="o")
-        ax.set_xlabel(_label(x))
-        ax.set_ylabel(_label(figure))
+        ax.set_xlabel(x)
+        ax.set_ylabel(figure)
         ax.grid(True, alpha=0.3)
         ax.set_title(title, fontsize=10)
     else:
@@ -94,7 +94,7 @@ def sweep_plot(frame: pd.DataFrame, manifest: dict, output: str | Path, *, figur
         fig, axes = plt.subplots(rows, columns, figsize=(4.2 * columns + 1.2, 3.6 * rows + 0.6), squeeze=False,
                                  layout="constrained")
         finite = data[figure].replace([np.inf, -np.inf], np.nan)
-        vmin, vmax = float(np.nanmin(finite)) if finite.notna().any() else 0.0, float(np.nanmax(finite)) if finite.notna().any() else 1.0
+        vmin, vmax = (float(np.nanmin(finite)), float(np.nanmax(finite))) if finite.notna().any() else (0.0, 1.0)
         if vmax <= vmin:
             vmax = vmin + 1e-12
         image = None
@@ -105,13 +105,13 @@ def sweep_plot(frame: pd.DataFrame, manifest: dict, output: str | Path, *, figur
             xs, ys = grid.columns.to_numpy(float), grid.index.to_numpy(float)
             image = ax.pcolormesh(_edges(xs), _edges(ys), grid.to_numpy(float), vmin=vmin, vmax=vmax,
                                   cmap="viridis", shading="flat")
-            ax.set_xlabel(_label(x), fontsize=8)
-            ax.set_ylabel(_label(y), fontsize=8)
+            ax.set_xlabel(x, fontsize=8)
+            ax.set_ylabel(y, fontsize=8)
             if facet is not None:
                 ax.set_title(f"{facet} = {value:.4g}", fontsize=9)
         for k in range(len(facet_values), rows * columns):
             axes[k // columns][k % columns].axis("off")
-        fig.colorbar(image, ax=axes.ravel().tolist(), label=_label(figure))
+        fig.colorbar(image, ax=axes.ravel().tolist(), label=figure)
         fig.suptitle(f"{manifest.get('name', '')}: {title}", fontsize=10)
     fig.savefig(output, dpi=110, bbox_inches="tight")
     plt.close(fig)

@@ -55,32 +55,33 @@ _SPAN_COLUMNS = {
 }
 
 
+def _figure_slots(plan: SweepPlan) -> Iterator[tuple[str, bool, int, int]]:
+    """Each key-figure column of a sweep, in order: (name, of a roller?, element index, figure column).
+
+    The one place that orders the columns: :func:`figure_columns` and :func:`figure_row` both walk it.
+    """
+    roller_index = {r.name: i for i, r in enumerate(plan.line.rollers)}
+    span_index = {s.name: k for k, s in enumerate(plan.line.spans)}
+    for name in plan.keep.figures:
+        for template, column in _ROLLER_COLUMNS.get(name, []):
+            for r in plan.keep.rollers:
+                yield template.format(r), True, roller_index[r], column
+        for template, column in _SPAN_COLUMNS.get(name, []):
+            for s in plan.keep.spans:
+                yield template.format(s), False, span_index[s], column
+
+
 def figure_columns(plan: SweepPlan) -> list[str]:
     """Names of the key-figure columns of a sweep, in order."""
-    out = []
-    for name in plan.keep.figures:
-        for template, _ in _ROLLER_COLUMNS.get(name, []):
-            out += [template.format(r) for r in plan.keep.rollers]
-        for template, _ in _SPAN_COLUMNS.get(name, []):
-            out += [template.format(s) for s in plan.keep.spans]
-    return out
+    return [name for name, *_ in _figure_slots(plan)]
 
 
 def figure_row(plan: SweepPlan, roller_figures: np.ndarray | None, span_figures: np.ndarray | None) -> dict:
     """Key-figure columns of one scenario (NaN throughout when it never ran)."""
-    roller_index = {r.name: i for i, r in enumerate(plan.line.rollers)}
-    span_index = {s.name: k for k, s in enumerate(plan.line.spans)}
-    row = {}
-    for name in plan.keep.figures:
-        for template, column in _ROLLER_COLUMNS.get(name, []):
-            for r in plan.keep.rollers:
-                row[template.format(r)] = (math.nan if roller_figures is None
-                                           else float(roller_figures[roller_index[r], column]))
-        for template, column in _SPAN_COLUMNS.get(name, []):
-            for s in plan.keep.spans:
-                row[template.format(s)] = (math.nan if span_figures is None
-                                           else float(span_figures[span_index[s], column]))
-    return row
+    if roller_figures is None or span_figures is None:
+        return {name: math.nan for name in figure_columns(plan)}
+    return {name: float((roller_figures if of_roller else span_figures)[index, column])
+            for name, of_roller, index, column in _figure_slots(plan)}
 
 
 @dataclass
@@ -96,12 +97,14 @@ class ChunkOutput:
 
 def run_chunk(plan: SweepPlan, index: int, scenario_ids: list[int], threads: int | None = None) -> ChunkOutput:
     """Run the scenarios ``scenario_ids`` of ``plan`` (chunk ``index``) in the batched kernel."""
+    from ..errors import SimulationError
     from ..simulate import simulate
     from .engine import failure_message, prepare, run_prepared
 
     started = time.perf_counter()
     rows: dict[int, dict] = {}
     prepared, prepared_ids = [], []
+    to_trace = {}  # scenario -> (line, scenario) of the valid scenarios in keep.traces, built once
     for s in scenario_ids:
         base = {"scenario": s, **{c: plan.table[c][s] for c in plan.parameter_columns}}
         try:
@@ -114,6 +117,8 @@ def run_chunk(plan: SweepPlan, index: int, scenario_ids: list[int], threads: int
         rows[s] = base
         prepared.append(item)
         prepared_ids.append(s)
+        if s in plan.keep.traces:
+            to_trace[s] = (line, scenario)
     results = run_prepared(prepared, threads=threads) if prepared else []
     steps = 0
     for s, item, (rf, sf, outcome) in zip(prepared_ids, prepared, results):
@@ -127,17 +132,15 @@ def run_chunk(plan: SweepPlan, index: int, scenario_ids: list[int], threads: int
             **figure_row(plan, rf, sf),
         })
     traces = {}
-    for s in scenario_ids:
-        if s in plan.keep.traces and s in prepared_ids:
-            from ..errors import SimulationError
-
-            line, scenario = plan.build(s)
-            try:
-                result = simulate(line, scenario)
-            except SimulationError as error:
-                result = error.partial
-            if result is not None:
-                traces[s] = result.to_pandas()
+    for s, (line, scenario) in to_trace.items():
+        # a trace is the single run's full table (the batch keeps key figures only); a failed
+        # run's partial table is kept, since the failure is what one wants to look at
+        try:
+            result = simulate(line, scenario)
+        except SimulationError as error:
+            result = error.partial
+        if result is not None:
+            traces[s] = result.to_pandas()
     return ChunkOutput(index, [rows[s] for s in scenario_ids], traces, time.perf_counter() - started, steps)
 
 

@@ -33,8 +33,13 @@ class SweepStoreError(WeblineError, ValueError):
     """A sweep folder cannot be used as asked (exists already, belongs to another sweep, ...)."""
 
 
+def _temporary(path: Path) -> Path:
+    """A fresh hidden name beside ``path`` (``.NAME.XXXXXXXX.tmp``, what clean_temporaries removes)."""
+    return path.with_name(f".{path.name}.{uuid.uuid4().hex[:8]}.tmp")
+
+
 def _atomic_write_bytes(path: Path, data: bytes) -> None:
-    tmp = path.with_name(f".{path.name}.{uuid.uuid4().hex[:8]}.tmp")
+    tmp = _temporary(path)
     with open(tmp, "wb") as handle:
         handle.write(data)
         handle.flush()
@@ -44,7 +49,7 @@ def _atomic_write_bytes(path: Path, data: bytes) -> None:
 
 def atomic_parquet(frame: pd.DataFrame, path: Path) -> None:
     """Write ``frame`` to ``path`` as Parquet, atomically (temporary name, then rename)."""
-    tmp = path.with_name(f".{path.name}.{uuid.uuid4().hex[:8]}.tmp")
+    tmp = _temporary(path)
     frame.to_parquet(tmp, index=False)
     with open(tmp, "rb") as handle:
         os.fsync(handle.fileno())
