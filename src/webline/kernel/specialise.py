@@ -50,7 +50,7 @@ import numpy as np
 from . import layout as K
 
 #: Bump when the generator's output changes in a way the source hash would not show.
-GENERATOR_VERSION = 2
+GENERATOR_VERSION = 3
 
 _loaded: dict[str, object] = {}
 
@@ -318,14 +318,15 @@ def generate_source(ri, si, gp, di, n_y) -> str:
     body.params = src.params
 
     y = lambda j: f"x{j}"  # noqa: E731  (state j; y0 is the argument)
-    # Every copy of the right-hand side writes all n_y derivatives (0.0 where the
-    # general kernel leaves its zeroed dy untouched).
+    # States whose rate is identically zero in this path (a slip-capable roller's sliding
+    # distance and friction energy while every roller sticks) are left out of the stages
+    # and the update: the general kernel adds 0.0 to them, which changes nothing for
+    # these non-negative states, so the numbers stay identical.
+    zero_rate: set[int] = set()
 
     def rhs(ind, state, out, t, v, a, tag):
-        start = len(body.lines)
         written = _emit_rhs(body, ind, ri, si, gp, disturbed, state, out, t, v, a, tag)
-        zeros = ["    " * ind + f"{out(j)} = 0.0" for j in range(n_y) if j not in written]
-        body.lines[start:start] = zeros
+        zero_rate.update(j for j in range(n_y) if j not in written)
 
     def friction_modes(ind, t):
         """update_friction_modes: stiction and the Coulomb sign for the coming step."""
@@ -441,10 +442,12 @@ def generate_source(ri, si, gp, di, n_y) -> str:
             ("half", "k2_", "k3_", "t_half", "v_half", "a_half"),
             ("dt", "k3_", "k4_", "t_next", "v0", "a0")]):
         for j in range(n_y):
-            b(2, f"z{j} = x{j} + {factor} * {source}{j}")
+            if j not in zero_rate:
+                b(2, f"z{j} = x{j} + {factor} * {source}{j}")
         rhs(2, stage, lambda j, out=out: f"{out}{j}", tt, vv, aa, f"_{stage_k + 2}")
     for j in range(n_y):
-        b(2, f"x{j} += sixth * (k1_{j} + 2.0 * (k2_{j} + k3_{j}) + k4_{j})")
+        if j not in zero_rate:
+            b(2, f"x{j} += sixth * (k1_{j} + 2.0 * (k2_{j} + k3_{j}) + k4_{j})")
     # stop_at_zero_crossing: clamp a roller whose speed crossed zero against its friction
     for i in coulomb:
         omega = y(ri[i, K.RI_OMEGA])
