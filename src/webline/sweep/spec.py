@@ -286,7 +286,10 @@ def convert(value: Any, target: Target, width: float, where: str, file: str):
 
 
 def apply_values(line: Line, scenario: Scenario, profile_fields, values: dict[Target, Any]) -> tuple[Line, Scenario]:
-    """Line and scenario with ``values`` set (dataclasses.replace: each object checks itself)."""
+    """Line and scenario with ``values`` set (dataclasses.replace: each object checks itself).
+
+    A NaN value leaves its field at the base file's value.
+    """
     elements = {e.name: e for e in line.elements}
     web = line.web
     settings: dict[str, Any] = {}
@@ -440,7 +443,7 @@ def _axis(index: int, raw: Any, line, scenario, profile_fields, file: str) -> Ax
     return Axis(target, entry, form, (), mean, std)
 
 
-def _keep(raw: Any, line: Line, file: str, n_scenarios_hint: int | None = None) -> Keep:
+def _keep(raw: Any, line: Line, file: str) -> Keep:
     raw = {} if raw is None else raw
     if not isinstance(raw, dict):
         raise FileFormatError(file, [("keep", f"must be a table; got {raw!r}")])
