@@ -15,6 +15,8 @@ from .profile import SpeedProfile
 
 #: Slip models the engine runs (docs/models.md).
 SLIP_MODELS = ("none", "whitworth", "sfdr", "stick_slip", "dwivedula_pagilla", "regularized")
+#: Torques on a slipping stick/slip roller: the exact R (t_out - t_in), or SFDR's.
+STICK_SLIP_TORQUES = ("tension", "sfdr")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -188,7 +190,7 @@ class Scenario:
         if not (math.isfinite(self.air_viscosity) and self.air_viscosity > 0):
             raise LineDefinitionError("scenario", "air_viscosity", "must be a positive viscosity [Pa s]",
                                       self.air_viscosity)
-        if self.stick_slip_torque not in ("tension", "sfdr"):
+        if self.stick_slip_torque not in STICK_SLIP_TORQUES:
             raise LineDefinitionError(
                 "scenario", "stick_slip_torque", "must be 'tension' or 'sfdr'", self.stick_slip_torque
             )

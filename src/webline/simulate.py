@@ -56,6 +56,22 @@ def _failure_element(compiled: CompiledLine, status: int, index: int) -> str:
     return compiled.roller_names[index]
 
 
+def step_plan(scenario: Scenario, dt: float) -> tuple[int, int]:
+    """Steps of ``dt`` to cover the scenario, and steps between saved samples (default
+    interval ``max(dt, duration / 2000)``); rejects a run needing more than MAX_STEPS."""
+    n_steps = max(1, int(math.ceil(scenario.duration / dt - 1e-9)))
+    if n_steps > MAX_STEPS:
+        raise LineDefinitionError(
+            "scenario", "dt",
+            f"would need {n_steps:.3g} steps of {dt:.3g} s for {scenario.duration:g} s (at most "
+            f"{MAX_STEPS:.0e}): the line is too stiff for a fixed step; a 'regularized' slip model is "
+            "the usual cause (raise regularized_speed, or use simulate_adaptive with an implicit method)",
+            dt,
+        )
+    interval = scenario.output_interval or max(dt, scenario.duration / 2000.0)
+    return n_steps, max(1, int(round(interval / dt)))
+
+
 def failure_message(compiled: CompiledLine, status: int, step: int, element_index: int, dt: float,
                     max_dt: float | None) -> str:
     """What went wrong, when, where, and what to try: the message of a failed run."""
@@ -102,17 +118,7 @@ def simulate(line: Line, scenario: Scenario, *, check_stability: bool = True) ->
         dt, max_dt = scenario.dt, None
         if dt is None:
             raise LineDefinitionError("scenario", "dt", "must be given when check_stability=False")
-    n_steps = max(1, int(math.ceil(scenario.duration / dt - 1e-9)))
-    if n_steps > MAX_STEPS:
-        raise LineDefinitionError(
-            "scenario", "dt",
-            f"would need {n_steps:.3g} steps of {dt:.3g} s for {scenario.duration:g} s (at most "
-            f"{MAX_STEPS:.0e}): the line is too stiff for a fixed step; a 'regularized' slip model is "
-            "the usual cause (raise regularized_speed, or use simulate_adaptive with an implicit method)",
-            dt,
-        )
-    interval = scenario.output_interval or max(dt, scenario.duration / 2000.0)
-    save_every = max(1, int(round(interval / dt)))
+    n_steps, save_every = step_plan(scenario, dt)
     n_rows = n_steps // save_every + 2
     n_r, n_s, n_y = compiled.ri.shape[0], compiled.si.shape[0], compiled.y0.shape[0]
     out_t = np.zeros(n_rows)

@@ -30,7 +30,7 @@ from ..errors import LineDefinitionError
 from ..geometry import SENSES, Circle, GeometryError, Layout, solve_layout
 from ..line import Line
 from ..profile import SpeedProfile
-from ..scenario import Scenario, TorqueDisturbance
+from ..scenario import STICK_SLIP_TORQUES, Scenario, TorqueDisturbance
 from .errors import FileFormatError, join_path, suggest, validation_problems
 from .schema import (
     CONTROLLER_TABLES, ELEMENT_TABLES, FILE_ONLY_FIELDS, DancerTable, LineFileTable, RollerTable,
@@ -541,7 +541,7 @@ def _slip_settings(table: ScenarioFileTable, data: dict[str, Any], line: Line, f
     if overrides:
         settings["slip_models"] = overrides
     if table.stick_slip_torque is not None:
-        choices = ("tension", "sfdr")
+        choices = STICK_SLIP_TORQUES
         if table.stick_slip_torque not in choices:
             raise FileFormatError(file, [("stick_slip_torque", f"must be 'tension' (R (t_out - t_in)) or 'sfdr' "
                                           f"(Ind mu_k F_n R); got {table.stick_slip_torque!r}"

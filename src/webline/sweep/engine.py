@@ -9,7 +9,6 @@ runs each stack in one :func:`~webline.sweep.batch.run_batch` call.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -18,7 +17,7 @@ from ..compile import CompiledLine, compile_line
 from ..kernel import layout as K
 from ..line import Line
 from ..scenario import Scenario
-from ..simulate import MAX_SLIP_EVENTS, choose_step
+from ..simulate import MAX_SLIP_EVENTS, choose_step, step_plan
 from ..simulate import failure_message as simulate_failure_message
 from .batch import N_OC, N_RF, N_SF, run_batch
 
@@ -43,9 +42,7 @@ def prepare(line: Line, scenario: Scenario) -> Prepared:
     """Compile and choose the step as :func:`webline.simulate` does (same dt, steps, saves)."""
     compiled = compile_line(line, scenario)
     dt, max_dt = choose_step(compiled)
-    n_steps = max(1, int(math.ceil(scenario.duration / dt - 1e-9)))
-    interval = scenario.output_interval or max(dt, scenario.duration / 2000.0)
-    save_every = max(1, int(round(interval / dt)))
+    n_steps, save_every = step_plan(scenario, dt)
     return Prepared(compiled, dt, n_steps, save_every, max_dt)
 
 

@@ -40,7 +40,7 @@ from ..files.schema import (
 )
 from ..line import Line
 from ..profile import SpeedProfile
-from ..scenario import SLIP_MODELS, Scenario, TorqueDisturbance
+from ..scenario import SLIP_MODELS, STICK_SLIP_TORQUES, Scenario, TorqueDisturbance
 from ..units import UnitError, describe, si_unit, to_si
 
 #: Key figures a sweep can keep (docs/sweeps.md), per roller or per span.
@@ -270,7 +270,7 @@ def convert(value: Any, target: Target, width: float, where: str, file: str):
     """A file value as the SI float (or text) the target takes."""
     if target.dimension is None:
         if target.path[-1] in ("slip_model", "stick_slip_torque"):
-            allowed = SLIP_MODELS if target.path[-1] == "slip_model" else ("tension", "sfdr")
+            allowed = SLIP_MODELS if target.path[-1] == "slip_model" else STICK_SLIP_TORQUES
             if not isinstance(value, str) or value not in allowed:
                 raise FileFormatError(file, [(where, f"must be one of {', '.join(allowed)}"
                                               f"{suggest(str(value), allowed)}; got {value!r}")])
