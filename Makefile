@@ -9,7 +9,7 @@ export MPLBACKEND := Agg
 export MPLCONFIGDIR := $(CURDIR)/.cache/matplotlib
 export NUMBA_CACHE_DIR := $(CURDIR)/.cache/numba
 
-.PHONY: demo test bench install clean
+.PHONY: demo test test-quick bench install clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -25,6 +25,10 @@ demo: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest
+
+# the quick tier: everything but the tests marked slow
+test-quick: $(STAMP)
+	$(BIN)/python -m pytest -m 'not slow'
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_engine.py
