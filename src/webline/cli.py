@@ -111,6 +111,7 @@ app = typer.Typer(
     add_completion=False,
     no_args_is_help=True,
     pretty_exceptions_enable=False,
+    rich_markup_mode=None,  # help text as written: rich markup would eat units such as [s] and [lbf]
 )
 console = Console(soft_wrap=True)
 errors = Console(stderr=True, soft_wrap=True)
@@ -811,7 +812,8 @@ from .sweep.cli import register as _register_sweep; _register_sweep(app)  # noqa
 
 # -- the parasitic-torque experiment and calibration (docs/experiments.md) -----------------------------
 
-experiment_app = typer.Typer(help="Run the paper's experiments on a line (docs/experiments.md).", no_args_is_help=True)
+experiment_app = typer.Typer(help="Run the paper's experiments on a line (docs/experiments.md).", no_args_is_help=True,
+                            rich_markup_mode=None)
 app.add_typer(experiment_app, name="experiment")
 
 
