@@ -163,3 +163,35 @@ def test_cof_bad_input(tmp_path):
     assert_one_error_line(invoke("cof", csv, "--tight-column", "T1 [lbf]", "--slack-column", "T2 [lbf]",
                                  "--wrap-column", "wrap [deg]"), "swapped")
     assert_one_error_line(invoke(*base, "--wrap", "3 lbf"), "--wrap")
+
+
+# -- two-column files need no column flags ---------------------------------------------
+
+def test_spindown_two_column_file_without_column_flags(tmp_path):
+    """A two-column file with unit headers is time then speed: the fit equals the one with
+    the columns named (same numbers exactly: the same data reach the same fit)."""
+    csv = tmp_path / "spin.csv"
+    coulomb_runs()[["time [s]", "run 1 [rad/s]"]].to_csv(csv, index=False)
+    bare = invoke("spindown", csv, "--inertia", "3.5e-3 kg m^2", "--json")
+    named = invoke("spindown", csv, "--time-column", "time [s]", "--speed-column", "run 1 [rad/s]",
+                   "--inertia", "3.5e-3 kg m^2", "--json")
+    assert bare.exit_code == 0, bare.stderr
+    assert json.loads(bare.stdout)["models"] == json.loads(named.stdout)["models"]
+    three = tmp_path / "three.csv"
+    coulomb_runs().to_csv(three, index=False)
+    assert_one_error_line(invoke("spindown", three), "has 3 columns")
+
+
+def test_cof_two_tension_columns_without_column_flags(tmp_path):
+    """The tight side is the column larger in every reading (T2 = T1 e^{mu theta} > T1):
+    mu = 0.24 back to round-off whichever order the columns come in."""
+    for order in (["T2 [lbf]", "T1 [lbf]", "wrap [deg]"], ["T1 [lbf]", "wrap [deg]", "T2 [lbf]"]):
+        csv = tmp_path / "cof.csv"
+        capstan_table()[order].to_csv(csv, index=False, float_format="%.17g")
+        done = invoke("cof", csv, "--wrap-column", "wrap [deg]", "--json")
+        assert done.exit_code == 0, done.stderr
+        assert json.loads(done.stdout)["mean mu"] == pytest.approx(0.24, rel=1e-12)
+    mixed = tmp_path / "mixed.csv"
+    pd.DataFrame({"a": [2.0, 1.0], "b": [1.0, 2.0]}).to_csv(mixed, index=False)
+    assert_one_error_line(invoke("cof", mixed, "--wrap", "180 deg"), "tight side is not clear")
+    assert_one_error_line(invoke("cof", mixed, "--tight-column", "a", "--wrap", "180 deg"), "or neither")

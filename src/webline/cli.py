@@ -474,7 +474,22 @@ def _print_json(document: Any) -> None:
     typer.echo(json.dumps(_json_ready(document), indent=2, allow_nan=False))
 
 
-def _csv_table(path: Path, numeric_columns: list[str]):
+def _csv_header(path: Path) -> list[str]:
+    """The column names of a CSV file (its first row), with the file errors of _csv_table."""
+    return list(_csv_table(path, [], rows=0).columns)
+
+
+def _two_column_defaults(path: Path, first: str | None, second: list[str] | None, first_flag: str,
+                         second_flag: str) -> tuple[str, str]:
+    """The columns of a two-column file, for the flags not given; any other file needs the flags."""
+    header = _csv_header(path)
+    if len(header) != 2:
+        fail(f"{path}: has {len(header)} columns ({', '.join(repr(c) for c in header)}); "
+             f"name them with {first_flag} and {second_flag} (only a two-column file is read without them)")
+    return first or header[0], second[0] if second else header[1]
+
+
+def _csv_table(path: Path, numeric_columns: list[str], rows: int | None = None):
     """A CSV table, its named columns checked numeric (one clear error otherwise)."""
     import pandas as pd
 
@@ -483,7 +498,7 @@ def _csv_table(path: Path, numeric_columns: list[str]):
     if path.is_dir():
         fail(f"{path}: is a folder, not a CSV file")
     try:
-        table = pd.read_csv(path)
+        table = pd.read_csv(path, nrows=rows)
     except pd.errors.EmptyDataError:
         fail(f"{path}: the file is empty; expected a CSV table with a header row")
     except (pd.errors.ParserError, UnicodeDecodeError, ValueError) as error:
@@ -710,8 +725,8 @@ def audit_command(
 @app.command()
 def spindown(
     data: Path = typer.Argument(..., help="CSV file of the spin-down runs, with a header row."),
-    time_column: str = typer.Option(..., "--time-column", help="Column of sample times, e.g. 'time [s]'."),
-    speed_column: list[str] = typer.Option(..., "--speed-column", help="Column of roller speed; repeat for one column per run (wide layout)."),
+    time_column: Optional[str] = typer.Option(None, "--time-column", help="Column of sample times, e.g. 'time [s]' (default: the first column of a two-column file)."),
+    speed_column: Optional[list[str]] = typer.Option(None, "--speed-column", help="Column of roller speed; repeat for one column per run (wide layout; default: the second column of a two-column file)."),
     time_unit: Optional[str] = typer.Option(None, "--time-unit", help="s, ms or min (default: from the column name, 'time [s]')."),
     speed_unit: Optional[str] = typer.Option(None, "--speed-unit", help="rpm, rad/s, rev/s, fpm, ft/min, m/s, ... (default: from the column name)."),
     radius: Optional[str] = typer.Option(None, "--radius", help="Roller radius, e.g. '1.5 in'; needed for surface speeds (fpm, m/s)."),
@@ -729,6 +744,9 @@ def spindown(
 
         radius_si = to_si(radius, "length", "--radius") if radius is not None else None
         inertia_si = to_si(inertia, "inertia", "--inertia") if inertia is not None else None
+        if time_column is None or not speed_column:
+            time_column, speed = _two_column_defaults(data, time_column, speed_column, "--time-column", "--speed-column")
+            speed_column = [speed]
         table = _csv_table(data, [time_column, *speed_column])
         result = fit_spindown_table(
             table, time_column=time_column, speed_column=speed_column if len(speed_column) > 1 else speed_column[0],
@@ -769,8 +787,8 @@ def _print_spindown(result, data: Path) -> None:
 @app.command()
 def cof(
     data: Path = typer.Argument(..., help="CSV file of capstan readings, one row per reading."),
-    tight_column: str = typer.Option(..., "--tight-column", help="Column of the tight-side tension T2."),
-    slack_column: str = typer.Option(..., "--slack-column", help="Column of the slack-side tension T1 (same unit)."),
+    tight_column: Optional[str] = typer.Option(None, "--tight-column", help="Column of the tight-side tension T2 (default: of a file with two tension columns, the one larger in every row)."),
+    slack_column: Optional[str] = typer.Option(None, "--slack-column", help="Column of the slack-side tension T1 (same unit; default: the other one)."),
     wrap_column: Optional[str] = typer.Option(None, "--wrap-column", help="Column of wrap angles (unit from --wrap-unit or the name, 'wrap [deg]')."),
     wrap: Optional[str] = typer.Option(None, "--wrap", help="One wrap for every reading, e.g. '180 deg'."),
     wrap_unit: Optional[str] = typer.Option(None, "--wrap-unit", help="deg or rad, for --wrap-column (default: from the column name, else rad)."),
@@ -792,6 +810,10 @@ def cof(
         else:
             named = re.search(r"\[([^\]]+)\]\s*$", wrap_column)
             unit = wrap_unit or (named.group(1).strip() if named else "rad")
+        if (tight_column is None) != (slack_column is None):
+            fail("give both --tight-column and --slack-column, or neither (a file with two tension columns)")
+        if tight_column is None:
+            tight_column, slack_column = _tight_and_slack(data, wrap_column)
         table = _csv_table(data, [tight_column, slack_column] + ([wrap_column] if wrap_column else []))
         result = capstan_friction_table(table, tight_column=tight_column, slack_column=slack_column,
                                         wrap_column=wrap_column, wrap=wrap_si, wrap_unit=unit)
@@ -805,6 +827,24 @@ def cof(
             readings.add_row(str(k), f"{w / DEG:.4g}", f"{ratio:.4g}", f"{mu:.4g}")
         console.print(readings)
         console.print(escape(result.summary()))
+
+
+def _tight_and_slack(path: Path, wrap_column: str | None) -> tuple[str, str]:
+    """The two tension columns of a capstan file, tight side first: on a roller that
+    holds (or slips) the tight-side tension exceeds the slack side's in every reading
+    (T2 = T1 e^{mu theta}, mu theta > 0)."""
+    tensions = [c for c in _csv_header(path) if c != wrap_column]
+    if len(tensions) != 2:
+        fail(f"{path}: has {len(tensions)} tension columns ({', '.join(repr(c) for c in tensions)}); "
+             "name them with --tight-column and --slack-column")
+    table = _csv_table(path, tensions)
+    first, second = table[tensions[0]], table[tensions[1]]
+    if (first > second).all():
+        return tensions[0], tensions[1]
+    if (second > first).all():
+        return tensions[1], tensions[0]
+    fail(f"{path}: neither of {tensions[0]!r} and {tensions[1]!r} is the larger in every row, so the tight "
+         "side is not clear; name it with --tight-column and --slack-column")
 
 
 from .sweep.cli import register as _register_sweep; _register_sweep(app)  # noqa: E402,E702 - webline sweep, sweep-plot
