@@ -10,8 +10,10 @@ on the compiled fixed-step RK4 engine and returns a :class:`Result`.
 >>> result.to_pandas()["tension span 8 [N]"].describe()             # doctest: +SKIP
 """
 
-from .control import DancerTrim, IdealSpeed, SpeedLoop, TorqueControl
-from .elements import BandBrake, Bearing, Dancer, DrivenRoller, Idler, Motor, Rewind, Span, Unwind, Web
+from .control import ConstantCurrent, DancerTrim, IdealSpeed, ShaftTorque, SpeedLoop, TorqueControl
+from .elements import (
+    BandBrake, Bearing, Dancer, DrivenRoller, FrictionBrake, Idler, Motor, Rewind, Span, Unwind, Web,
+)
 from .errors import LineDefinitionError, SimulationError, WeblineError
 from .line import Line
 from .profile import SpeedProfile
@@ -23,8 +25,8 @@ from .adaptive import simulate_adaptive
 __version__ = "0.1.0"
 
 __all__ = [
-    "BandBrake", "Bearing", "Dancer", "DwivedulaPagilla", "DancerTrim", "DrivenRoller", "Idler", "IdealSpeed", "Line",
-    "LineDefinitionError", "Motor", "Result", "Rewind", "Scenario", "SimulationError",
+    "BandBrake", "Bearing", "ConstantCurrent", "Dancer", "DwivedulaPagilla", "DancerTrim", "DrivenRoller", "FrictionBrake", "Idler", "IdealSpeed", "Line",
+    "LineDefinitionError", "Motor", "Result", "Rewind", "Scenario", "ShaftTorque", "SimulationError",
     "Span", "SpeedLoop", "SpeedProfile", "TorqueControl", "TorqueDisturbance", "Unwind",
     "Web", "WeblineError", "simulate", "simulate_adaptive",
 ]

@@ -372,7 +372,7 @@ class _AdaptiveRun:
             elif kind == SLOT_BEARING:
                 if self.stuck[i]:
                     torque = self.ro[i, K.RO_TORQUE]
-                    if abs(torque) <= breakaway_torque(i, t, torque, self.ri, self.rp):
+                    if abs(torque) <= breakaway_torque(i, torque, self.ri, self.rp, self.ro):
                         continue  # exactly at breakaway: still held (the kernel's test is strict)
                     # breakaway: move off in the torque's direction
                     self.stuck[i] = 0

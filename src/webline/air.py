@@ -147,17 +147,24 @@ def speed_for_film_height(height, radius, tension_per_width, *, air_viscosity=AI
 def combined_roughness(web_roughness, roller_roughness):
     """Combined RMS roughness of two surfaces in contact, ``sqrt(Rq_web^2 + Rq_roller^2)`` [m].
 
+    A roughness of ``None`` is one not given: with only one surface's given, sigma is
+    that one (the other is taken as smooth); with neither, sigma is not known (None),
+    and the air film's effect cannot be assessed. ``0`` is a perfectly smooth surface.
+
     Parameters
     ----------
-    web_roughness, roller_roughness : float or array_like
+    web_roughness, roller_roughness : float or array_like or None
         RMS roughness Rq of the web and of the roller face [m].
 
     Returns
     -------
-    ndarray or float
-        sigma [m] (Ducotey & Good 1999).
+    ndarray or float or None
+        sigma [m] (Ducotey & Good 1999); None if neither is given.
     """
-    return np.hypot(web_roughness, roller_roughness)
+    if web_roughness is None and roller_roughness is None:
+        return None
+    return np.hypot(0.0 if web_roughness is None else web_roughness,
+                    0.0 if roller_roughness is None else roller_roughness)
 
 
 def traction_fraction(height, roughness):

@@ -62,9 +62,10 @@ adding or removing each step. Assumptions:
   two differ by ``drag / (2 R)``, a fraction of a percent at the air critical speed,
   up to ``(e^{mu theta} - 1) / 2`` at a dry acceleration limit). At a roller with one
   span only, that span's tension.
-- Rollers and web with no roughness given (both 0) are not assessed for air: a
-  roughness of 0 means "not given", and ``mu_eff = mu`` is used (``air assessed`` is
-  False in the table).
+- Rollers and web with no roughness given (neither has one) are not assessed for
+  air: ``mu_eff = mu`` is used (``air assessed`` is False in the table). A roughness
+  of 0 is a perfectly smooth surface: any film lifts the web off it (``mu_eff = 0``
+  as soon as ``h0 > 0``).
 
 With these, span tensions are affine in ``v`` and in ``a`` (the bearing drag is
 ``B v / R + M_c``), and so are the two branches of the margin
@@ -126,10 +127,10 @@ class RollerAudit:
         mu (static) and mu_eff under the air film.
     film_height : float or None
         Foil-bearing film height h0 [m] at the mean of the two span tensions.
-    roughness : float
-        Combined roughness sigma [m] (0: not given).
+    roughness : float or None
+        Combined roughness sigma [m] (None: not given; 0: perfectly smooth).
     film_ratio : float or None
-        h0 / sigma (None when sigma is 0).
+        h0 / sigma (None when sigma is 0 or not given).
     air_assessed : bool
         Whether mu_eff accounts for the film (air on and a roughness given).
     capacity_factor : float or None
@@ -169,7 +170,7 @@ class RollerAudit:
     cof: float | None
     effective_cof: float | None
     film_height: float | None
-    roughness: float
+    roughness: float | None
     film_ratio: float | None
     air_assessed: bool
     capacity_factor: float | None
@@ -371,8 +372,9 @@ class _LineArrays:
             (r.cof if r.cof is not None else (default_cof if default_cof is not None else np.nan))
             for r in self.rollers
         ])
-        self.roughness = np.array([combined_roughness(line.web.roughness, r.roughness) for r in self.rollers],
-                                  dtype=float)
+        # NaN: no roughness given (neither web nor roller), not assessed for air
+        sigmas = [combined_roughness(line.web.roughness, r.roughness) for r in self.rollers]
+        self.roughness = np.array([np.nan if sigma is None else sigma for sigma in sigmas], dtype=float)
         self.audited = np.array([
             isinstance(r, (Idler, Dancer)) and 0 < i < n - 1 for i, r in enumerate(self.rollers)
         ])
@@ -453,7 +455,7 @@ class _LineArrays:
         tension_in = np.asarray(tension_in, dtype=float)
         with np.errstate(invalid="ignore"):
             height = film_height(self.radius, speed, tension_in / self.width, air_viscosity=self.air_viscosity)
-        assessed = air & (self.roughness > 0)
+        assessed = air & np.isfinite(self.roughness)
         mu_eff = np.where(assessed, effective_friction(self.cof, height, self.roughness), self.cof)
         return np.expm1(mu_eff * self.wrap), height, mu_eff
 
@@ -585,9 +587,9 @@ class _Auditor:
             base = dict(number=i + 1, name=roller.name, kind=roller.kind, radius=roller.radius,
                         wrap=_optional(arrays.wrap[i]), tension_in=_optional(t_in[i]),
                         tension_out=_optional(t_out[i]), cof=_optional(arrays.cof[i]),
-                        roughness=float(arrays.roughness[i]))
+                        roughness=_optional(arrays.roughness[i]))
             sigma = arrays.roughness[i]
-            assessed = bool(self.air and sigma > 0)
+            assessed = bool(self.air and np.isfinite(sigma))
             film = dict(film_height=_optional(height[i]), air_assessed=assessed,
                         film_ratio=_optional(height[i] / sigma) if sigma > 0 else None,
                         effective_cof=_optional(mu_eff[i]))
@@ -596,7 +598,7 @@ class _Auditor:
                          max_acceleration=None, max_deceleration=None)
             side_tension = t_film[i]
             speeds = dict(traction_fall_speed=None, traction_lost_speed=None)
-            if sigma > 0 and side_tension > 0:
+            if np.isfinite(sigma) and side_tension > 0:
                 for key, multiple in (("traction_fall_speed", 1.0), ("traction_lost_speed", TRACTION_LOST_AT)):
                     speeds[key] = float(speed_for_film_height(multiple * sigma, roller.radius,
                                                               side_tension / arrays.width,
@@ -750,8 +752,8 @@ def audit(line: Line, speed, tension=None, accel=0.0, applied_torques: Mapping[s
         Torques on rollers [N m], positive in the direction of web travel (a brake
         such as the paper's cloth is negative), as :class:`~webline.TorqueDisturbance`.
     air : bool
-        Include air entrainment (rollers whose web and face roughness are both 0 are
-        not assessed).
+        Include air entrainment (rollers for which neither the web nor the face has a
+        roughness given are not assessed).
     span_tensions : mapping of span name to float, optional
         The tension [N] of one span in a section without a dancer (overrides the
         reference tension there).

@@ -175,7 +175,8 @@ def _roll_inertia(line, roller) -> float:
 
     if isinstance(roller, WoundRoll):
         wound = 0.5 * math.pi * line.web.density * line.web.width * (roller.radius**4 - roller.core_radius**4)
-        return roller.core_inertia + roller.motor.reflected_inertia + wound
+        motor = roller.motor.reflected_inertia if roller.motor is not None else 0.0
+        return roller.core_inertia + motor + wound
     if isinstance(roller, DrivenRoller):
         return roller.total_inertia
     return roller.inertia
@@ -401,6 +402,8 @@ def run(
         stats = result.statistics
         console.print(f"[green]done[/green]: {stats.steps} steps of {stats.dt:.3g} s in {stats.wall_time:.3g} s "
                       f"of engine time ({elapsed:.3g} s in all)")
+        for warning in stats.warnings:
+            console.print(f"[yellow]warning[/yellow]: {escape(warning)}")
         _print_slip(result)
         for name, path in written.items():
             console.print(f"  {name:18s} {escape(str(path))}")

@@ -14,8 +14,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .air import FOIL_BEARING_CONSTANT
-from .control import DancerTrim, IdealSpeed, SpeedLoop, TorqueControl
+from .air import FOIL_BEARING_CONSTANT, combined_roughness
+from .control import ConstantCurrent, DancerTrim, IdealSpeed, ShaftTorque, SpeedLoop, TorqueControl
 from .elements import STANDARD_GRAVITY, Dancer, DrivenRoller, Idler, Rewind, Unwind, WoundRoll
 from .errors import LineDefinitionError
 from .kernel import layout as K
@@ -90,6 +90,16 @@ def default_initial_tension(line: Line, scenario: Scenario) -> float:
     return scenario.exit_tension
 
 
+#: What each control reads from the roller's motor: a current is turned into shaft
+#: torque through K_m / GR (paper {3}, {4}, {7}), so the controls that command a
+#: current need the torque constant; a shaft torque and an ideal speed use no motor.
+_MOTOR_FIELDS_NEEDED = {
+    SpeedLoop: ("torque_constant",), DancerTrim: ("torque_constant",), TorqueControl: ("torque_constant",),
+    ConstantCurrent: ("torque_constant",), ShaftTorque: (), IdealSpeed: (),
+}
+_MOTOR_FIELD_MEANING = {"torque_constant": "its torque constant K_m [N m/A], which turns the current into torque"}
+
+
 def _controller_for(roller, scenario: Scenario):
     controller = scenario.control.get(roller.name)
     motorised = isinstance(roller, (WoundRoll, DrivenRoller))
@@ -98,7 +108,7 @@ def _controller_for(roller, scenario: Scenario):
             raise LineDefinitionError(
                 roller.name, "control",
                 "a driven roller needs a controller in the scenario "
-                "(SpeedLoop, IdealSpeed, DancerTrim or TorqueControl)",
+                "(SpeedLoop, IdealSpeed, DancerTrim, TorqueControl, ShaftTorque or ConstantCurrent)",
             )
         return None
     if not motorised:
@@ -106,18 +116,45 @@ def _controller_for(roller, scenario: Scenario):
             roller.name, "control", f"a {roller.kind} has no motor to control", type(controller).__name__
         )
     allowed = {
-        Unwind: (DancerTrim, TorqueControl, SpeedLoop),
-        Rewind: (TorqueControl, SpeedLoop),
-        DrivenRoller: (SpeedLoop, IdealSpeed),
+        Unwind: (DancerTrim, TorqueControl, SpeedLoop, ShaftTorque, ConstantCurrent),
+        Rewind: (TorqueControl, SpeedLoop, ShaftTorque, ConstantCurrent),
+        DrivenRoller: (SpeedLoop, IdealSpeed, ShaftTorque, ConstantCurrent),
     }[type(roller)]
     if not isinstance(controller, allowed):
         names = ", ".join(c.__name__ for c in allowed)
         raise LineDefinitionError(
             roller.name, "control", f"must be one of {names} for a {roller.kind}", type(controller).__name__
         )
-    if isinstance(controller, (SpeedLoop, DancerTrim, TorqueControl)) and getattr(roller, "motor", None) is None:
-        raise LineDefinitionError(roller.name, "motor", f"{type(controller).__name__} needs a motor")
+    needed = _MOTOR_FIELDS_NEEDED[type(controller)]
+    motor = getattr(roller, "motor", None)
+    if needed and motor is None:
+        raise LineDefinitionError(
+            roller.name, "motor", f"{type(controller).__name__} commands a motor current: the roller needs a motor "
+            f"with {_MOTOR_FIELD_MEANING[needed[0]]}")
+    for name in needed:
+        if getattr(motor, name) is None:
+            raise LineDefinitionError(
+                roller.name, f"motor.{name}", f"must be given: {type(controller).__name__} needs the motor's "
+                f"{_MOTOR_FIELD_MEANING[name]}")
     return controller
+
+
+def _load_rows(line: Line, scenario: Scenario) -> list[tuple[int, int, tuple[float, float, float, float]]]:
+    """Every scheduled roller load as rows (roller, kind, (level at start, start, end, rate)):
+    the scenario's torque disturbances, then each roller's friction-brake torque and
+    band-brake weight profiles, one row per linear piece."""
+    rows = []
+    for disturbance in scenario.disturbances:
+        end = disturbance.end if math.isfinite(disturbance.end) else 1e300
+        rows.append((line.roller_index(disturbance.element), K.LOAD_TORQUE,
+                     (disturbance.torque, disturbance.start, end, disturbance.rate)))
+    for i, roller in enumerate(line.rollers):
+        if roller.friction_brake is not None:
+            rows += [(i, K.LOAD_FRICTION_BRAKE, piece) for piece in roller.friction_brake.segments()]
+        band = getattr(roller, "band_brake", None)
+        if band is not None:
+            rows += [(i, K.LOAD_BAND_WEIGHT, piece) for piece in band.segments()]
+    return rows
 
 
 def span_directions(roller) -> tuple[float, float]:
@@ -183,17 +220,18 @@ def _compile_contact(i, roller, n_r, line, scenario, slip_codes, ri, rp, new_sta
         if roller.cof_decay_speed is not None:
             rp[i, K.RP_COF_DECAY_SPEED] = roller.cof_decay_speed
             ri[i, K.RI_VARIABLE_COF] = 1
-        sigma = math.hypot(line.web.roughness, roller.roughness)
+        sigma = combined_roughness(line.web.roughness, roller.roughness)
         # A roller with no roughness given (neither its own nor the web's) stays dry: the
-        # OSU rule needs sigma, and a perfectly smooth pair would lose all traction to
-        # any film. compile_line rejects air entrainment that reaches no roller at all.
-        if scenario.air_entrainment and sigma > 0.0:
+        # OSU rule needs sigma. One given as 0 is perfectly smooth: any film (h0 > 0)
+        # lifts the web off it (air.traction_fraction). compile_line rejects air
+        # entrainment that reaches no roller at all.
+        if scenario.air_entrainment and sigma is not None:
             # h0 = 0.643 R (12 mu_air U / T_w)^(2/3) with T_w = t / width (physics-notes 4,
             # webline.air): the kernel multiplies this coefficient by (U / t)^(2/3)
             rp[i, K.RP_AIR_FILM_COEF] = (
                 FOIL_BEARING_CONSTANT * roller.radius * (12.0 * scenario.air_viscosity * line.web.width) ** (2.0 / 3.0)
             )
-            rp[i, K.RP_ROUGHNESS] = sigma
+            rp[i, K.RP_ROUGHNESS] = float(sigma)
             ri[i, K.RI_VARIABLE_COF] = 1
 
 
@@ -237,7 +275,7 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
         viscous = bearing.viscous
         motor = getattr(roller, "motor", None)
         if isinstance(roller, WoundRoll):
-            rp[i, K.RP_INERTIA] = roller.core_inertia + motor.reflected_inertia
+            rp[i, K.RP_INERTIA] = roller.core_inertia + (motor.reflected_inertia if motor is not None else 0.0)
             rp[i, K.RP_WOUND_COEF] = 0.5 * math.pi * line.web.density * line.web.width
             rp[i, K.RP_CORE_RADIUS] = roller.core_radius
             rp[i, K.RP_RADIUS_RATE] = line.web.thickness / (2.0 * math.pi)
@@ -247,7 +285,8 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
             rp[i, K.RP_INERTIA] = roller.inertia
         if motor is not None:
             viscous += motor.damping
-            rp[i, K.RP_TORQUE_PER_AMP] = motor.torque_constant / motor.gear_ratio
+            if motor.torque_constant is not None:
+                rp[i, K.RP_TORQUE_PER_AMP] = motor.torque_constant / motor.gear_ratio
             rp[i, K.RP_CURRENT_LIMIT] = motor.current_limit
         rp[i, K.RP_VISCOUS] = viscous
         rp[i, K.RP_INV_INERTIA] = 1.0 / rp[i, K.RP_INERTIA]
@@ -290,6 +329,12 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
         elif isinstance(controller, TorqueControl):
             ri[i, K.RI_CONTROL] = K.CTRL_TORQUE
             rp[i, K.RP_HOLD_TENSION] = controller.tension
+        elif isinstance(controller, ShaftTorque):
+            ri[i, K.RI_CONTROL] = K.CTRL_SHAFT_TORQUE
+            rp[i, K.RP_SHAFT_TORQUE] = controller.torque
+        elif isinstance(controller, ConstantCurrent):
+            ri[i, K.RI_CONTROL] = K.CTRL_CURRENT
+            rp[i, K.RP_HOLD_TENSION] = controller.current
         else:
             ri[i, K.RI_CONTROL] = K.CTRL_NONE
 
@@ -299,12 +344,19 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
         ri[i, K.RI_BAND_BRAKE] = 0
         brake = getattr(roller, "band_brake", None)
         if brake is not None:
+            # the weight's profile is in the load table (_load_rows); the window here
             ri[i, K.RI_BAND_BRAKE] = 1
             ri[i, K.RI_HAS_COULOMB] = 1
-            rp[i, K.RP_BRAKE_WEIGHT] = brake.weight
+            rp[i, K.RP_BRAKE_WEIGHT] = brake.weight if brake.weight is not None else 0.0
             rp[i, K.RP_BRAKE_CAPSTAN] = brake.capstan
             rp[i, K.RP_BRAKE_START] = brake.start
             rp[i, K.RP_BRAKE_END] = brake.end if math.isfinite(brake.end) else 1e300
+        ri[i, K.RI_FRICTION_BRAKE] = 0
+        if roller.friction_brake is not None:
+            # Coulomb friction whose level follows the brake's profile: the stiction logic
+            # (RI_HAS_COULOMB) holds a stopped roller up to it, so it never drives one
+            ri[i, K.RI_FRICTION_BRAKE] = 1
+            ri[i, K.RI_HAS_COULOMB] = 1
 
         if isinstance(roller, Dancer):
             rp[i, K.RP_ARM_IN] = roller.moment_arm_in
@@ -352,18 +404,20 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
     if scenario.air_entrainment and not np.any(rp[:, K.RP_AIR_FILM_COEF] > 0.0):
         raise LineDefinitionError(
             "scenario", "air_entrainment",
-            "reaches no roller: it acts on stick_slip rollers with a roughness (Rq) of their "
-            "own or of the web; give one, or turn air entrainment off", True,
+            "reaches no roller: it acts on stick_slip rollers with a roughness (Rq) given, their "
+            "own or the web's (0 is a perfectly smooth face); give one, or turn air entrainment off", True,
         )
 
-    di = np.zeros((len(scenario.disturbances), K.N_DI), dtype=np.int64)
-    df = np.zeros((len(scenario.disturbances), K.N_DF))
-    for d, disturbance in enumerate(scenario.disturbances):
-        di[d, K.DI_ROLLER] = line.roller_index(disturbance.element)
-        df[d, K.DF_TORQUE] = disturbance.torque
-        df[d, K.DF_START] = disturbance.start
-        df[d, K.DF_END] = disturbance.end if math.isfinite(disturbance.end) else 1e300
-        df[d, K.DF_RATE] = disturbance.rate
+    loads = _load_rows(line, scenario)
+    di = np.zeros((len(loads), K.N_DI), dtype=np.int64)
+    df = np.zeros((len(loads), K.N_DF))
+    for d, (roller_index, kind, (level, start, end, rate)) in enumerate(loads):
+        di[d, K.DI_ROLLER] = roller_index
+        di[d, K.DI_KIND] = kind
+        df[d, K.DF_TORQUE] = level
+        df[d, K.DF_START] = start
+        df[d, K.DF_END] = end
+        df[d, K.DF_RATE] = rate
 
     return CompiledLine(
         line=line, scenario=scenario, ri=ri, rp=rp, si=si, sp=sp, gp=gp,

@@ -107,4 +107,46 @@ class TorqueControl:
         _check("torque control", tension=self.tension)
 
 
-Controller = SpeedLoop | IdealSpeed | DancerTrim | TorqueControl
+@dataclass(frozen=True, kw_only=True)
+class ShaftTorque:
+    """Open loop: a constant torque at the roller shaft, whatever the speed.
+
+    The net drive torque delivered to the roller (after the gearbox), positive in the
+    direction of web travel: a brake on an unwind is negative, a rewind's pull positive.
+    No motor constant is used (the torque is given where it acts), so the roller needs
+    no motor; a motor's inertia and damping still count if one is given.
+
+    Parameters
+    ----------
+    torque : float
+        [N m] at the roller shaft.
+    """
+
+    torque: float
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.torque, (int, float)) and math.isfinite(self.torque)):
+            raise LineDefinitionError("shaft torque", "torque", "must be a finite torque [N m]", self.torque)
+
+
+@dataclass(frozen=True, kw_only=True)
+class ConstantCurrent:
+    """Open loop: the drive holds a constant motor current.
+
+    Shaft torque ``K_m u / GR`` (paper {3}, {4}, {7}; GR = shaft rotations per motor
+    rotation, physics-notes 1), with ``u`` clipped to the motor's current limit.
+
+    Parameters
+    ----------
+    current : float
+        Commanded current u [A], positive driving the roller in the direction of web travel.
+    """
+
+    current: float
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.current, (int, float)) and math.isfinite(self.current)):
+            raise LineDefinitionError("constant current", "current", "must be a finite current [A]", self.current)
+
+
+Controller = SpeedLoop | IdealSpeed | DancerTrim | TorqueControl | ShaftTorque | ConstantCurrent

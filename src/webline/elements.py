@@ -48,20 +48,22 @@ class Web:
         Web thickness h [m]; sets the unwind/rewind radius rate (physics-notes 2).
     density : float
         Material density [kg/m^3]; sets the wound roll's inertia.
-    roughness : float
+    roughness : float, optional
         RMS surface roughness Rq [m], used by air entrainment (physics-notes 4).
+        ``None`` (the default): not given; ``0``: perfectly smooth.
     """
 
     modulus: float
     width: float
     thickness: float
     density: float = 1390.0
-    roughness: float = 0.0
+    roughness: float | None = None
 
     def __post_init__(self) -> None:
         for name in ("modulus", "width", "thickness", "density"):
             _positive("web", name, getattr(self, name))
-        _non_negative("web", "roughness", self.roughness)
+        if self.roughness is not None:
+            _non_negative("web", "roughness", self.roughness)
 
     @property
     def EA(self) -> float:
@@ -122,8 +124,125 @@ class Bearing:
         return self.coulomb + (self.breakaway - self.coulomb) * math.exp(-((omega / self.stribeck_speed) ** 2))
 
 
+#: A schedule's open end in the kernel's arrays (they hold no infinity).
+FOREVER = 1e300
+
+
 @dataclass(frozen=True, kw_only=True)
-class BandBrake:
+class Schedule:
+    """How a brake's level (a torque, a weight) follows time: the common part of
+    :class:`FrictionBrake` and :class:`BandBrake`.
+
+    Two forms. A *window*: the level ``value + rate (t - start)`` for
+    ``start <= t < end`` and 0 outside (a constant with ``rate = 0``; a ramp otherwise),
+    the value being the brake's own field (``torque``, ``weight``). Or *points*
+    ``[(t_0, v_0), (t_1, v_1), ...]``: piecewise linear through them, ``v_0`` before
+    ``t_0`` and the last value after the last time, like the line-speed profile; two
+    points at the same time make a step. A level is never negative.
+
+    Parameters
+    ----------
+    rate : float
+        Slope of the window form [level unit per s].
+    start, end : float
+        The window [s]; ``end`` defaults to never.
+    points : sequence of (time, level), optional
+        The points form; then the value, ``rate``, ``start`` and ``end`` are not given.
+    """
+
+    rate: float = 0.0
+    start: float = 0.0
+    end: float = math.inf
+    points: tuple[tuple[float, float], ...] | None = None
+
+    def _check_schedule(self, owner: str, level_name: str, level: float | None) -> None:
+        if self.points is None:
+            if level is None:
+                raise LineDefinitionError(owner, level_name, f"must be given (or give 'points', a {level_name} profile)")
+            _non_negative(owner, level_name, level)
+            _finite(owner, "rate", self.rate)
+            _non_negative(owner, "start", self.start)
+            if not self.end > self.start:
+                raise LineDefinitionError(owner, "end", f"must be after start ({self.start} s)", self.end)
+            last = level + self.rate * (self.end - self.start) if math.isfinite(self.end) else (
+                level if self.rate >= 0 else -math.inf)
+            if last < 0:
+                raise LineDefinitionError(
+                    owner, "rate", f"makes the {level_name} negative before the window ends (a brake's level is >= 0; "
+                    "give an end or use 'points')", self.rate)
+            return
+        given = [name for name, value, default in (
+            (level_name, level, None), ("rate", self.rate, 0.0), ("start", self.start, 0.0), ("end", self.end, math.inf))
+            if value != default]
+        if given:
+            raise LineDefinitionError(owner, given[0], "cannot be combined with 'points' (give one form)")
+        try:
+            points = tuple((float(t), float(v)) for t, v in self.points)
+        except (TypeError, ValueError):
+            raise LineDefinitionError(owner, "points", "must be pairs (time, level)", self.points) from None
+        object.__setattr__(self, "points", points)
+        if not points:
+            raise LineDefinitionError(owner, "points", "must hold at least one (time, level) pair", self.points)
+        for k, (t, v) in enumerate(points):
+            if not (math.isfinite(t) and t >= 0):
+                raise LineDefinitionError(owner, f"points[{k}]", "time must be a finite number >= 0 s", t)
+            if not (math.isfinite(v) and v >= 0):
+                raise LineDefinitionError(owner, f"points[{k}]", f"{level_name} must be a finite number >= 0", v)
+            if k and t < points[k - 1][0]:
+                raise LineDefinitionError(owner, f"points[{k}]", f"times must not decrease (previous {points[k - 1][0]} s)", t)
+
+    def _segments(self, level: float | None) -> list[tuple[float, float, float, float]]:
+        """The level as linear pieces ``(value at start, start, end, rate)``, each valid in
+        ``[start, end)`` and 0 outside; the kernel sums the pieces that hold at ``t``."""
+        if self.points is None:
+            return [(level, self.start, self.end if math.isfinite(self.end) else FOREVER, self.rate)]
+        pieces = [(self.points[0][1], -FOREVER, self.points[0][0], 0.0)]
+        for (t0, v0), (t1, v1) in zip(self.points, self.points[1:]):
+            if t1 > t0:  # equal times: a step, no piece
+                pieces.append((v0, t0, t1, (v1 - v0) / (t1 - t0)))
+        pieces.append((self.points[-1][1], self.points[-1][0], FOREVER, 0.0))
+        return [piece for piece in pieces if piece[2] > piece[1]]
+
+    def _level_at(self, level: float | None, t: float) -> float:
+        """The level at time ``t`` (the kernel's rule, in Python)."""
+        return sum(value + rate * (t - start) for value, start, end, rate in self._segments(level) if start <= t < end)
+
+
+@dataclass(frozen=True, kw_only=True)
+class FrictionBrake(Schedule):
+    """A friction brake on a roller's shaft (a caliper or shoe brake) whose torque
+    follows a profile (:class:`Schedule`).
+
+    Coulomb friction at the level of the profile (physics-notes 5): while the roller
+    turns, the brake's torque ``T_b(t)`` opposes the motion; a stopped roller is held
+    while the net torque driving it is at most ``T_b(t)`` (plus the bearing's
+    breakaway), so a brake slows, stops and holds a roller but never drives it
+    backwards.
+
+    Parameters
+    ----------
+    torque : float, optional
+        Brake torque [N m] (the window form's value).
+    rate, start, end, points :
+        As :class:`Schedule`; ``points`` in (s, N m).
+    """
+
+    torque: float | None = None
+
+    def __post_init__(self) -> None:
+        self._check_schedule("friction_brake", "torque", self.torque)
+
+    def segments(self) -> list[tuple[float, float, float, float]]:
+        """The torque profile as linear pieces ``(torque at start [N m], start, end [s], rate [N m/s])``."""
+        return self._segments(self.torque)
+
+    def torque_at(self, t: float) -> float:
+        """Brake torque at time ``t`` [N m]."""
+        return self._level_at(self.torque, t)
+
+
+@dataclass(frozen=True, kw_only=True)
+class BandBrake(Schedule):
     """A cloth draped over a roller, a hanging weight on one end and a force meter on the
     other: the paper's parasitic-torque device (physics-notes 6).
 
@@ -132,49 +251,65 @@ class BandBrake:
     ``W (e^{mu_c theta_c} - 1)`` (the capstan equation on the cloth). Turning backwards
     the weight is the tight side: drag ``W (1 - e^{-mu_c theta_c})``. A stopped roller
     is held by the cloth's static friction up to the same forces; the cloth never
-    drives the roller.
+    drives the roller. The weight may follow a profile (:class:`Schedule`): ``W(t)``.
 
     Parameters
     ----------
-    weight : float
-        Hanging weight W [N] (a force: 2.245 lbf, not a mass).
+    weight : float, optional
+        Hanging weight W [N] (a force: 2.245 lbf, not a mass); the window form's value.
     wrap : float
         Cloth wrap angle theta_c [rad], in (0, 2 pi).
     cof : float
         Cloth-roller coefficient of friction mu_c.
-    start, end : float
-        Time window in which the weight hangs [s]; ``end`` defaults to never.
+    rate, start, end, points :
+        As :class:`Schedule`: the window in which the weight hangs (``end`` defaults to
+        never), its rate [N/s], or ``points`` in (s, N).
     """
 
-    weight: float
+    weight: float | None = None
     wrap: float
     cof: float
-    start: float = 0.0
-    end: float = math.inf
 
     def __post_init__(self) -> None:
-        _non_negative("band_brake", "weight", self.weight)
+        self._check_schedule("band_brake", "weight", self.weight)
         if not (math.isfinite(self.wrap) and 0.0 < self.wrap < 2.0 * math.pi):
             raise LineDefinitionError("band_brake", "wrap", "must be an angle in (0, 2 pi) rad", self.wrap)
         _positive("band_brake", "cof", self.cof)
-        _non_negative("band_brake", "start", self.start)
-        if not self.end > self.start:
-            raise LineDefinitionError("band_brake", "end", f"must be after start ({self.start} s)", self.end)
 
     @property
     def capstan(self) -> float:
         """e^{mu_c theta_c}."""
         return math.exp(self.cof * self.wrap)
 
+    def segments(self) -> list[tuple[float, float, float, float]]:
+        """The weight profile as linear pieces ``(weight at start [N], start, end [s], rate [N/s])``."""
+        return self._segments(self.weight)
+
+    def weight_at(self, t: float) -> float:
+        """Hanging weight at time ``t`` [N] (0 outside the window)."""
+        return self._level_at(self.weight, t)
+
+    def drag_force_at(self, t: float) -> float:
+        """Drag at the roller surface while it turns forward, W(t) (e^{mu_c theta_c} - 1) [N]."""
+        return self.weight_at(t) * (self.capstan - 1.0)
+
     @property
     def drag_force(self) -> float:
-        """Drag at the roller surface while it turns forward, W (e^{mu_c theta_c} - 1) [N]."""
-        return self.weight * (self.capstan - 1.0)
+        """Drag at the roller surface while it turns forward, W (e^{mu_c theta_c} - 1) [N]
+        (the window form's weight)."""
+        return self._constant_weight("drag_force") * (self.capstan - 1.0)
 
     @property
     def meter_reading(self) -> float:
-        """Force meter while the roller turns forward, W e^{mu_c theta_c} [N]."""
-        return self.weight * self.capstan
+        """Force meter while the roller turns forward, W e^{mu_c theta_c} [N] (the window
+        form's weight)."""
+        return self._constant_weight("meter_reading") * self.capstan
+
+    def _constant_weight(self, what: str) -> float:
+        if self.points is not None:
+            raise LineDefinitionError("band_brake", "weight", f"follows points, so {what} has no single value: "
+                                      "use weight_at(t)")
+        return self.weight
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -183,8 +318,10 @@ class Motor:
 
     Parameters
     ----------
-    torque_constant : float
-        K_m [N m/A] at the motor shaft.
+    torque_constant : float, optional
+        K_m [N m/A] at the motor shaft. Needed by the controls that command a
+        current (speed loop, dancer trim, tension-holding torque, constant current);
+        a shaft-torque control does not use it.
     inertia : float
         Motor rotor inertia J_m [kg m^2]; reflects onto the roller shaft as
         ``J_m / gear_ratio**2``.
@@ -196,14 +333,15 @@ class Motor:
         Largest current magnitude the drive delivers [A].
     """
 
-    torque_constant: float
+    torque_constant: float | None = None
     inertia: float = 0.0
     gear_ratio: float = 1.0
     damping: float = 0.0
     current_limit: float = math.inf
 
     def __post_init__(self) -> None:
-        _positive("motor", "torque_constant", self.torque_constant)
+        if self.torque_constant is not None:
+            _positive("motor", "torque_constant", self.torque_constant)
         _non_negative("motor", "inertia", self.inertia)
         _positive("motor", "gear_ratio", self.gear_ratio)
         _non_negative("motor", "damping", self.damping)
@@ -241,12 +379,15 @@ class Roller:
         Web-roller coefficient of friction (static); used by the slip models.
     kinetic_cof : float, optional
         Kinetic coefficient of friction (defaults to ``cof``).
-    roughness : float
-        RMS roughness Rq of the roller face [m] (air entrainment).
+    roughness : float, optional
+        RMS roughness Rq of the roller face [m] (air entrainment). ``None`` (the
+        default): not given; ``0``: a perfectly smooth (polished) face.
     cof_decay_speed : float, optional
         Velocity-dependent friction in the ``stick_slip`` model: while slipping the
         COF is ``kinetic_cof + (cof - kinetic_cof) exp(-|slip velocity| / cof_decay_speed)``
         [m/s]; without it the COF in slip is ``kinetic_cof``.
+    friction_brake : FrictionBrake, optional
+        A shaft brake whose friction torque follows a profile (any kind of roller).
     """
 
     name: str
@@ -257,8 +398,9 @@ class Roller:
     bearing: Bearing = field(default_factory=Bearing)
     cof: float | None = None
     kinetic_cof: float | None = None
-    roughness: float = 0.0
+    roughness: float | None = None
     cof_decay_speed: float | None = None
+    friction_brake: FrictionBrake | None = None
 
     kind = "roller"
 
@@ -282,9 +424,12 @@ class Roller:
                 raise LineDefinitionError(
                     self.name, "kinetic_cof", f"must be <= cof ({self.cof})", self.kinetic_cof
                 )
-        _non_negative(self.name, "roughness", self.roughness)
+        if self.roughness is not None:
+            _non_negative(self.name, "roughness", self.roughness)
         if self.cof_decay_speed is not None:
             _positive(self.name, "cof_decay_speed", self.cof_decay_speed)
+        if self.friction_brake is not None and not isinstance(self.friction_brake, FrictionBrake):
+            raise LineDefinitionError(self.name, "friction_brake", "must be a FrictionBrake", self.friction_brake)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -352,19 +497,20 @@ class WoundRoll(Roller):
         Radius of the core [m]; the run stops with an error if the unwind reaches it.
     core_inertia : float
         Core plus spindle inertia [kg m^2].
-    motor : Motor
-        The roll's drive.
+    motor : Motor, optional
+        The roll's drive. A shaft-torque control needs none (the torque is given at
+        the shaft); the controls that command a current need one.
     """
 
     core_radius: float
     core_inertia: float
-    motor: Motor
+    motor: Motor | None = None
 
     def __post_init__(self) -> None:
         super().__post_init__()
         _positive(self.name, "core_radius", self.core_radius)
         _positive(self.name, "core_inertia", self.core_inertia)
-        if not isinstance(self.motor, Motor):
+        if self.motor is not None and not isinstance(self.motor, Motor):
             raise LineDefinitionError(self.name, "motor", "must be a Motor", self.motor)
 
 

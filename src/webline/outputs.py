@@ -178,6 +178,7 @@ def summary(result: Result) -> dict[str, Any]:
             "simulated time [s]": float(frame["time [s]"].iloc[-1]),
             "samples": int(len(frame)),
             "slip events": int(stats.slip_events),
+            "warnings": list(stats.warnings),
         },
         "rollers": rollers,
         "spans": spans,

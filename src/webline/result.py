@@ -21,7 +21,8 @@ _STATE_COLUMNS = {
 
 @dataclass
 class RunStatistics:
-    """How a run went: steps taken, step size, wall time, and how it ended."""
+    """How a run went: steps taken, step size, wall time, how it ended, and warnings
+    about what it did (:mod:`webline.run_warnings`)."""
 
     steps: int
     dt: float
@@ -30,6 +31,7 @@ class RunStatistics:
     message: str = ""
     max_stable_dt: float | None = None
     slip_events: int = 0
+    warnings: list[str] = field(default_factory=list)  # run_warnings: e.g. a roller a disturbance drove backwards
 
 
 @dataclass

@@ -13,6 +13,7 @@ from .kernel import layout as K
 from .kernel.integrate import integrate_rk4
 from .line import Line
 from .result import Result, RunStatistics
+from .run_warnings import reversal_warnings
 from .scenario import Scenario
 from .stability import estimate_stable_step
 
@@ -141,6 +142,7 @@ def simulate(line: Line, scenario: Scenario, *, check_stability: bool = True) ->
         roller_outputs=out_roller[:rows], span_outputs=out_span[:rows], statistics=stats,
         events=events[: min(int(event_count[0]), MAX_SLIP_EVENTS)],
     )
+    stats.warnings = reversal_warnings(result)
     if status != K.STATUS_OK:
         element = _failure_element(compiled, int(status), int(element_index))
         t_fail = failed_step * dt

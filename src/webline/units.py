@@ -162,6 +162,8 @@ DIMENSIONS: dict[str, Dimension] = {d.name: d for d in (
     Dimension("speed per angle time", "m/s^2/rad", "[length] / [time] ** 2", "'0.2 m/s^2/rad'"),
     # slip inputs: a disturbance's torque rate, a Stribeck speed, paper {2}'s b, the air film
     Dimension("torque rate", "N m/s", "[force] * [length] / [time]", "'0.02 N m/s' or '0.2 lbf in/s'"),
+    # a band brake's weight rate (a weight that follows a ramp)
+    Dimension("force rate", "N/s", "[force] / [time]", "'0.5 N/s' or '0.1 lbf/s'"),
     Dimension("angular speed", "rad/s", "1 / [time]", "'20 rad/s' or '200 rpm'"),
     Dimension("force per speed", "N s/m", "[force] * [time] / [length]", "'2000 N s/m' or '10 lbf/fpm'"),
     Dimension("viscosity", "Pa s", "[force] * [time] / [length] ** 2", "'1.81e-5 Pa s' or '0.0181 cP'"),

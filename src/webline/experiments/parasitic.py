@@ -140,7 +140,10 @@ def experiment_scenario(scenario: Scenario, roller: str, model: str, *, line: Li
         air = False
         if model == "stick_slip" and line is not None:
             element = line.element(roller)
-            air = combined_roughness(line.web.roughness, element.roughness) > 0
+            # the experiment's convention: a roughness of 0 (or none) runs without air; the
+            # engine itself takes a given 0 as a perfectly smooth face
+            sigma = combined_roughness(line.web.roughness, element.roughness)
+            air = sigma is not None and sigma > 0
     return dataclasses.replace(scenario, slip_model="none", slip_models={roller: model},
                                air_entrainment=bool(air and model == "stick_slip"), dt=dt)
 
@@ -294,7 +297,7 @@ class _Balance:
         self.speed = speed
         self.t_in = tension_in
         self.width = line.web.width
-        self.sigma = float(combined_roughness(line.web.roughness, element.roughness)) if air else 0.0
+        self.sigma = float(combined_roughness(line.web.roughness, element.roughness) or 0.0) if air else 0.0
         self._film = lambda u, t_mean: float(film_height(self.R, u, t_mean / self.width,
                                                          air_viscosity=air_viscosity))
         self._fraction = lambda h: float(traction_fraction(h, self.sigma))
@@ -603,7 +606,7 @@ def parasitic_sweep(line: Line, scenario: Scenario, *, weights: Iterable[float] 
             if tension_in is None:
                 tension_in = slack_side_tension(braked, roller, top_speed, scenario)
             steady[model] = steady_thresholds(braked, roller, top_speed, model=model,
-                                              air=roughness > 0 or line.web.roughness > 0, tension_in=tension_in,
+                                              air=roughness > 0 or (line.web.roughness or 0.0) > 0, tension_in=tension_in,
                                               air_viscosity=scenario.air_viscosity)
     settings = {"cloth cof": cloth_cof, "cloth wrap [rad]": cloth_wrap, "roller roughness [m]": roughness,
                 "roller cof": element.cof if cof is None else cof, "dt [s]": used_dt,

@@ -24,8 +24,10 @@ from typing import Any
 
 from pydantic import BaseModel, ValidationError
 
-from ..control import DancerTrim, IdealSpeed, SpeedLoop, TorqueControl
-from ..elements import BandBrake, Bearing, Dancer, DrivenRoller, Idler, Motor, Rewind, Span, Unwind, Web
+from ..control import ConstantCurrent, DancerTrim, IdealSpeed, ShaftTorque, SpeedLoop, TorqueControl
+from ..elements import (
+    BandBrake, Bearing, Dancer, DrivenRoller, FrictionBrake, Idler, Motor, Rewind, Span, Unwind, Web,
+)
 from ..errors import LineDefinitionError
 from ..geometry import SENSES, Circle, GeometryError, Layout, solve_layout
 from ..line import Line
@@ -43,6 +45,7 @@ _DATACLASSES = {
 }
 _CONTROLLERS = {
     "speed_loop": SpeedLoop, "ideal": IdealSpeed, "dancer_trim": DancerTrim, "torque": TorqueControl,
+    "shaft_torque": ShaftTorque, "current": ConstantCurrent,
 }
 _KIND_NAMES = {"unwind": "an unwind roll", "idler": "an idler", "dancer": "a dancer", "driven": "a driven roller",
                "rewind": "a rewind roll", "span": "a span"}
@@ -377,9 +380,13 @@ def _place(tables: list[tuple[str, Table, dict]], file: str) -> tuple[list, Layo
 def _element(table: Table, raw: dict, file: str, label: str, geometry: dict[str, float]):
     """The dataclass of one element table, with the values computed from positions."""
     kwargs = {**_kwargs(table), **geometry}
-    for sub, cls in (("bearing", Bearing), ("motor", Motor), ("band_brake", BandBrake)):
+    for sub, cls in (("bearing", Bearing), ("motor", Motor), ("band_brake", BandBrake),
+                     ("friction_brake", FrictionBrake)):
         if sub in kwargs:
-            kwargs[sub] = _build(cls, _kwargs(kwargs[sub]), file, join_path(label, [sub]), raw.get(sub, {}))
+            sub_kwargs = _kwargs(kwargs[sub])
+            if "points" in sub_kwargs:  # a brake's profile: (time, level) pairs
+                sub_kwargs["points"] = tuple(tuple(point) for point in sub_kwargs["points"])
+            kwargs[sub] = _build(cls, sub_kwargs, file, join_path(label, [sub]), raw.get(sub, {}))
     if isinstance(table, DancerTable):
         if table.loading_tension is not None and table.loading_torque is not None:
             raise FileFormatError(file, [(label, "give loading_torque or loading_tension, not both")])

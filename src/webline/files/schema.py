@@ -106,19 +106,43 @@ class BandBrakeTable(Table):
 
     ``weight`` is the hanging weight, a force ("2.245 lbf", not the mass "2.245 lb");
     the cloth's drag at the roller surface is ``W (e^{cof wrap} - 1)`` while it turns.
+    The weight hangs in the window ``start`` .. ``end`` (rising at ``rate``), or follows
+    ``points`` = [[time, weight], ...] (piecewise linear; :class:`webline.elements.Schedule`).
     """
 
-    weight: Q("force")
+    weight: Q("force") = None
     wrap: Q("angle")
     cof: Q("dimensionless")
+    rate: Q("force rate") = None
     start: Q("time") = None
     end: Q("time") = None
+    points: list[tuple[Q("time"), Q("force")]] | None = None
+
+
+class FrictionBrakeTable(Table):
+    """``friction_brake``: a shaft brake on any roller whose torque follows a profile
+    (:class:`webline.FrictionBrake`).
+
+    ``torque`` ("2 N m") in the window ``start`` .. ``end``, rising at ``rate``
+    ("0.5 N m/s"); or ``points`` = [["0 s", "0 N m"], ["5 s", "3 N m"]], piecewise linear
+    (the first torque before the first time, the last after the last). The brake opposes
+    motion and holds a stopped roller up to its torque; it never drives one.
+    """
+
+    torque: Q("torque") = None
+    rate: Q("torque rate") = None
+    start: Q("time") = None
+    end: Q("time") = None
+    points: list[tuple[Q("time"), Q("torque")]] | None = None
 
 
 class MotorTable(Table):
-    """``motor``: a drive motor and gearbox (:class:`webline.Motor`)."""
+    """``motor``: a drive motor and gearbox (:class:`webline.Motor`).
 
-    torque_constant: Q("torque constant")
+    ``torque_constant`` is needed by the controls that command a current (speed loop,
+    dancer trim, torque, current); a shaft-torque control does not use it."""
+
+    torque_constant: Q("torque constant") = None
     inertia: Q("inertia") = None
     gear_ratio: Q("dimensionless") = None
     damping: Q("rotational damping") = None
@@ -139,6 +163,7 @@ class RollerTable(Table):
     kinetic_cof: Q("dimensionless") = None
     cof_decay_speed: Q("speed") = None
     roughness: Q("length") = None
+    friction_brake: FrictionBrakeTable | None = None
     # placement (file only): centre position at t = 0 and the sense the web goes round
     position: Position | None = None
     wrap_side: WrapSide | None = None
@@ -166,7 +191,7 @@ class UnwindTable(RollerTable):
     kind: Literal["unwind"]
     core_radius: Q("length")
     core_inertia: Q("inertia")
-    motor: MotorTable
+    motor: MotorTable | None = None
     wound_in_tension: Q("tension") = None
 
 
@@ -176,7 +201,7 @@ class RewindTable(RollerTable):
     kind: Literal["rewind"]
     core_radius: Q("length")
     core_inertia: Q("inertia")
-    motor: MotorTable
+    motor: MotorTable | None = None
 
 
 class DancerTable(RollerTable):
@@ -305,10 +330,27 @@ class TorqueTable(Table):
     tension: Q("tension")
 
 
+class ShaftTorqueTable(Table):
+    """``type = "shaft_torque"`` (:class:`webline.ShaftTorque`): a constant torque at the
+    roller shaft ("-3 N m"), positive in the direction of web travel; needs no motor."""
+
+    type: Literal["shaft_torque"]
+    torque: Q("torque")
+
+
+class CurrentTable(Table):
+    """``type = "current"`` (:class:`webline.ConstantCurrent`): a constant motor current
+    ("12 A"), clipped at the motor's current_limit; shaft torque K_m u / GR."""
+
+    type: Literal["current"]
+    current: Q("current")
+
+
 #: Controller tables by ``type``.
 CONTROLLER_TABLES: dict[str, type[Table]] = {
     "speed_loop": SpeedLoopTable, "ideal": IdealSpeedTable,
     "dancer_trim": DancerTrimTable, "torque": TorqueTable,
+    "shaft_torque": ShaftTorqueTable, "current": CurrentTable,
 }
 
 
@@ -362,7 +404,7 @@ class ScenarioFileTable(Table):
 
 
 __all__ = [
-    "BandBrakeTable", "BearingTable", "CONTROLLER_TABLES", "DancerTable", "DancerTrimTable", "Dim", "DisturbanceTable",
+    "BandBrakeTable", "BearingTable", "CONTROLLER_TABLES", "CurrentTable", "FrictionBrakeTable", "ShaftTorqueTable", "DancerTable", "DancerTrimTable", "Dim", "DisturbanceTable",
     "DwivedulaPagillaTable",
     "DrivenTable", "ELEMENT_TABLES", "FILE_ONLY_FIELDS", "IdealSpeedTable", "IdlerTable",
     "LineFileTable", "MotorTable", "ProfileTable", "Q", "RewindTable", "RollerTable",

@@ -65,7 +65,7 @@ def switching_functions(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, st
         if ri[i, RI_HAS_COULOMB] != 0 and ri[i, RI_CONTROL] != CTRL_IDEAL:
             if stuck[i] != 0:
                 torque = ro[i, RO_TORQUE]
-                g[base + SLOT_BEARING] = abs(torque) - breakaway_torque(i, t, torque, ri, rp)
+                g[base + SLOT_BEARING] = abs(torque) - breakaway_torque(i, torque, ri, rp, ro)
             elif direction[i] != 0.0:
                 g[base + SLOT_BEARING] = -direction[i] * y[ri[i, RI_OMEGA]]
     return check_state(y, ri, rp, si, gp, ro)

@@ -1,9 +1,14 @@
 """Friction on a roller's shaft and surface that is not the web's: the bearing's
-Coulomb / Stribeck torque and the band brake (physics-notes 5 and 6).
+Coulomb / Stribeck torque, the friction brake and the band brake (physics-notes 5
+and 6).
 
-Both oppose rotation while the roller turns and hold it, up to their breakaway
-torque, while it is stopped (the stiction logic of integrate.py): neither can ever
-drive a roller.
+All three are Coulomb-type: they oppose rotation while the roller turns and hold it,
+up to their breakaway torque, while it is stopped (the stiction logic of
+integrate.py): none can ever drive a roller. The brakes' levels follow schedules
+(rows of the load table di/df, kinds LOAD_FRICTION_BRAKE and LOAD_BAND_WEIGHT):
+the right-hand side evaluates them at its time (:func:`scheduled_loads`) and writes
+them to ``ro[:, RO_BRAKE_TORQUE]`` and ``ro[:, RO_BAND_WEIGHT]``, where the mode
+decisions made at that time read them.
 """
 
 from __future__ import annotations
@@ -13,19 +18,39 @@ import math
 import numba
 
 from .layout import (
-    RI_BAND_BRAKE, RP_BRAKE_CAPSTAN, RP_BRAKE_END, RP_BRAKE_START, RP_BRAKE_WEIGHT,
-    RP_COULOMB, RP_RADIUS, RP_STATIC, RP_STRIBECK_SPEED,
+    DF_END, DF_RATE, DF_START, DF_TORQUE, DI_KIND, DI_ROLLER, LOAD_FRICTION_BRAKE, LOAD_TORQUE,
+    RI_BAND_BRAKE, RI_FRICTION_BRAKE, RO_BAND_WEIGHT, RO_BRAKE_TORQUE,
+    RP_BRAKE_CAPSTAN, RP_COULOMB, RP_RADIUS, RP_STATIC, RP_STRIBECK_SPEED,
 )
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
-def band_brake_drag(i, t, sense, ri, rp):
+def scheduled_loads(i, t, di, df):
+    """Roller i's scheduled loads at time t: (applied torque [N m], friction-brake
+    torque level [N m], band-brake weight [N]), each the sum of its rows that hold at t,
+    a row contributing ``torque + rate (t - start)`` inside ``[start, end)``."""
+    applied = 0.0
+    brake_torque = 0.0
+    band_weight = 0.0
+    for d in range(di.shape[0]):
+        if di[d, DI_ROLLER] == i and df[d, DF_START] <= t < df[d, DF_END]:
+            level = df[d, DF_TORQUE] + df[d, DF_RATE] * (t - df[d, DF_START])
+            kind = di[d, DI_KIND]
+            if kind == LOAD_TORQUE:
+                applied += level
+            elif kind == LOAD_FRICTION_BRAKE:
+                brake_torque += level
+            else:
+                band_weight += level
+    return applied, brake_torque, band_weight
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def band_brake_drag(i, sense, weight, rp):
     """Drag force of the cloth at the roller surface [N] for rotation (or a driving
-    torque) of sign ``sense``: W (e^{mu_c theta_c} - 1) forward, where the meter side
-    is tight, W (1 - e^{-mu_c theta_c}) backward, where the weight is (capstan)."""
-    if ri[i, RI_BAND_BRAKE] == 0 or not (rp[i, RP_BRAKE_START] <= t < rp[i, RP_BRAKE_END]):
-        return 0.0
-    weight = rp[i, RP_BRAKE_WEIGHT]
+    torque) of sign ``sense`` under hanging weight ``weight``: W (e^{mu_c theta_c} - 1)
+    forward, where the meter side is tight, W (1 - e^{-mu_c theta_c}) backward, where
+    the weight is (capstan)."""
     capstan = rp[i, RP_BRAKE_CAPSTAN]
     if sense > 0.0:
         return weight * (capstan - 1.0)
@@ -33,40 +58,54 @@ def band_brake_drag(i, t, sense, ri, rp):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def running_friction(i, t, omega, sense, ri, rp):
+def running_friction(i, omega, sense, brake_torque, band_weight, ri, rp):
     """Magnitude of the friction torque opposing a roller turning at ``omega`` in
     direction ``sense`` [N m]: Coulomb, or the Stribeck curve
-    M_c + (M_s - M_c) exp(-(omega / omega_s)^2), plus the band brake's drag times R."""
+    M_c + (M_s - M_c) exp(-(omega / omega_s)^2), plus the friction brake's torque level
+    and the band brake's drag times R (levels at the evaluation time)."""
     torque = rp[i, RP_COULOMB]
     stribeck = rp[i, RP_STRIBECK_SPEED]
     if stribeck > 0.0:
         x = omega / stribeck
         torque += (rp[i, RP_STATIC] - rp[i, RP_COULOMB]) * math.exp(-x * x)
+    if ri[i, RI_FRICTION_BRAKE] != 0:
+        torque += brake_torque
     if ri[i, RI_BAND_BRAKE] != 0:
-        torque += rp[i, RP_RADIUS] * band_brake_drag(i, t, sense, ri, rp)
+        torque += rp[i, RP_RADIUS] * band_brake_drag(i, sense, band_weight, rp)
     return torque
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
-def breakaway_torque(i, t, driving_torque, ri, rp):
+def breakaway_from(i, driving_torque, brake_torque, band_weight, ri, rp):
     """Largest driving torque a stopped roller resists [N m]: the bearing's static
-    torque plus what the cloth can hold against a torque of that sign."""
+    torque, plus the friction brake's current torque, plus what the cloth can hold
+    against a torque of that sign."""
     torque = rp[i, RP_STATIC]
+    if ri[i, RI_FRICTION_BRAKE] != 0:
+        torque += brake_torque
     if ri[i, RI_BAND_BRAKE] != 0:
         sense = 1.0 if driving_torque > 0.0 else -1.0
-        torque += rp[i, RP_RADIUS] * band_brake_drag(i, t, sense, ri, rp)
+        torque += rp[i, RP_RADIUS] * band_brake_drag(i, sense, band_weight, rp)
     return torque
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
-def band_brake_meter(i, t, omega, stuck, driving_torque, ri, rp):
+def breakaway_torque(i, driving_torque, ri, rp, ro):
+    """:func:`breakaway_from` with the brake levels of the last right-hand side
+    evaluation (``ro``), i.e. at the time the torque ``driving_torque`` was computed."""
+    return breakaway_from(i, driving_torque, ro[i, RO_BRAKE_TORQUE], ro[i, RO_BAND_WEIGHT], ri, rp)
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def band_brake_meter(i, omega, stuck, driving_torque, ri, rp, ro):
     """Force meter reading of the band brake [N]: W e^{mu_c theta_c} while the roller
     turns forward, W e^{-mu_c theta_c} backward; on a stopped roller the weight plus
     the force with which the cloth holds it (the cloth is taken to hold first, the
-    bearing's stiction the rest: a statically indeterminate split), 0 without weight."""
-    if ri[i, RI_BAND_BRAKE] == 0 or not (rp[i, RP_BRAKE_START] <= t < rp[i, RP_BRAKE_END]):
+    bearing's stiction the rest: a statically indeterminate split), 0 without weight.
+    W is the weight at the last right-hand side evaluation (``ro``)."""
+    weight = ro[i, RO_BAND_WEIGHT]
+    if ri[i, RI_BAND_BRAKE] == 0 or weight == 0.0:
         return 0.0
-    weight = rp[i, RP_BRAKE_WEIGHT]
     capstan = rp[i, RP_BRAKE_CAPSTAN]
     if stuck == 0 and omega != 0.0:
         return weight * capstan if omega > 0.0 else weight / capstan

@@ -42,7 +42,9 @@ def update_friction_modes(t, y, ri, rp, ro, stuck, direction):
     """Decide stiction and the Coulomb torque's sign for the coming step.
 
     A roller at exactly zero speed stays held while its net driving torque is at
-    most the breakaway torque; otherwise it moves off in the torque's direction.
+    most the breakaway torque (bearing, friction brake and band brake, at the brake
+    levels of the last right-hand side, evaluated at ``t``); otherwise it moves off in
+    the torque's direction.
     Returns True if any mode changed (then the first RK4 stage is re-evaluated).
     """
     changed = False
@@ -57,7 +59,7 @@ def update_friction_modes(t, y, ri, rp, ro, stuck, direction):
             new_direction = -1.0
         else:
             torque = ro[i, RO_TORQUE]
-            if abs(torque) <= breakaway_torque(i, t, torque, ri, rp):
+            if abs(torque) <= breakaway_torque(i, torque, ri, rp, ro):
                 new_stuck = 1
                 new_direction = 0.0
             else:
@@ -296,7 +298,7 @@ def record_roller_outputs(t, y, ri, rp, si, gp, ro, stuck, slip_mode):
             ro[i, RO_CAPACITY] = 0.0
             ro[i, RO_MARGIN] = 0.0
         ro[i, RO_BRAKE_METER] = band_brake_meter(
-            i, t, y[ri[i, RI_OMEGA]], stuck[i], ro[i, RO_TORQUE], ri, rp)
+            i, y[ri[i, RI_OMEGA]], stuck[i], ro[i, RO_TORQUE], ri, rp, ro)
 
 
 @numba.njit(cache=True, error_model="numpy")

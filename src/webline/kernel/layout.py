@@ -18,7 +18,8 @@ CTRL_SPEED_PI = 1  # PI speed loop on the roller's surface speed
 CTRL_IDEAL = 2  # surface speed prescribed exactly
 CTRL_DANCER_TRIM = 3  # speed PI with a dancer-position PI trim on its reference
 CTRL_TORQUE = 4  # open-loop torque holding a tension: |torque| = tension * R
-CTRL_CURRENT = 5  # constant motor current
+CTRL_CURRENT = 5  # constant motor current (RP_HOLD_TENSION [A]), clipped at the current limit
+CTRL_SHAFT_TORQUE = 6  # constant torque at the roller shaft (RP_SHAFT_TORQUE), no motor constant used
 
 # --- slip models (per roller) -------------------------------------------------
 SLIP_NONE = 0  # adhesion
@@ -46,7 +47,8 @@ RI_SFDR_TORQUE = 13  # stick_slip: 1 to drive the roller by the SFDR torque in s
 RI_WEB_SPEED = 14  # regularized: state index of the web speed over the roller, else -1
 RI_BAND_BRAKE = 15  # 1 if a band brake (hanging-weight cloth) acts on the roller
 RI_VARIABLE_COF = 16  # 1 if the capstan limits change along the run (air, slip-speed COF)
-N_RI = 17
+RI_FRICTION_BRAKE = 17  # 1 if a friction brake (a Coulomb torque following a schedule) acts on the roller
+N_RI = 18
 
 # --- roller float columns (rp) -----------------------------------------------
 RP_RADIUS = 0  # fixed radius, or initial radius of a wound roll [m]
@@ -92,15 +94,16 @@ RP_DP_P = 39  # Dwivedula-Pagilla p [-]
 RP_DP_B = 40  # Dwivedula-Pagilla b [N s/m]
 RP_REG_SPEED = 41  # regularized: velocity scale of the tanh [m/s]
 RP_INV_ARC_MASS = 42  # regularized: 1 / mass of the web on the arc [1/kg]
-RP_BRAKE_WEIGHT = 43  # band brake: hanging weight W [N]
+RP_BRAKE_WEIGHT = 43  # band brake: hanging weight W of the window form [N] (the kernel reads the schedule, di/df)
 RP_BRAKE_CAPSTAN = 44  # band brake: e^{mu_c theta_c}
-RP_BRAKE_START = 45  # [s]
-RP_BRAKE_END = 46  # [s]
+RP_BRAKE_START = 45  # band brake window [s] (points form: 0)
+RP_BRAKE_END = 46  # [s] (points form: 1e300)
 RP_STRIBECK_SPEED = 47  # bearing Stribeck speed [rad/s]; 0: no Stribeck term
 RP_COF_DECAY_SPEED = 48  # slip speed over which the COF falls from mu_s to mu_k [m/s]; 0: none
 RP_AIR_FILM_COEF = 49  # air entrainment: h0 = coef (U / t)^(2/3); 0: no air entrainment
-RP_ROUGHNESS = 50  # combined roughness sigma = sqrt(Rq_web^2 + Rq_roller^2) [m]
-N_RP = 51
+RP_ROUGHNESS = 50  # combined roughness sigma = sqrt(Rq_web^2 + Rq_roller^2) [m]; 0: perfectly smooth
+RP_SHAFT_TORQUE = 51  # shaft-torque control: torque at the roller shaft [N m], + in the web direction
+N_RP = 52
 
 # --- span integer columns (si) -----------------------------------------------
 SI_TENSION = 0  # state index of the tension
@@ -126,10 +129,16 @@ GP_OUTFLOW = 6  # state index of the unstretched length taken up by the last rol
 GP_ANY_SLIP = 7  # 1.0 if any roller has a slip model
 N_GP = 8
 
-# --- disturbances: one row each -----------------------------------------------
+# --- scheduled roller loads: one row per linear piece (di, df) ------------------
+# Applied torque disturbances, and the profiles of brake levels: inside [start, end)
+# a row contributes torque + rate (t - start) to its roller's load of kind DI_KIND.
+LOAD_TORQUE = 0  # an applied torque (a disturbance), signed [N m]
+LOAD_FRICTION_BRAKE = 1  # a friction brake's Coulomb torque level, >= 0 [N m]
+LOAD_BAND_WEIGHT = 2  # a band brake's hanging weight, >= 0 [N]
 DI_ROLLER = 0
-N_DI = 1
-DF_TORQUE = 0  # [N m], positive in the direction of web travel
+DI_KIND = 1  # LOAD_* code
+N_DI = 2
+DF_TORQUE = 0  # the row's level at its start: [N m], [N] for a band weight; an applied torque is + in the web direction
 DF_START = 1  # [s]
 DF_END = 2  # [s]
 DF_RATE = 3  # [N m/s], torque = torque + rate (t - start) inside the window
@@ -162,7 +171,9 @@ RO_CAPSTAN_NOW_STATIC = 22  # e^{mu_s,eff theta} now (variable-COF rollers)
 RO_CAPSTAN_NOW_KINETIC = 23  # e^{mu_k,eff theta} now
 RO_FILM = 24  # air film height h0 [m]
 RO_MU_EFF = 25  # effective static COF after air entrainment [-]
-N_RO = 26
+RO_BRAKE_TORQUE = 26  # friction brake's torque level at the evaluation time [N m]
+RO_BAND_WEIGHT = 27  # band brake's hanging weight at the evaluation time [N]
+N_RO = 28
 
 # --- per-span outputs (so) ----------------------------------------------------
 SO_LENGTH = 0  # [m]

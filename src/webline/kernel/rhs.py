@@ -18,24 +18,23 @@ import math
 import numba
 
 from .layout import (
-    CTRL_CURRENT, CTRL_DANCER_TRIM, CTRL_IDEAL, CTRL_NONE, CTRL_SPEED_PI, CTRL_TORQUE,
-    DF_END, DF_RATE, DF_START, DF_TORQUE, DI_ROLLER,
+    CTRL_CURRENT, CTRL_DANCER_TRIM, CTRL_IDEAL, CTRL_NONE, CTRL_SHAFT_TORQUE, CTRL_SPEED_PI, CTRL_TORQUE,
     GP_ANY_SLIP, GP_EXIT_TENSION, GP_INFLOW, GP_OUTFLOW, GP_ROUNDING, GP_WOUND_STRAIN,
     KIND_DANCER, KIND_REWIND, KIND_UNWIND,
     RI_CONTROL, RI_GAMMA, RI_GAMMA_RATE, RI_KIND, RI_OMEGA, RI_RADIUS, RI_SPEED_INT,
     RI_ENERGY, RI_SLIDE, RI_SLIP_MODEL, RI_TRIM_DANCER, RI_TRIM_INT, RI_WEB_SPEED,
     RO_COS_GAMMA, RO_CURRENT, RO_RADIUS, RO_SIN_GAMMA, RO_SPEED, RO_SPEED_REF, RO_STUCK,
-    RO_FLUX, RO_TORQUE, RO_WEB_SPEED, RO_WEB_SPEED_OUT,
+    RO_BAND_WEIGHT, RO_BRAKE_TORQUE, RO_FLUX, RO_TORQUE, RO_WEB_SPEED, RO_WEB_SPEED_OUT,
     RP_ARM_IN, RP_ARM_INERTIA, RP_ARM_OUT, RP_CORE_RADIUS, RP_CURRENT_LIMIT,
     RP_FEEDFORWARD, RP_GRAVITY, RP_HOLD_TENSION, RP_INERTIA, RP_INV_INERTIA,
     RP_INV_TORQUE_PER_AMP, RP_KI, RP_KP, RP_LOADING, RP_PIVOT_DAMPING, RP_RADIUS,
     RP_RADIUS_RATE, RP_SPEED_RATIO, RP_SPRING, RP_TORQUE_PER_AMP, RP_TRIM_KI, RP_TRIM_KP,
-    RP_INV_ARC_MASS, RP_TRIM_SETPOINT, RP_VISCOUS, RP_WOUND_COEF,
+    RP_INV_ARC_MASS, RP_SHAFT_TORQUE, RP_TRIM_SETPOINT, RP_VISCOUS, RP_WOUND_COEF,
     SLIP_DWIVEDULA_PAGILLA, SLIP_REGULARIZED, SI_DANCER_DOWN, SI_DANCER_UP, SI_TENSION, SO_LENGTH, SO_LENGTH_RATE, SO_STRAIN,
     SP_EA, SP_INV_EA, SP_INV_LENGTH, SP_LENGTH,
 )
 from .profile import profile_speed_accel
-from .friction import running_friction
+from .friction import running_friction, scheduled_loads
 from .slip import (
     dwivedula_pagilla_web_speed, flux_held_by_capstan, sliding_friction_force, solve_slip_fluxes,
 )
@@ -195,7 +194,7 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
     dy[int(gp[GP_OUTFLOW])] = ro[n_r - 1, RO_FLUX]
 
     # Rollers: torques, controllers, and the dancer arm.
-    has_disturbances = di.shape[0] > 0
+    has_loads = di.shape[0] > 0
     for i in range(n_r):
         kind = ri[i, RI_KIND]
         control = ri[i, RI_CONTROL]
@@ -218,16 +217,23 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
         if any_slip and (slip_mode[i] != 0 or ri[i, RI_WEB_SPEED] >= 0):
             friction_force = slipping_friction_force(i, t_in, t_out, y, dy, ri, rp, ro, slip_mode)
         torque = radius * friction_force - rp[i, RP_VISCOUS] * omega
-        if has_disturbances:
-            for d in range(di.shape[0]):
-                if di[d, DI_ROLLER] == i and df[d, DF_START] <= t < df[d, DF_END]:
-                    torque += df[d, DF_TORQUE] + df[d, DF_RATE] * (t - df[d, DF_START])
+        # Scheduled loads at t: applied torques (disturbances) add to the torque; the
+        # brakes' levels set their Coulomb friction (running_friction, and the stiction
+        # decision, which reads them from ro).
+        brake_torque = 0.0
+        band_weight = 0.0
+        if has_loads:
+            applied, brake_torque, band_weight = scheduled_loads(i, t, di, df)
+            torque += applied
+        ro[i, RO_BRAKE_TORQUE] = brake_torque
+        ro[i, RO_BAND_WEIGHT] = band_weight
 
         if control == CTRL_NONE:
             ro[i, RO_TORQUE] = torque
             if stuck[i] == 0:
                 if direction[i] != 0.0:  # only rollers with Coulomb-type friction get a direction
-                    torque -= running_friction(i, t, omega, direction[i], ri, rp) * direction[i]
+                    torque -= running_friction(
+                        i, omega, direction[i], brake_torque, band_weight, ri, rp) * direction[i]
                 dy[k_omega] = torque * rp[i, RP_INV_INERTIA]
         else:
             speed = ro[i, RO_SPEED]
@@ -259,8 +265,15 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
                 limit = rp[i, RP_CURRENT_LIMIT]
                 current = min(max(current, -limit), limit)
             elif control == CTRL_CURRENT:
-                current = rp[i, RP_HOLD_TENSION]
+                # Open-loop current, saturated at the drive's limit: shaft torque K_m u / GR.
+                limit = rp[i, RP_CURRENT_LIMIT]
+                current = min(max(rp[i, RP_HOLD_TENSION], -limit), limit)
             torque += rp[i, RP_TORQUE_PER_AMP] * current
+            if control == CTRL_SHAFT_TORQUE:
+                # Open-loop torque given at the shaft: no motor constant involved; the
+                # current shown is the one a motor would draw for it (0 without one).
+                torque += rp[i, RP_SHAFT_TORQUE]
+                current = rp[i, RP_SHAFT_TORQUE] * rp[i, RP_INV_TORQUE_PER_AMP]
             ro[i, RO_CURRENT] = current
             ro[i, RO_SPEED_REF] = reference
             ro[i, RO_TORQUE] = torque
@@ -268,7 +281,8 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
                 dy[k_omega] = rp[i, RP_SPEED_RATIO] * a_line / radius
             elif stuck[i] == 0:
                 if direction[i] != 0.0:
-                    torque -= running_friction(i, t, omega, direction[i], ri, rp) * direction[i]
+                    torque -= running_friction(
+                        i, omega, direction[i], brake_torque, band_weight, ri, rp) * direction[i]
                 dy[k_omega] = torque * inverse_inertia
 
             k_radius = ri[i, RI_RADIUS]

@@ -50,7 +50,7 @@ import numpy as np
 from . import layout as K
 
 #: Bump when the generator's output changes in a way the source hash would not show.
-GENERATOR_VERSION = 3
+GENERATOR_VERSION = 4
 
 _loaded: dict[str, object] = {}
 
@@ -202,10 +202,22 @@ def _emit_rhs(src: _Source, ind: int, ri, si, gp, disturbed, y, dy, t, v, a, tag
         omega = y(k_omega)
         torque = f"T{i}{tag}"
         e(f"{torque} = {radius} * ({t_out} - {t_in}) - {src.rp(i, K.RP_VISCOUS)} * {omega}")
+        # friction.scheduled_loads, written out: applied torques, brake levels at t
+        brake, band = f"BT{i}{tag}", f"BW{i}{tag}"
+        e(f"{brake} = 0.0")
+        e(f"{band} = 0.0")
         if i in disturbed:
+            e("applied = 0.0")
             e("for d in range(di.shape[0]):")
             e(f"    if di[d, {K.DI_ROLLER}] == {i} and df[d, {K.DF_START}] <= {t} < df[d, {K.DF_END}]:")
-            e(f"        {torque} += df[d, {K.DF_TORQUE}] + df[d, {K.DF_RATE}] * ({t} - df[d, {K.DF_START}])")
+            e(f"        level = df[d, {K.DF_TORQUE}] + df[d, {K.DF_RATE}] * ({t} - df[d, {K.DF_START}])")
+            e(f"        if di[d, {K.DI_KIND}] == {K.LOAD_TORQUE}:")
+            e("            applied += level")
+            e(f"        elif di[d, {K.DI_KIND}] == {K.LOAD_FRICTION_BRAKE}:")
+            e(f"            {brake} += level")
+            e("        else:")
+            e(f"            {band} += level")
+            e(f"{torque} += applied")
 
         def friction_and_acceleration(inverse_inertia):
             # stuck: no acceleration; else the running friction opposes the motion
@@ -222,8 +234,10 @@ def _emit_rhs(src: _Source, ind: int, ri, si, gp, disturbed, y, dy, t, v, a, tag
             e(f"        if {src.rp(i, K.RP_STRIBECK_SPEED)} > 0.0:")
             e(f"            xs = {omega} / {src.rp(i, K.RP_STRIBECK_SPEED)}")
             e(f"            friction += ({src.rp(i, K.RP_STATIC)} - {src.rp(i, K.RP_COULOMB)}) * math.exp(-xs * xs)")
+            if ri[i, K.RI_FRICTION_BRAKE] != 0:
+                e(f"        friction += {brake}")
             if ri[i, K.RI_BAND_BRAKE] != 0:
-                e(f"        friction += {src.rp(i, K.RP_RADIUS)} * band_brake_drag(np.int64({i}), {t}, dr{i}, ri, rp)")
+                e(f"        friction += {src.rp(i, K.RP_RADIUS)} * band_brake_drag(np.int64({i}), dr{i}, {band}, rp)")
             e(f"        {torque} -= friction * dr{i}")
             e(f"    {dy(k_omega)} = {torque} * {inverse_inertia}")
 
@@ -279,10 +293,13 @@ def _emit_rhs(src: _Source, ind: int, ri, si, gp, disturbed, y, dy, t, v, a, tag
                   f"{src.rp(i, K.RP_INV_TORQUE_PER_AMP)}")
                 e(f"{current} = min(max({current}, -{limit}), {limit})")
             elif control == K.CTRL_CURRENT:
-                e(f"{current} = {src.rp(i, K.RP_HOLD_TENSION)}")
+                limit = src.rp(i, K.RP_CURRENT_LIMIT)
+                e(f"{current} = min(max({src.rp(i, K.RP_HOLD_TENSION)}, -{limit}), {limit})")
             else:
                 e(f"{current} = 0.0")
             e(f"{torque} += {src.rp(i, K.RP_TORQUE_PER_AMP)} * {current}")
+            if control == K.CTRL_SHAFT_TORQUE:
+                e(f"{torque} += {src.rp(i, K.RP_SHAFT_TORQUE)}")
             e(f"tq{i} = {torque}")
             if control == K.CTRL_IDEAL:
                 put(k_omega, f"{src.rp(i, K.RP_SPEED_RATIO)} * {a} / {radius}")
@@ -339,7 +356,7 @@ def generate_source(ri, si, gp, di, n_y) -> str:
             body.emit(ind, f"elif {omega} < 0.0:")
             body.emit(ind, "    new_direction = -1.0")
             body.emit(ind, "else:")
-            body.emit(ind, f"    if abs(tq{i}) <= breakaway_torque(np.int64({i}), {t}, tq{i}, ri, rp):")
+            body.emit(ind, f"    if abs(tq{i}) <= breakaway_from(np.int64({i}), tq{i}, BT{i}, BW{i}, ri, rp):")
             body.emit(ind, "        new_stuck = 1")
             body.emit(ind, "        new_direction = 0.0")
             body.emit(ind, "    else:")
@@ -466,7 +483,7 @@ def generate_source(ri, si, gp, di, n_y) -> str:
                     f"omega y{ri[i, K.RI_OMEGA]} coulomb {ri[i, K.RI_HAS_COULOMB]}")
     batch = _batch_source()
     head += ['"""', "", "import math", "", "import numba", "import numpy as np", "",
-             "from webline.kernel.friction import band_brake_drag, breakaway_torque",
+             "from webline.kernel.friction import band_brake_drag, breakaway_from",
              "from webline.kernel.integrate import check_outputs, general_step, refresh_outputs",
              "from webline.kernel.profile import profile_speed_accel",
              "", f"STATUS_OK = {K.STATUS_OK}", "", "",
