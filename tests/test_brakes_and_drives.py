@@ -154,16 +154,15 @@ def test_band_brake_weight_profile_gives_drag_w_of_t_times_capstan_minus_one():
 
 def test_friction_brake_holds_a_stopped_roller_up_to_its_current_torque():
     """Line at rest, a constant 1 N m brake on the idler: an applied torque of 0.95 N m
-    leaves it exactly at rest, 1.05 N m turns it (in either sense); the brake never drives it."""
+    leaves it exactly at rest, 1.05 N m turns it, in the torque's sense (in either sense;
+    the adhering web then winds up against it and it stops again)."""
     brake = FrictionBrake(torque=1.0)
     for torque, moves in ((0.95, False), (1.05, True), (-0.95, False), (-1.05, True)):
         result = run(braked_line(friction_brake=brake), 0.2, speed=0.0,
                      disturbances=[TorqueDisturbance(element="idler 9", torque=torque, start=0.05)])
         speed = result.speed("idler 9")
-        if moves:
-            assert np.sign(speed[-1]) == np.sign(torque)
-        else:
-            assert np.all(speed == 0.0)
+        assert np.any(speed != 0.0) == moves, torque
+        assert np.all(speed * np.sign(torque) >= 0.0)  # only ever in the torque's sense
 
 
 def test_friction_brake_on_an_unwind_driven_roller_and_rewind_holds_them():
@@ -249,18 +248,20 @@ def test_shaft_torque_accelerates_at_the_closed_form_rate(motor):
 def test_shaft_torque_steady_state_tension_step_in_a_run():
     """Simulated: a pull roll under shaft torque T between two rollers at the same speed
     settles with the web adhering at line speed, where torque balance gives
-    t_in - t_out = (T - B omega) / R (1e-6 N: the spans' residual ringing after 3 s)."""
+    t_in - t_out = (T - B omega - J domega/dt) / R, the last term what is left of the spans'
+    ringing after 3 s (a 2 ms central difference; 1e-6 N: what that difference blurs)."""
     T = 0.8
     scenario = Scenario(profile=SpeedProfile([(0.0, 2.0)]), duration=3.0, initial_tension=T0, dt=1e-4,
-                        output_interval=1e-2, control={**ideal_control(), "pull roll": ShaftTorque(torque=T)})
+                        output_interval=1e-3, control={**ideal_control(), "pull roll": ShaftTorque(torque=T)})
     line = Line(web=WEB, elements=[
         ideal_roller("roller A"), Span(name="span 0", length=1.0),
         DrivenRoller(name="pull roll", radius=R, inertia=INERTIA, wrap=1.0, bearing=Bearing(viscous=0.02)),
         Span(name="span 1", length=1.2), ideal_roller("roller C")])
     result = simulate(line, scenario)
-    omega = result.speed("pull roll")[-1] / R
-    step = result.tension("span 0")[-1] - result.tension("span 1")[-1]
-    assert step == pytest.approx((T - 0.02 * omega) / R, abs=1e-6)
+    omega = result.speed("pull roll") / R
+    rate = (omega[-1] - omega[-3]) / (result.time[-1] - result.time[-3])
+    step = result.tension("span 0")[-2] - result.tension("span 1")[-2]
+    assert step == pytest.approx((T - 0.02 * omega[-2] - INERTIA * rate) / R, abs=1e-6)
 
 
 @pytest.mark.parametrize("current, delivered", [(3.0, 3.0), (8.0, 5.0), (-9.0, -5.0)])
@@ -324,3 +325,32 @@ def test_motor_fields_a_control_does_not_use_are_optional():
             control={"unwind": TorqueControl(tension=60.0), "rewind": ShaftTorque(torque=1.0),
                      "roller B": ideal_control()["roller A"]}))
     assert error.value.element == "unwind" and error.value.field == "motor"
+
+
+# -- C. roughness: absent = not given, 0 = perfectly smooth ---------------------------------
+
+def test_smooth_roller_loses_traction_to_the_film_while_one_without_roughness_stays_dry():
+    """Air entrainment on two stick/slip idlers: one with roughness 0 (perfectly smooth)
+    has mu_eff = 0 as soon as a film exists (h0 > 0 for any speed: the OSU rule with
+    sigma = 0), the one with no roughness given keeps its dry mu (its capstan limit
+    stays e^{mu theta}, no film is computed for it)."""
+    line = Line(web=WEB, elements=[
+        ideal_roller("roller A"), Span(name="span 0", length=1.0),
+        Idler(name="smooth", radius=R, inertia=INERTIA, wrap=math.pi / 2, cof=0.24, roughness=0.0),
+        Span(name="span 1", length=1.0),
+        Idler(name="dry", radius=R, inertia=INERTIA, wrap=math.pi / 2, cof=0.24),
+        Span(name="span 2", length=1.0), ideal_roller("roller C")])
+    scenario = Scenario(profile=SpeedProfile([(0.0, 0.0), (0.2, 2.0)]), duration=0.4, initial_tension=T0,
+                        control={"roller A": ideal_control()["roller A"], "roller C": ideal_control()["roller C"]},
+                        slip_model="stick_slip", air_entrainment=True, dt=1e-4, output_interval=1e-3)
+    compiled = compile_line(line, scenario)
+    assert compiled.rp[1, K.RP_AIR_FILM_COEF] > 0 and compiled.rp[1, K.RP_ROUGHNESS] == 0.0  # smooth
+    assert compiled.rp[2, K.RP_AIR_FILM_COEF] == 0.0  # dry: no roughness given
+    result = simulate(line, scenario)
+    film = result.film_height("smooth")
+    moving = (result.time > 0.05) & (film > 0)
+    assert np.count_nonzero(moving) > 100
+    assert np.all(result.effective_cof("smooth")[moving] == 0.0)
+    static, _ = result.capstan_limits("dry")
+    assert np.all(static == math.exp(0.24 * math.pi / 2))
+    assert "film height dry [m]" not in result.to_pandas().columns
