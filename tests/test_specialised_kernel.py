@@ -65,6 +65,35 @@ def test_band_brake_stribeck_and_disturbances_are_bit_identical(monkeypatch):
     assert_identical(*both(monkeypatch, line, scenario))
 
 
+def test_brake_profiles_and_open_loop_drives_are_bit_identical(monkeypatch):
+    """A friction brake whose torque rises through points and a band brake whose weight
+    follows points on a stick/slip idler that the brake stops while the web slides, with a
+    disturbance on it too; a shaft-torque pull roll without a motor and a constant-current
+    roll saturated at its current limit (issue 10)."""
+    from webline import ConstantCurrent, DrivenRoller, FrictionBrake, Motor, ShaftTorque
+
+    bearing = Bearing(viscous=1e-5, coulomb=0.01, static=0.03, stribeck_speed=50.0)
+    line = Line(web=WEB, elements=[
+        ideal_roller("roller A"), Span(name="span 0", length=1.0),
+        Idler(name="idler 9", radius=0.0381, inertia=3.5e-3, wrap=math.pi / 2, bearing=bearing, cof=0.24,
+              friction_brake=FrictionBrake(points=((0.0, 0.0), (0.05, 0.0), (0.2, 4.0))),
+              band_brake=BandBrake(points=((0.0, 2.0), (0.1, 2.0), (0.1, 5.0)), wrap=math.pi / 2, cof=0.3)),
+        Span(name="span 1", length=1.2),
+        DrivenRoller(name="pull B", radius=0.05, inertia=0.01, wrap=1.0, bearing=Bearing(viscous=0.01)),
+        Span(name="span 2", length=1.0),
+        DrivenRoller(name="pull C", radius=0.05, inertia=0.01, wrap=1.0,
+                     motor=Motor(torque_constant=0.5, gear_ratio=0.5, current_limit=0.2)),
+        Span(name="span 3", length=1.0), ideal_roller("roller D")])
+    scenario = Scenario(profile=SpeedProfile([(0.0, 0.0), (0.05, 2.0)]), duration=0.4, initial_tension=90.0,
+                        control={"roller A": ideal_control()["roller A"], "roller D": ideal_control()["roller C"],
+                                 "pull B": ShaftTorque(torque=0.3), "pull C": ConstantCurrent(current=0.5)},
+                        slip_model="stick_slip", dt=1e-4, output_interval=1e-3,
+                        disturbances=[TorqueDisturbance(element="idler 9", torque=-0.2, start=0.1, end=0.15)])
+    general, specialised = both(monkeypatch, line, scenario)
+    assert_identical(general, specialised)
+    assert np.any(general.speed("idler 9") == 0.0)  # the brakes stopped the idler: the held path ran
+
+
 def test_file_line_with_positions_is_bit_identical(monkeypatch):
     """Unwind, idler, pendulum dancer, idler, driven pull roll (examples/dancer-line)."""
     from webline.files import load_scenario

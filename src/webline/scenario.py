@@ -55,7 +55,10 @@ class TorqueDisturbance:
         Roller name.
     torque : float
         [N m], positive in the direction of web travel (negative brakes the roller).
-        It is applied as given, even to a stopped roller.
+        It is applied as given, even to a stopped roller, which it turns backwards once
+        it exceeds what holds it (the run then carries a warning,
+        :func:`webline.run_warnings.reversal_warnings`); a brake that only holds is a
+        :class:`~webline.FrictionBrake` on the roller.
     start, end : float
         Window [s]; ``end`` defaults to never.
     rate : float

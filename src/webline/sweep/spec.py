@@ -30,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from ..control import DancerTrim, IdealSpeed, SpeedLoop, TorqueControl
+from ..control import ConstantCurrent, DancerTrim, IdealSpeed, ShaftTorque, SpeedLoop, TorqueControl
 from ..errors import LineDefinitionError
 from ..files.errors import FileFormatError, field_dimension, suggest
 from ..files.load import read_scenario, read_toml
@@ -67,7 +67,7 @@ SCENARIO_FIELDS = {
 }
 PROFILE_FIELDS = ("top_speed", "ramp_time", "hold_time", "stop_time", "rounding", "start")
 _CONTROLLER_TABLE_OF = {SpeedLoop: "speed_loop", IdealSpeed: "ideal", DancerTrim: "dancer_trim",
-                        TorqueControl: "torque"}
+                        TorqueControl: "torque", ShaftTorque: "shaft_torque", ConstantCurrent: "current"}
 #: Dimensions of fields the file schema does not list (yet), by field name.
 _FALLBACK_DIMENSIONS = {
     "weight": "force", "cof": "dimensionless", "kinetic_cof": "dimensionless", "wrap": "angle",
