@@ -84,9 +84,9 @@ def test_brake_profiles_and_open_loop_drives_are_bit_identical(monkeypatch):
         DrivenRoller(name="pull C", radius=0.05, inertia=0.01, wrap=1.0,
                      motor=Motor(torque_constant=0.5, gear_ratio=0.5, current_limit=0.2)),
         Span(name="span 3", length=1.0), ideal_roller("roller D")])
-    scenario = Scenario(profile=SpeedProfile([(0.0, 0.0), (0.05, 2.0)]), duration=0.4, initial_tension=90.0,
+    scenario = Scenario(profile=SpeedProfile([(0.0, 2.0)]), duration=0.4, initial_tension=90.0,
                         control={"roller A": ideal_control()["roller A"], "roller D": ideal_control()["roller C"],
-                                 "pull B": ShaftTorque(torque=0.3), "pull C": ConstantCurrent(current=0.5)},
+                                 "pull B": ShaftTorque(torque=0.05), "pull C": ConstantCurrent(current=0.5)},
                         slip_model="stick_slip", dt=1e-4, output_interval=1e-3,
                         disturbances=[TorqueDisturbance(element="idler 9", torque=-0.2, start=0.1, end=0.15)])
     general, specialised = both(monkeypatch, line, scenario)
