@@ -39,7 +39,7 @@ def driven(name: str) -> DrivenRoller:
     return DrivenRoller(name=name, radius=0.05, inertia=0.01, wrap=math.pi)
 
 
-def idler(name: str, *, wrap=90 * DEG, cof=0.24, viscous=0.0, coulomb=0.0, inertia=INERTIA, roughness=0.0):
+def idler(name: str, *, wrap=90 * DEG, cof=0.24, viscous=0.0, coulomb=0.0, inertia=INERTIA, roughness=None):
     return Idler(name=name, radius=RADIUS, inertia=inertia, wrap=wrap, cof=cof, roughness=roughness,
                  bearing=Bearing(viscous=viscous, coulomb=coulomb))
 

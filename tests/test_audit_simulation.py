@@ -50,7 +50,7 @@ WRAP = math.pi / 2
 MARGIN = 0.02  # either side of the audit's threshold (module docstring)
 
 
-def idler_line(*, cof: float, viscous: float = 0.0, coulomb: float = 0.0, roughness: float = 0.0,
+def idler_line(*, cof: float, viscous: float = 0.0, coulomb: float = 0.0, roughness: float | None = None,
                length: float = 1.0) -> Line:
     """Roller A -> span 0 -> idler -> span 1 -> roller C (speed-prescribed ends)."""
     return Line(web=WEB, elements=[
