@@ -394,6 +394,8 @@ def run(
                 raise explain(error, loaded) from None
             except SimulationError as error:
                 if error.partial is not None:
+                    for warning in error.partial.statistics.warnings:
+                        console.print(f"[yellow]warning[/yellow]: {escape(warning)}")
                     written = write_outputs(error.partial, output, csv=csv, plots=plots)
                     fail(f"{file}: {error} (results up to the failure written to {written['table'].parent})")
                 raise
