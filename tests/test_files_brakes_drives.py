@@ -55,6 +55,9 @@ def test_bad_friction_brake_names_the_field(tmp_path):
     wrong = edit(LINE, IDLER, IDLER + 'friction_brake = { torque = "1 N" }\n')
     with pytest.raises(FileFormatError, match=r"friction_brake.torque"):
         load(tmp_path, wrong)
+    backwards = edit(LINE, IDLER, IDLER + 'friction_brake = { points = [["2 s", "1 N m"], ["1 s", "1 N m"]] }\n')
+    with pytest.raises(FileFormatError, match=r"friction_brake.points\[2\]: times must not decrease"):
+        load(tmp_path, backwards)  # the second point, counted from 1 as in files
 
 
 def test_open_loop_controls_in_files_need_no_unused_motor_field(tmp_path):

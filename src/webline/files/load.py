@@ -386,7 +386,12 @@ def _element(table: Table, raw: dict, file: str, label: str, geometry: dict[str,
             sub_kwargs = _kwargs(kwargs[sub])
             if "points" in sub_kwargs:  # a brake's profile: (time, level) pairs
                 sub_kwargs["points"] = tuple(tuple(point) for point in sub_kwargs["points"])
-            kwargs[sub] = _build(cls, sub_kwargs, file, join_path(label, [sub]), raw.get(sub, {}))
+            try:
+                kwargs[sub] = cls(**sub_kwargs)
+            except LineDefinitionError as error:
+                # the core counts points from 0, files from 1
+                error.field = _index_from_core(error.field)
+                raise FileFormatError(file, [_core_problem(error, join_path(label, [sub]), raw.get(sub, {}))]) from None
     if isinstance(table, DancerTable):
         if table.loading_tension is not None and table.loading_torque is not None:
             raise FileFormatError(file, [(label, "give loading_torque or loading_tension, not both")])
