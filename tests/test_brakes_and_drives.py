@@ -88,6 +88,8 @@ def test_rising_friction_brake_stops_the_idler_and_holds_it_at_exactly_zero():
     assert np.all(speed >= 0.0)
     assert np.all(result.slip_mode("idler 9")[stopped[0]:] == 1)  # the web slides over the held idler
     assert result.statistics.warnings == []
+    level = result.to_pandas()["brake torque idler 9 [N m]"].to_numpy()
+    np.testing.assert_allclose(level, [RISING.torque_at(t) for t in result.time], rtol=1e-12, atol=1e-12)
 
 
 def test_friction_brake_drag_while_turning_is_its_profile_value():
@@ -165,9 +167,10 @@ def test_friction_brake_holds_a_stopped_roller_up_to_its_current_torque():
         assert np.all(speed * np.sign(torque) >= 0.0)  # only ever in the torque's sense
 
 
-def test_friction_brake_on_an_unwind_driven_roller_and_rewind_holds_them():
-    """Any roller can carry the brake: a shaft-torque unwind pulled by 0.5 N m is held
-    at rest by a 1 N m brake (exactly zero speed), and released when the brake's window ends."""
+def test_friction_brake_holds_a_motorless_unwind_until_its_window_ends():
+    """Not only idlers carry the brake: a shaft-torque unwind (no motor) pulled backwards
+    by 0.5 N m is held at rest by a 1 N m brake (exactly zero speed), and turns once the
+    brake's window ends at 0.1 s."""
     line = Line(web=WEB, elements=[
         Unwind(name="unwind", radius=0.1, core_radius=0.04, core_inertia=0.01,
                friction_brake=FrictionBrake(torque=1.0, end=0.1)),

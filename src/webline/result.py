@@ -184,6 +184,8 @@ class Result:
                 out[f"capstan limit kinetic {roller.name} [-]"] = ro[:, K.RO_CAPSTAN_NOW_KINETIC]
             if c.ri[i, K.RI_BAND_BRAKE] == 1:
                 out[f"meter force {roller.name} [N]"] = ro[:, K.RO_BRAKE_METER]
+            if c.ri[i, K.RI_FRICTION_BRAKE] == 1:
+                out[f"brake torque {roller.name} [N m]"] = ro[:, K.RO_BRAKE_TORQUE]  # the profile's level
             if c.rp[i, K.RP_AIR_FILM_COEF] > 0:
                 out[f"film height {roller.name} [m]"] = ro[:, K.RO_FILM]
             if c.ri[i, K.RI_VARIABLE_COF] == 1:

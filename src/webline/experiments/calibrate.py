@@ -375,7 +375,8 @@ def calibrate(line: Line, scenario: Scenario, parameters: Sequence[FitParameter]
     if not observations:
         raise LineDefinitionError("calibrate", "observations", "give at least one threshold or trace")
     for p in parameters:
-        get_parameter(line, p.path)  # the path exists (raises with suggestions)
+        # the path exists (raises with suggestions); its value may be unset (a roughness not given)
+        set_parameter(line, p.path, p.initial)
     predictor = Predictor(scenario=scenario, model=model, method=method, dt=dt, search=search)
     lower = np.array([p.lower for p in parameters])
     span = np.array([p.upper - p.lower for p in parameters])
