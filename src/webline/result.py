@@ -21,7 +21,8 @@ _STATE_COLUMNS = {
 
 @dataclass
 class RunStatistics:
-    """How a run went: steps taken, step size, wall time, and how it ended."""
+    """How a run went: steps taken, step size, wall time, how it ended, and warnings
+    about what it did (:mod:`webline.run_warnings`)."""
 
     steps: int
     dt: float
@@ -30,6 +31,7 @@ class RunStatistics:
     message: str = ""
     max_stable_dt: float | None = None
     slip_events: int = 0
+    warnings: list[str] = field(default_factory=list)  # run_warnings: e.g. a roller a disturbance drove backwards
 
 
 @dataclass
@@ -182,6 +184,8 @@ class Result:
                 out[f"capstan limit kinetic {roller.name} [-]"] = ro[:, K.RO_CAPSTAN_NOW_KINETIC]
             if c.ri[i, K.RI_BAND_BRAKE] == 1:
                 out[f"meter force {roller.name} [N]"] = ro[:, K.RO_BRAKE_METER]
+            if c.ri[i, K.RI_FRICTION_BRAKE] == 1:
+                out[f"brake torque {roller.name} [N m]"] = ro[:, K.RO_BRAKE_TORQUE]  # the profile's level
             if c.rp[i, K.RP_AIR_FILM_COEF] > 0:
                 out[f"film height {roller.name} [m]"] = ro[:, K.RO_FILM]
             if c.ri[i, K.RI_VARIABLE_COF] == 1:
