@@ -55,7 +55,9 @@ from .errors import LineDefinitionError, SimulationError
 from .kernel import layout as K
 from .kernel.events import EVENT_SLOTS, SLOT_BEARING, SLOT_SLIP_NEGATIVE, SLOT_SLIP_POSITIVE, switching_functions
 from .kernel.friction import breakaway_torque
-from .kernel.integrate import project_slipping_run, record_roller_outputs, update_friction_modes
+from .kernel.integrate import (
+    project_slipping_run, record_roller_outputs, span_tensions_around, update_friction_modes,
+)
 from .kernel.rhs import line_rhs
 from .line import Line
 from .result import Result, RunStatistics
@@ -207,7 +209,7 @@ class _AdaptiveRun:
         self.recent_switches: deque[float] = deque(maxlen=ZENO_SWITCHES)
         # rollers with stick / slip+ / slip- modes; only stick_slip ones have the capstan
         # constraint (projection on entry, the roller taking the web's speed on re-stick)
-        self.slipping_rollers = [i for i in range(1, n_r - 1)
+        self.slipping_rollers = [i for i in range(n_r)
                                  if self.ri[i, K.RI_SLIP_MODEL] in (K.SLIP_STICK_SLIP, K.SLIP_DWIVEDULA_PAGILLA)]
         self.constrained = {i for i in self.slipping_rollers if self.ri[i, K.RI_SLIP_MODEL] == K.SLIP_STICK_SLIP}
 
@@ -246,7 +248,7 @@ class _AdaptiveRun:
             raise _Zeno(t, self.compiled.roller_names[i])
 
     def tensions(self, i, y):
-        return y[self.si[i - 1, K.SI_TENSION]], y[self.si[i, K.SI_TENSION]]
+        return span_tensions_around(i, y, self.si, self.gp, self.ri)
 
     def project(self, y, entered):
         """Put each run of adjacent slipping rollers that a roller just entered on its
@@ -260,7 +262,7 @@ class _AdaptiveRun:
                 first -= 1
             while last + 1 in self.constrained and self.slip_mode[last + 1] != 0:
                 last += 1
-            project_slipping_run(first, last, y, self.ri, self.rp, self.si, self.sp, self.so, self.ro,
+            project_slipping_run(first, last, y, self.ri, self.rp, self.si, self.sp, self.gp, self.so, self.ro,
                                  self.slip_mode)
             done.update(range(first, last + 1))
 
@@ -271,7 +273,7 @@ class _AdaptiveRun:
         free) the roller slips on in the direction the cone is left. Returns the roller
         if it (re-)entered slip."""
         mode = int(self.slip_mode[i])
-        if i in self.constrained:
+        if i in self.constrained and self.ri[i, K.RI_CONTROL] != K.CTRL_IDEAL:  # a speed-set roller keeps its speed
             y[self.ri[i, K.RI_OMEGA]] = self.ro[i, K.RO_WEB_SPEED] / self.ro[i, K.RO_RADIUS]
         self.slip_mode[i] = 0
         self.record(t, i, mode, 0, True)

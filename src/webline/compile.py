@@ -144,20 +144,36 @@ def _compile_contact(i, roller, n_r, line, scenario, slip_codes, ri, rp, new_sta
     ri[i, K.RI_SLIP_MODEL] = K.SLIP_NONE
     ri[i, K.RI_SFDR_TORQUE] = 0
     ri[i, K.RI_VARIABLE_COF] = 0
-    has_both_spans = 0 < i < n_r - 1
-    if roller.cof is None or not has_both_spans:
-        requested = scenario.slip_models.get(roller.name, "none")
+    requested = scenario.slip_models.get(roller.name, "none")  # asked for this roller by name
+    if isinstance(roller, WoundRoll):
         if requested != "none":
-            reason = "a cof (web-roller friction)" if roller.cof is None else "spans on both sides"
-            raise LineDefinitionError(roller.name, "slip model", f"'{requested}' needs {reason}")
+            raise LineDefinitionError(
+                roller.name, "slip model",
+                f"'{requested}': an {roller.kind} cannot slip: the web is wound on it (it leaves or joins "
+                "the roll at the roll's surface speed); slip belongs on the rollers after or before it")
         return
+    if roller.cof is None:
+        if requested != "none":
+            raise LineDefinitionError(roller.name, "slip model", f"'{requested}' needs a cof (web-roller friction)")
+        return
+    model = scenario.slip_models.get(roller.name, scenario.slip_model)
+    at_boundary = not 0 < i < n_r - 1
+    if at_boundary and model not in ("none", "stick_slip"):
+        # The first / last roller has the section boundary's fixed tension on its far side:
+        # its slip is the stick/slip flux against an infinitely long span (kernel/slip.py);
+        # the projected and web-speed models are formulated between two spans only.
+        if requested != "none":
+            raise LineDefinitionError(
+                roller.name, "slip model",
+                f"'{requested}' needs spans on both sides; at the first or last roller of a section only "
+                "'stick_slip' slips (against the section boundary's tension)")
+        model = "none"
     mu_s = roller.cof
     mu_k = roller.kinetic_cof if roller.kinetic_cof is not None else mu_s
     rp[i, K.RP_MU_STATIC], rp[i, K.RP_MU_KINETIC] = mu_s, mu_k
     rp[i, K.RP_WRAP] = roller.wrap
     rp[i, K.RP_CAPSTAN_STATIC] = math.exp(mu_s * roller.wrap)
     rp[i, K.RP_CAPSTAN_KINETIC] = math.exp(mu_k * roller.wrap)
-    model = scenario.slip_models.get(roller.name, scenario.slip_model)
     ri[i, K.RI_SLIP_MODEL] = slip_codes[model]
     if model == "none":
         return
@@ -223,6 +239,12 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
     tension0 = default_initial_tension(line, scenario)
     v_line0 = float(scenario.profile(0.0)[0])
     exit_tension = 0.0 if isinstance(rollers[-1], Rewind) else scenario.exit_tension
+    # Upstream of the first roller: an unwind's web comes off its roll, wound at its
+    # wound-in tension (physics-notes 2); a driven first roller has the section boundary
+    # upstream, the web there at the initial tension, which pulls the roller back.
+    wound_in = getattr(rollers[0], "wound_in_tension", None)
+    wound_in = tension0 if wound_in is None else wound_in
+    entry_tension = 0.0 if isinstance(rollers[0], Unwind) else wound_in
 
     for i, roller in enumerate(rollers):
         controller = _controller_for(roller, scenario)
@@ -260,7 +282,7 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
         if isinstance(roller, WoundRoll):
             ri[i, K.RI_RADIUS] = new_state(roller.name, "radius", roller.radius)
 
-        t_in = tension0 if i > 0 else 0.0
+        t_in = tension0 if i > 0 else entry_tension
         t_out = tension0 if i < n_s else exit_tension
         holding_torque = -roller.radius * (t_out - t_in)
         if isinstance(controller, IdealSpeed):
@@ -339,16 +361,24 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
     gp = np.zeros(K.N_GP)
     gp[K.GP_ROUNDING] = scenario.profile.rounding
     gp[K.GP_EXIT_TENSION] = exit_tension
-    unwind = rollers[0]
-    wound_in = getattr(unwind, "wound_in_tension", None)
-    wound_in = tension0 if wound_in is None else wound_in
     gp[K.GP_WOUND_STRAIN] = wound_in / sp[0, K.SP_EA]
+    gp[K.GP_ENTRY_TENSION] = entry_tension
+    # the web beyond the last roller, entering the last span when the line runs backwards
+    # (a rewind's own wound strain is its incoming span's, taken in the kernel)
+    gp[K.GP_EXIT_STRAIN] = exit_tension / sp[n_s - 1, K.SP_EA]
     gp[K.GP_TENSION_RUNAWAY] = RUNAWAY_STRAIN * float(sp[:, K.SP_EA].min())
     top = max(scenario.profile.top_speed, abs(v_line0))
     gp[K.GP_SPEED_RUNAWAY] = 10.0 * top + 10.0
     gp[K.GP_INFLOW] = new_state(rollers[0].name, "web paid out", 0.0)
     gp[K.GP_OUTFLOW] = new_state(rollers[-1].name, "web taken up", 0.0)
     gp[K.GP_ANY_SLIP] = float(np.any(ri[:, K.RI_SLIP_MODEL] != K.SLIP_NONE))
+    held = ri[:, K.RI_SLIP_MODEL] == K.SLIP_STICK_SLIP
+    if n_r > 1 and bool(np.all(held)):
+        raise LineDefinitionError(
+            rollers[-1].name, "slip model",
+            "every roller of this section, the first and the last included, can slip (stick_slip with a cof): "
+            "with the tensions fixed at both section boundaries the spans' tensions would be over-determined "
+            "once all slip together; leave one roller adhering (slip_models, \"none\") or without a cof")
     if scenario.air_entrainment and not np.any(rp[:, K.RP_AIR_FILM_COEF] > 0.0):
         raise LineDefinitionError(
             "scenario", "air_entrainment",

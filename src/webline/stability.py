@@ -1,8 +1,9 @@
 """The largest stable fixed step for RK4, estimated from the line's stiffness.
 
 The equations are linearised (finite-difference Jacobian of the compiled
-right-hand side) at two operating points, at rest and at the profile's top speed
-with every span at the initial tension. The largest step ``h`` for which every
+right-hand side) at rest and at the profile's extreme speeds (the fastest forward
+and, for a profile that runs backwards, the fastest reverse one) with every span at
+the initial tension. The largest step ``h`` for which every
 eigenvalue ``lambda`` of a decaying or oscillating mode keeps ``h lambda`` inside
 RK4's stability region ``|1 + z + z^2/2 + z^3/6 + z^4/24| <= 1`` is the estimate.
 Physically unstable modes (Re lambda > 0, such as an over-centre dancer) are not
@@ -111,7 +112,10 @@ def _round_down(value: float) -> float:
 def estimate_stable_step(compiled: CompiledLine) -> StabilityEstimate:
     """Estimate the largest stable RK4 step from the line's linearised dynamics."""
     limits, fastest = [], 0.0
-    for speed in (0.0, compiled.scenario.profile.top_speed):
+    # at rest and at the extreme speeds of either sign: the transport terms damp in the
+    # direction of travel (physics-notes 9), so a line running backwards is linearised there
+    speeds = compiled.scenario.profile.knot_speeds
+    for speed in sorted({0.0, float(speeds.max()), float(speeds.min())}):
         eigenvalues = np.linalg.eigvals(jacobian(compiled, operating_state(compiled, speed)))
         limits.append(_largest_stable_step(eigenvalues))
         fastest = max(fastest, float(np.abs(eigenvalues).max()))

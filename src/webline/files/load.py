@@ -530,10 +530,13 @@ def _slip_settings(table: ScenarioFileTable, data: dict[str, Any], line: Line, f
         if problem:
             raise FileFormatError(file, [(path, problem)])
         roller = rollers[index]
-        if model != "none" and not 0 < index < len(rollers) - 1:
+        if model != "none" and isinstance(roller, (Unwind, Rewind)):
+            raise FileFormatError(file, [(path, f"{model!r}: {name!r} is an {roller.kind}, which cannot slip: "
+                                          "the web is wound on it (slip belongs on the rollers next to it)")])
+        if model not in ("none", "stick_slip") and not 0 < index < len(rollers) - 1:
             raise FileFormatError(file, [(path, f"{model!r} needs spans on both sides of the roller; "
                                           f"{name!r} is the {'first' if index == 0 else 'last'} roller, "
-                                          "which always adheres")])
+                                          "where only 'stick_slip' slips (against the section boundary's tension)")])
         if model != "none" and roller.cof is None:
             raise FileFormatError(file, [(path, f"{model!r} needs the roller's web-roller friction: give "
                                           f"{name!r} a 'cof' in the line file (e.g. cof = 0.24)")])

@@ -24,10 +24,10 @@ from __future__ import annotations
 import numba
 
 from .friction import breakaway_torque
-from .integrate import check_state
+from .integrate import check_state, span_tensions_around
 from .layout import (
     CTRL_IDEAL, RI_CONTROL, RI_HAS_COULOMB, RI_OMEGA, RI_SLIP_MODEL, RO_SPEED, RO_TORQUE,
-    RO_WEB_SPEED, SI_TENSION, SLIP_DWIVEDULA_PAGILLA, SLIP_STICK_SLIP,
+    RO_WEB_SPEED, SLIP_DWIVEDULA_PAGILLA, SLIP_STICK_SLIP,
 )
 from .rhs import line_rhs
 from .slip import capstan_static
@@ -51,13 +51,13 @@ def switching_functions(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, st
         g[base + SLOT_SLIP_NEGATIVE] = -1.0
         g[base + SLOT_BEARING] = -1.0
         model = ri[i, RI_SLIP_MODEL]
-        if (model == SLIP_STICK_SLIP or model == SLIP_DWIVEDULA_PAGILLA) and 0 < i < n_r - 1:
+        if model == SLIP_STICK_SLIP or model == SLIP_DWIVEDULA_PAGILLA:
             mode = slip_mode[i]
             if mode == 0:
                 # the static capstan cone e^{-mu_s theta} <= t_out / t_in <= e^{mu_s theta}
+                # (at an end roller against the section boundary's tension)
                 limit = capstan_static(i, ri, rp, ro)
-                t_in = y[si[i - 1, SI_TENSION]]
-                t_out = y[si[i, SI_TENSION]]
+                t_in, t_out = span_tensions_around(i, y, si, gp, ri)
                 g[base + SLOT_SLIP_POSITIVE] = t_out - limit * t_in
                 g[base + SLOT_SLIP_NEGATIVE] = t_in - limit * t_out
             else:

@@ -16,7 +16,7 @@ import numba
 import numpy as np
 
 from .layout import (
-    CTRL_IDEAL, GP_ANY_SLIP, GP_EXIT_TENSION, GP_ROUNDING, GP_SPEED_RUNAWAY, GP_TENSION_RUNAWAY,
+    CTRL_IDEAL, GP_ANY_SLIP, GP_ENTRY_TENSION, GP_EXIT_TENSION, GP_INFLOW, GP_OUTFLOW, GP_ROUNDING, GP_SPEED_RUNAWAY, GP_TENSION_RUNAWAY,
     KIND_DANCER, KIND_REWIND, KIND_UNWIND, N_RO, N_SO,
     RI_CONTROL, RI_GAMMA, RI_HAS_COULOMB, RI_KIND, RI_OMEGA, RI_RADIUS, RI_SLIP_MODEL, RI_VARIABLE_COF, RI_WEB_SPEED, RO_BRAKE_METER, RO_CAPSTAN_NOW_KINETIC,
     RO_CAPSTAN_NOW_STATIC, RP_REG_SPEED,
@@ -123,9 +123,10 @@ def record_event(t, i, old, new, events, event_count):
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
 def span_tensions_around(i, y, si, gp, ri):
-    """Tensions of roller i's incoming and outgoing spans (0 / exit tension at the ends)."""
+    """Tensions of roller i's incoming and outgoing spans; at the ends the section
+    boundary's (the entry tension, 0 for an unwind; the exit tension, 0 for a rewind)."""
     n_s = si.shape[0]
-    t_in = y[si[i - 1, SI_TENSION]] if i > 0 else 0.0
+    t_in = y[si[i - 1, SI_TENSION]] if i > 0 else gp[GP_ENTRY_TENSION]
     if i < n_s:
         t_out = y[si[i, SI_TENSION]]
     elif ri[i, RI_KIND] == KIND_REWIND:
@@ -135,20 +136,52 @@ def span_tensions_around(i, y, si, gp, ri):
     return t_in, t_out
 
 
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def kinetic_ratio(j, ri, rp, ro, slip_mode):
+    """t_out / t_in that slipping roller j holds: e^{Ind mu_k theta}."""
+    k = capstan_kinetic(j, ri, rp, ro)
+    return k if slip_mode[j] > 0 else 1.0 / k
+
+
 @numba.njit(cache=True, error_model="numpy")
-def project_slipping_run(first, last, y, ri, rp, si, sp, so, ro, slip_mode):
+def project_slipping_run(first, last, y, ri, rp, si, sp, gp, so, ro, slip_mode):
     """Put the spans around slipping rollers ``first..last`` on their kinetic capstan
     limits, keeping the run's combined elongation sum L_j t_j / EA_j (so the web
     inventory). One roller: Whitworth's {14}, {15}; a run of neighbours: the same
     balance with every ratio imposed at once (projecting them one by one would break
-    the constraint of the roller already slipping)."""
+    the constraint of the roller already slipping).
+
+    A run that includes an end roller is held by the section boundary's fixed tension
+    (an infinitely long span, physics-notes 7 extended): its spans' tensions follow
+    from it through the ratios, and the unstretched web they release or take up
+    crosses that boundary: it is booked on the paid-out (first roller) or taken-up
+    (last roller) quadrature, so the inventory balance stays exact."""
+    n_r = ri.shape[0]
+    if first == 0 or last == n_r - 1:
+        released = 0.0  # unstretched web the spans give up: sum L_j (e_new - e_old)
+        if first == 0:
+            tension = gp[GP_ENTRY_TENSION]
+            for j in range(first, last + 1):  # roller j and the span after it
+                tension *= kinetic_ratio(j, ri, rp, ro, slip_mode)
+                k_t = si[j, SI_TENSION]
+                released += so[j, SO_LENGTH] * (tension - y[k_t]) / sp[j, SP_EA]
+                y[k_t] = tension
+            y[int(gp[GP_INFLOW])] -= released
+        else:
+            tension = gp[GP_EXIT_TENSION]
+            for j in range(last, first - 1, -1):  # roller j and the span before it
+                tension /= kinetic_ratio(j, ri, rp, ro, slip_mode)
+                k_t = si[j - 1, SI_TENSION]
+                released += so[j - 1, SO_LENGTH] * (tension - y[k_t]) / sp[j - 1, SP_EA]
+                y[k_t] = tension
+            y[int(gp[GP_OUTFLOW])] += released
+        return
     factor = 1.0
     elongation = 0.0
     weight = 0.0
     for j in range(first - 1, last + 1):
         if j >= first:
-            k = capstan_kinetic(j, ri, rp, ro)
-            factor *= k if slip_mode[j] > 0 else 1.0 / k
+            factor *= kinetic_ratio(j, ri, rp, ro, slip_mode)
         compliance = so[j, SO_LENGTH] / sp[j, SP_EA]
         elongation += y[si[j, SI_TENSION]] * compliance
         weight += factor * compliance
@@ -156,13 +189,12 @@ def project_slipping_run(first, last, y, ri, rp, si, sp, so, ro, slip_mode):
     factor = 1.0
     for j in range(first - 1, last + 1):
         if j >= first:
-            k = capstan_kinetic(j, ri, rp, ro)
-            factor *= k if slip_mode[j] > 0 else 1.0 / k
+            factor *= kinetic_ratio(j, ri, rp, ro, slip_mode)
         y[si[j, SI_TENSION]] = base * factor
 
 
 @numba.njit(cache=True, error_model="numpy")
-def update_stick_slip_modes(t, y, ri, rp, si, sp, so, ro, slip_mode, events, event_count):
+def update_stick_slip_modes(t, y, ri, rp, si, sp, gp, so, ro, slip_mode, events, event_count):
     """Stick/slip transitions at the start of a step (physics-notes 4), for the
     ``stick_slip`` and ``dwivedula_pagilla`` models.
 
@@ -180,13 +212,12 @@ def update_stick_slip_modes(t, y, ri, rp, si, sp, so, ro, slip_mode, events, eve
     n_r = ri.shape[0]
     changed = False
     project = False
-    for i in range(1, n_r - 1):
+    for i in range(n_r):
         model = ri[i, RI_SLIP_MODEL]
         if model != SLIP_STICK_SLIP and model != SLIP_DWIVEDULA_PAGILLA:
             continue
         mode = slip_mode[i]
-        t_in = y[si[i - 1, SI_TENSION]]
-        t_out = y[si[i, SI_TENSION]]
+        t_in, t_out = span_tensions_around(i, y, si, gp, ri)
         if ri[i, RI_VARIABLE_COF] != 0:
             before = ro[i, RO_CAPSTAN_NOW_KINETIC]
             after = update_contact_limits(i, t_in, t_out, rp, ro)
@@ -210,27 +241,28 @@ def update_stick_slip_modes(t, y, ri, rp, si, sp, so, ro, slip_mode, events, eve
         else:
             slip_velocity = ro[i, RO_WEB_SPEED] - ro[i, RO_SPEED]
             if mode * slip_velocity <= 0.0:
-                if model == SLIP_STICK_SLIP:
+                if model == SLIP_STICK_SLIP and ri[i, RI_CONTROL] != CTRL_IDEAL:
+                    # the roller takes the web's speed (a speed-set roller keeps its own)
                     y[ri[i, RI_OMEGA]] = ro[i, RO_WEB_SPEED] / ro[i, RO_RADIUS]
                 slip_mode[i] = 0
                 ro[i, RO_SLIP_MODE] = 0.0
                 record_event(t, i, mode, 0, events, event_count)
                 changed = True
     if project:
-        i = 1
-        while i < n_r - 1:
+        i = 0
+        while i < n_r:
             if not flux_held_by_capstan(i, ri, slip_mode):
                 i += 1
                 continue
             first = i
             marked = False
-            while i < n_r - 1 and flux_held_by_capstan(i, ri, slip_mode):
+            while i < n_r and flux_held_by_capstan(i, ri, slip_mode):
                 if ro[i, RO_SLIP_MODE] == 2.0:
                     marked = True
                     ro[i, RO_SLIP_MODE] = slip_mode[i]
                 i += 1
             if marked:
-                project_slipping_run(first, i - 1, y, ri, rp, si, sp, so, ro, slip_mode)
+                project_slipping_run(first, i - 1, y, ri, rp, si, sp, gp, so, ro, slip_mode)
                 changed = True
     return changed
 
@@ -266,6 +298,18 @@ def whitworth_projection(t, y, ri, rp, si, sp, so, slip_mode, events, event_coun
             slip_mode[i] = new
 
 
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def web_on_both_sides(i, ri):
+    """True if free web meets roller i on both sides (a span, or at an end roller the
+    section boundary's web): every roller but an unwind or a rewind, whose web is wound
+    on them."""
+    if i == 0:
+        return ri[i, RI_KIND] != KIND_UNWIND
+    if i == ri.shape[0] - 1:
+        return ri[i, RI_KIND] != KIND_REWIND
+    return True
+
+
 @numba.njit(cache=True, error_model="numpy")
 def record_roller_outputs(t, y, ri, rp, si, gp, ro, stuck, slip_mode):
     """Slip outputs at a save point: mode, slip velocity, traction capacity and margin,
@@ -287,7 +331,7 @@ def record_roller_outputs(t, y, ri, rp, si, gp, ro, stuck, slip_mode):
         ro[i, RO_NORMAL_FORCE] = normal
         radius = ro[i, RO_RADIUS]
         ro[i, RO_FRICTION_FORCE] = sliding_friction_force(i, t_in, t_out, slip_velocity, ri, rp, slip_mode)
-        if rp[i, RP_MU_STATIC] > 0.0 and 0 < i < ri.shape[0] - 1:
+        if rp[i, RP_MU_STATIC] > 0.0 and web_on_both_sides(i, ri):
             # capstan: the tight side can exceed the slack side by t_low (e^{mu theta} - 1)
             capacity = radius * min(t_in, t_out) * (capstan_static(i, ri, rp, ro) - 1.0)
             ro[i, RO_CAPACITY] = capacity
@@ -340,7 +384,7 @@ def general_step(
     line_rhs_at(t, v0, a0, y, k1, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
     changed = False
     if any_slip:
-        changed = update_stick_slip_modes(t, y, ri, rp, si, sp, so, ro, slip_mode, events, event_count)
+        changed = update_stick_slip_modes(t, y, ri, rp, si, sp, gp, so, ro, slip_mode, events, event_count)
     if update_friction_modes(t, y, ri, rp, ro, stuck, direction) or changed:
         line_rhs_at(t, v0, a0, y, k1, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
     status, element = check_state(y, ri, rp, si, gp, ro)

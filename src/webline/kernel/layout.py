@@ -124,7 +124,11 @@ GP_SPEED_RUNAWAY = 4  # speed above which the run is declared divergent [m/s]
 GP_INFLOW = 5  # state index of the unstretched length paid out by roller 1
 GP_OUTFLOW = 6  # state index of the unstretched length taken up by the last roller
 GP_ANY_SLIP = 7  # 1.0 if any roller has a slip model
-N_GP = 8
+GP_ENTRY_TENSION = 8  # tension of the web upstream of the first roller, pulling it back [N]: the
+#                       section boundary's (the wound-in tension) for a driven first roller, 0 for an unwind
+GP_EXIT_STRAIN = 9  # strain of the web downstream of the last roller, exit tension / EA: what enters
+#                     the last span when the web runs backwards (physics-notes 9)
+N_GP = 10
 
 # --- disturbances: one row each -----------------------------------------------
 DI_ROLLER = 0
@@ -138,7 +142,7 @@ N_DF = 4
 # --- per-roller outputs recorded at each save (ro) ---------------------------
 RO_SPEED = 0  # surface speed [m/s]
 RO_CURRENT = 1  # motor current [A]
-RO_WEB_SPEED = 2  # web speed on the roller (entry) [m/s]
+RO_WEB_SPEED = 2  # web speed arriving on the roller, from the span it comes from (physics-notes 9) [m/s]
 RO_RADIUS = 3  # [m]
 RO_TORQUE = 4  # net torque on the roller excluding Coulomb friction [N m]
 RO_STUCK = 5  # 1 while held by stiction
@@ -146,7 +150,7 @@ RO_SPEED_REF = 6  # speed-loop reference [m/s] (driven rollers)
 RO_SIN_GAMMA = 7  # dancer: sin of the arm angle
 RO_COS_GAMMA = 8  # dancer: cos of the arm angle
 RO_FLUX = 9  # unstretched web flux through the roller [m/s]
-RO_WEB_SPEED_OUT = 10  # web speed leaving the roller [m/s]
+RO_WEB_SPEED_OUT = 10  # web speed leaving the roller, into the span it goes to [m/s]
 RO_SLIP_MODE = 11  # -1 web slower than roller, 0 stick, +1 web faster
 RO_SLIP_VELOCITY = 12  # web speed arriving minus roller surface speed [m/s]
 RO_CAPACITY = 13  # traction capacity R t_low (e^{mu_s theta} - 1) [N m]

@@ -20,7 +20,7 @@ import numba
 from .layout import (
     CTRL_CURRENT, CTRL_DANCER_TRIM, CTRL_IDEAL, CTRL_NONE, CTRL_SPEED_PI, CTRL_TORQUE,
     DF_END, DF_RATE, DF_START, DF_TORQUE, DI_ROLLER,
-    GP_ANY_SLIP, GP_EXIT_TENSION, GP_INFLOW, GP_OUTFLOW, GP_ROUNDING, GP_WOUND_STRAIN,
+    GP_ANY_SLIP, GP_ENTRY_TENSION, GP_EXIT_STRAIN, GP_EXIT_TENSION, GP_INFLOW, GP_OUTFLOW, GP_ROUNDING, GP_WOUND_STRAIN,
     KIND_DANCER, KIND_REWIND, KIND_UNWIND,
     RI_CONTROL, RI_GAMMA, RI_GAMMA_RATE, RI_KIND, RI_OMEGA, RI_RADIUS, RI_SPEED_INT,
     RI_ENERGY, RI_SLIDE, RI_SLIP_MODEL, RI_TRIM_DANCER, RI_TRIM_INT, RI_WEB_SPEED,
@@ -38,6 +38,7 @@ from .profile import profile_speed_accel
 from .friction import running_friction
 from .slip import (
     dwivedula_pagilla_web_speed, flux_held_by_capstan, sliding_friction_force, solve_slip_fluxes,
+    strains_beside,
 )
 
 
@@ -67,18 +68,20 @@ def speed_loop_current(i, error, integral, feedforward, rp):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def slip_fluxes(y, ri, rp, si, sp, ro, so, slip_mode):
+def slip_fluxes(y, ri, rp, si, sp, gp, ro, so, slip_mode):
     """Web flux and speeds over rollers whose web moves independently of them.
 
     Dwivedula-Pagilla rollers in slip take the web speed of {2}; regularized rollers
     the web-on-the-arc state (always); slipping stick/slip rollers the flux that holds
-    their capstan constraint (jointly for neighbours), the web arriving at
-    ``q/(1 - e_in)`` and leaving at ``q/(1 - e_out)`` (the arc stretches it).
+    their capstan constraint (jointly for neighbours). The web arrives with the strain
+    of the span it comes from and leaves with that of the span it goes to, upwind in
+    its direction of travel (physics-notes 9): ``q/(1 - e_from)`` arriving,
+    ``q/(1 - e_to)`` leaving (the arc stretches it).
 
     Kept out of line (not inlined) so that the adhesion hot loop stays small.
     """
     n_r = ri.shape[0]
-    for i in range(1, n_r - 1):
+    for i in range(n_r):
         model = ri[i, RI_SLIP_MODEL]
         web_speed = 0.0
         if model == SLIP_DWIVEDULA_PAGILLA and slip_mode[i] != 0:
@@ -88,14 +91,25 @@ def slip_fluxes(y, ri, rp, si, sp, ro, so, slip_mode):
             web_speed = y[ri[i, RI_WEB_SPEED]]
         else:
             continue
+        strain_up, strain_down = strains_beside(i, ri, gp, so)
         ro[i, RO_WEB_SPEED] = web_speed
-        ro[i, RO_FLUX] = web_speed * (1.0 - so[i - 1, SO_STRAIN])
-        ro[i, RO_WEB_SPEED_OUT] = ro[i, RO_FLUX] / (1.0 - so[i, SO_STRAIN])
+        if web_speed >= 0.0:
+            ro[i, RO_FLUX] = web_speed * (1.0 - strain_up)
+            ro[i, RO_WEB_SPEED_OUT] = ro[i, RO_FLUX] / (1.0 - strain_down)
+        else:
+            ro[i, RO_FLUX] = web_speed * (1.0 - strain_down)
+            ro[i, RO_WEB_SPEED_OUT] = ro[i, RO_FLUX] / (1.0 - strain_up)
     solve_slip_fluxes(ri, rp, sp, ro, so, slip_mode)
-    for i in range(1, n_r - 1):
+    for i in range(n_r):
         if flux_held_by_capstan(i, ri, slip_mode):
-            ro[i, RO_WEB_SPEED] = ro[i, RO_FLUX] / (1.0 - so[i - 1, SO_STRAIN])
-            ro[i, RO_WEB_SPEED_OUT] = ro[i, RO_FLUX] / (1.0 - so[i, SO_STRAIN])
+            strain_up, strain_down = strains_beside(i, ri, gp, so)
+            flux = ro[i, RO_FLUX]
+            if flux >= 0.0:
+                ro[i, RO_WEB_SPEED] = flux / (1.0 - strain_up)
+                ro[i, RO_WEB_SPEED_OUT] = flux / (1.0 - strain_down)
+            else:
+                ro[i, RO_WEB_SPEED] = flux / (1.0 - strain_down)
+                ro[i, RO_WEB_SPEED_OUT] = flux / (1.0 - strain_up)
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -169,19 +183,30 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
         so[k, SO_LENGTH_RATE] = rate
 
     # Web flux over each roller. Adhesion: the web moves with the roller surface and
-    # carries the incoming span's strain over it (strain transport, the v_n t_{n-1} term
-    # of {5}): q_n = v_n (1 - e_{n-1}). A slipping stick/slip roller's flux is instead
-    # the one that holds its capstan constraint (physics-notes 4).
+    # carries over it the strain of the span it comes from (strain transport, the
+    # v_n t_{n-1} term of {5}), upwind in the direction of travel (physics-notes 9):
+    # q_n = v_n (1 - e_{n-1}) when v_n >= 0, q_n = v_n (1 - e_n) when v_n < 0. At the
+    # ends the web comes from the section boundary: the unwind's wound-in strain (or the
+    # upstream boundary's) running forward, the exit strain running backwards (a rewind:
+    # the strain of its incoming span, at which its outer layers were wound). A slipping
+    # stick/slip roller's flux is instead the one that holds its capstan constraint
+    # (physics-notes 4).
     strain_up = gp[GP_WOUND_STRAIN]
+    if ri[n_r - 1, RI_KIND] == KIND_REWIND:
+        strain_exit = so[n_s - 1, SO_STRAIN]
+    else:
+        strain_exit = gp[GP_EXIT_STRAIN]
     for i in range(n_r):
-        ro[i, RO_FLUX] = ro[i, RO_SPEED] * (1.0 - strain_up)
-        ro[i, RO_WEB_SPEED] = ro[i, RO_SPEED]
-        ro[i, RO_WEB_SPEED_OUT] = ro[i, RO_SPEED]
-        if i < n_s:
-            strain_up = so[i, SO_STRAIN]
+        speed = ro[i, RO_SPEED]
+        strain_down = so[i, SO_STRAIN] if i < n_s else strain_exit
+        strain_from = strain_up if speed >= 0.0 else strain_down
+        ro[i, RO_FLUX] = speed * (1.0 - strain_from)
+        ro[i, RO_WEB_SPEED] = speed
+        ro[i, RO_WEB_SPEED_OUT] = speed
+        strain_up = strain_down
     any_slip = gp[GP_ANY_SLIP] != 0.0
     if any_slip:
-        slip_fluxes(y, ri, rp, si, sp, ro, so, slip_mode)
+        slip_fluxes(y, ri, rp, si, sp, gp, ro, so, slip_mode)
 
     # Span tensions, paper {5} / {9} / {10} in flux form (physics-notes 7).
     for k in range(n_s):
@@ -200,7 +225,7 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
         kind = ri[i, RI_KIND]
         control = ri[i, RI_CONTROL]
         radius = ro[i, RO_RADIUS]
-        t_in = y[si[i - 1, SI_TENSION]] if i > 0 else 0.0
+        t_in = y[si[i - 1, SI_TENSION]] if i > 0 else gp[GP_ENTRY_TENSION]
         if i < n_s:
             t_out = y[si[i, SI_TENSION]]
         elif kind == KIND_REWIND:

@@ -22,6 +22,7 @@ import numba
 
 from ..air import TRACTION_LOST_AT  # film height, in roughnesses, where traction is gone
 from .layout import (
+    GP_EXIT_STRAIN, GP_WOUND_STRAIN, KIND_REWIND, RI_KIND,
     RO_CAPSTAN_NOW_KINETIC, RO_CAPSTAN_NOW_STATIC, RO_FILM, RO_FLUX, RO_MU_EFF, RO_SPEED,
     RO_TRI_C, RO_TRI_D, RO_WEB_SPEED, RI_SFDR_TORQUE, RI_SLIP_MODEL, RI_VARIABLE_COF,
     RP_AIR_FILM_COEF, RP_BISECTOR_X, RP_BISECTOR_Y, RP_CAPSTAN_KINETIC, RP_CAPSTAN_STATIC,
@@ -159,6 +160,24 @@ def web_force_on_roller(i, t_in, t_out, rp):
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
+def strains_beside(i, ri, gp, so):
+    """Strains of the web on either side of roller i, (upstream, downstream) in the
+    forward sense: its two spans, or the section boundary's at an end roller (the
+    wound-in or upstream boundary strain before the first roller; after the last, the
+    exit strain, or for a rewind the strain of its incoming span, at which its outer
+    layers were wound)."""
+    n_s = so.shape[0]
+    strain_up = so[i - 1, SO_STRAIN] if i > 0 else gp[GP_WOUND_STRAIN]
+    if i < n_s:
+        strain_down = so[i, SO_STRAIN]
+    elif ri[i, RI_KIND] == KIND_REWIND:
+        strain_down = so[n_s - 1, SO_STRAIN]
+    else:
+        strain_down = gp[GP_EXIT_STRAIN]
+    return strain_up, strain_down
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def solve_slip_fluxes(ri, rp, sp, ro, so, slip_mode):
     """Replace the flux of every slipping stick/slip roller by the one that keeps its
     capstan constraint (physics-notes 7, extended to changing span lengths and to
@@ -172,30 +191,49 @@ def solve_slip_fluxes(ri, rp, sp, ro, so, slip_mode):
 
     where the flux of an adhering neighbour is known. Runs of adjacent slipping
     rollers are solved together (Thomas algorithm, forward sweep into RO_TRI_*).
+
+    At an end roller the section boundary holds the tension on its far side constant:
+    it acts as a span of infinite length (1/L = 0, its strain never changes), so the
+    first roller's row reads ``q_1 - q_0 = -(1 - e_b) L_b'`` (span 1 held at
+    ``k t_entry``) and the last roller's ``q_n - q_{n-1} = -(1 - e_a) L_a'`` (its
+    incoming span held at ``t_exit / k``): the slipping roller passes exactly the web
+    its span's neighbour passes. compile_line refuses lines where every roller, both
+    ends included, could slip at once (the run's tensions would be fixed from both
+    boundaries: no solution).
     """
     n_r = ri.shape[0]
-    i = 1
-    while i < n_r - 1:
+    n_s = so.shape[0]
+    i = 0
+    while i < n_r:
         if not flux_held_by_capstan(i, ri, slip_mode):
             i += 1
             continue
         first = i
-        while i < n_r - 1 and flux_held_by_capstan(i, ri, slip_mode):
+        while i < n_r and flux_held_by_capstan(i, ri, slip_mode):
             a = i - 1
             b = i
             k = capstan_kinetic(i, ri, rp, ro)
             if slip_mode[i] < 0:
                 k = 1.0 / k
-            k_eff = k * sp[a, SP_EA] / sp[b, SP_EA]
-            inv_la = 1.0 / so[a, SO_LENGTH]
-            inv_lb = 1.0 / so[b, SO_LENGTH]
+            # the boundary beyond an end roller: a span of infinite length (strain constant)
+            k_eff = k * sp[a, SP_EA] / sp[b, SP_EA] if a >= 0 and b < n_s else k
+            inv_la = 0.0
+            inv_lb = 0.0
+            rate_a = 0.0
+            rate_b = 0.0
+            if a >= 0:
+                inv_la = 1.0 / so[a, SO_LENGTH]
+                rate_a = k_eff * (1.0 - so[a, SO_STRAIN]) * so[a, SO_LENGTH_RATE] * inv_la
+            if b < n_s:
+                inv_lb = 1.0 / so[b, SO_LENGTH]
+                rate_b = (1.0 - so[b, SO_STRAIN]) * so[b, SO_LENGTH_RATE] * inv_lb
             lower = k_eff * inv_la
             diag = -(inv_lb + k_eff * inv_la)
             upper = inv_lb
-            rhs = (-(1.0 - so[b, SO_STRAIN]) * so[b, SO_LENGTH_RATE] * inv_lb
-                   + k_eff * (1.0 - so[a, SO_STRAIN]) * so[a, SO_LENGTH_RATE] * inv_la)
+            rhs = -rate_b + rate_a
             if i == first:
-                rhs -= lower * ro[i - 1, RO_FLUX]  # adhering upstream neighbour
+                if a >= 0:
+                    rhs -= lower * ro[i - 1, RO_FLUX]  # adhering upstream neighbour
                 c_prev = 0.0
                 d_prev = 0.0
                 denom = diag
@@ -203,8 +241,9 @@ def solve_slip_fluxes(ri, rp, sp, ro, so, slip_mode):
                 c_prev = ro[i - 1, RO_TRI_C]
                 d_prev = ro[i - 1, RO_TRI_D]
                 denom = diag - lower * c_prev
-            if i + 1 >= n_r - 1 or not flux_held_by_capstan(i + 1, ri, slip_mode):
-                rhs -= upper * ro[i + 1, RO_FLUX]  # adhering downstream neighbour
+            if i + 1 >= n_r or not flux_held_by_capstan(i + 1, ri, slip_mode):
+                if i + 1 < n_r:
+                    rhs -= upper * ro[i + 1, RO_FLUX]  # adhering downstream neighbour
                 upper = 0.0
             ro[i, RO_TRI_C] = upper / denom
             ro[i, RO_TRI_D] = (rhs - (lower * d_prev if i != first else 0.0)) / denom

@@ -50,7 +50,7 @@ import numpy as np
 from . import layout as K
 
 #: Bump when the generator's output changes in a way the source hash would not show.
-GENERATOR_VERSION = 3
+GENERATOR_VERSION = 4
 
 _loaded: dict[str, object] = {}
 
@@ -108,12 +108,26 @@ def specialisable(ri, si, gp, di, n_y) -> bool:
 
 
 def _slip_rollers(ri, gp) -> list[int]:
-    """Rollers whose stick/slip modes update_stick_slip_modes decides (interior
-    rollers with the stick_slip or dwivedula_pagilla model, on a line with slip on)."""
+    """Rollers whose stick/slip modes update_stick_slip_modes decides (rollers with the
+    stick_slip or dwivedula_pagilla model, end rollers included, on a line with slip on)."""
     if gp[K.GP_ANY_SLIP] == 0.0:
         return []
-    return [i for i in range(1, ri.shape[0] - 1)
+    return [i for i in range(ri.shape[0])
             if ri[i, K.RI_SLIP_MODEL] in (K.SLIP_STICK_SLIP, K.SLIP_DWIVEDULA_PAGILLA)]
+
+
+def _tensions_around(src: "_Source", i: int, ri, si, y) -> tuple[str, str]:
+    """integrate.span_tensions_around as source: the spans' tensions, the section
+    boundaries' at the ends."""
+    n_s = si.shape[0]
+    t_in = y(si[i - 1, K.SI_TENSION]) if i > 0 else src.gp(K.GP_ENTRY_TENSION)
+    if i < n_s:
+        t_out = y(si[i, K.SI_TENSION])
+    elif ri[i, K.RI_KIND] == K.KIND_REWIND:
+        t_out = "0.0"
+    else:
+        t_out = src.gp(K.GP_EXIT_TENSION)
+    return t_in, t_out
 
 
 def topology_key(ri, si, gp, di, n_y) -> tuple:
@@ -172,10 +186,17 @@ def _emit_rhs(src: _Source, ind: int, ri, si, gp, disturbed, y, dy, t, v, a, tag
             e(f"L{k}{tag} = {length}")
         e(f"LR{k}{tag} = {rate}")
 
-    # Web flux over each adhering roller, q_n = v_n (1 - e_{n-1}) (physics-notes 7).
+    # Web flux over each adhering roller, upwind in the direction of travel
+    # (physics-notes 7, 9): q_n = v_n (1 - e_{n-1}) when v_n >= 0, v_n (1 - e_n) when
+    # v_n < 0; the section boundaries' strains beyond the end rollers.
+    if ri[n_r - 1, K.RI_KIND] == K.KIND_REWIND:
+        strain_exit = f"E{n_s - 1}{tag}"
+    else:
+        strain_exit = src.gp(K.GP_EXIT_STRAIN)
     for i in range(n_r):
         strain_up = src.gp(K.GP_WOUND_STRAIN) if i == 0 else f"E{i - 1}{tag}"
-        e(f"Q{i}{tag} = V{i}{tag} * (1.0 - {strain_up})")
+        strain_down = f"E{i}{tag}" if i < n_s else strain_exit
+        e(f"Q{i}{tag} = V{i}{tag} * (1.0 - ({strain_up} if V{i}{tag} >= 0.0 else {strain_down}))")
 
     # Span tensions, paper {5} / {9} / {10} in flux form.
     for k in range(n_s):
@@ -191,7 +212,7 @@ def _emit_rhs(src: _Source, ind: int, ri, si, gp, disturbed, y, dy, t, v, a, tag
     for i in range(n_r):
         kind, control = ri[i, K.RI_KIND], ri[i, K.RI_CONTROL]
         radius = f"R{i}{tag}"
-        t_in = y(si[i - 1, K.SI_TENSION]) if i > 0 else "0.0"
+        t_in = y(si[i - 1, K.SI_TENSION]) if i > 0 else src.gp(K.GP_ENTRY_TENSION)
         if i < n_s:
             t_out = y(si[i, K.SI_TENSION])
         elif kind == K.KIND_REWIND:
@@ -376,7 +397,7 @@ def generate_source(ri, si, gp, di, n_y) -> str:
         # other step is adhesion for the general kernel too: the fast path below.
         enter = []
         for i in slip_rollers:
-            t_in, t_out = y(si[i - 1, K.SI_TENSION]), y(si[i, K.SI_TENSION])
+            t_in, t_out = _tensions_around(src, i, ri, si, y)
             limit = src.rp(i, K.RP_CAPSTAN_STATIC)
             enter.append(f"({t_out} > {limit} * {t_in}) | ({t_out} * {limit} < {t_in})")
         b(2, "if slipping or " + " or ".join(enter) + ":")
