@@ -47,9 +47,14 @@ adding or removing each step. Assumptions:
   segments. A segment without a dancer takes the reference tension in its first span
   (just downstream of the roll or driven roller that feeds it, as a tension-controlled
   unwind sets span 1), unless ``span_tensions`` names one of its spans. The tension on
-  the far side of a driven roller is therefore an assumption, not a result: driven
-  rollers are reported (status ``"driven"``) but not audited, their motor torque being
-  unknown.
+  the far side of a driven roller is therefore an assumption, not a result.
+- **A driven roller** (lead S-wrap, pull roll) is audited on the tension step its
+  contact must carry, ``R |t_out - t_in|`` from the walked tensions on either side (its
+  motor supplies its own bearing and inertia torques; the web on the arc is massless,
+  physics-notes 4), against the same capacity ``R t_low (e^{mu_eff theta} - 1)``. At
+  the first or last roller the far side is the section boundary: audited when
+  ``entry_tension`` / ``exit_tension`` give it, else reported ``"driven"`` with no
+  safety factor. No critical speeds or acceleration limits are computed for them.
 - Every roller turns at the line speed (draw between driven rollers, a few parts in a
   thousand of strain, is neglected), so ``omega = v / R`` and the air film forms at
   ``U = v``.
@@ -88,7 +93,7 @@ import numpy as np
 
 from .air import AIR_VISCOSITY, TRACTION_LOST_AT, combined_roughness, effective_friction, film_height
 from .air import speed_for_film_height
-from .elements import Dancer, Idler
+from .elements import Dancer, DrivenRoller, Idler
 from .errors import LineDefinitionError
 from .line import Line
 
@@ -115,7 +120,7 @@ class RollerAudit:
         The element's name and kind.
     status : str
         ``"ok"`` (safety factor >= 1), ``"slips"`` (< 1), ``"slack"`` (a tension <= 0),
-        ``"driven"`` (driven roller or wound roll: motor torque unknown, not audited),
+        ``"driven"`` (a wound roll, or a driven roller with a side of unknown tension: not audited),
         ``"boundary"`` (first or last roller: one span only), ``"no cof"`` (no
         coefficient of friction given).
     radius, wrap : float
@@ -139,7 +144,8 @@ class RollerAudit:
     drag_viscous, drag_coulomb, drag_inertia, applied_torque : float or None
         ``B v / R``, ``M_c`` (``M_s`` at rest), ``J a / R`` and the applied torque [N m].
     drag : float or None
-        Torque the web must supply, ``viscous + coulomb + inertia - applied`` [N m].
+        Torque the web must supply, ``viscous + coulomb + inertia - applied`` [N m]; at
+        a driven roller the torque its contact transmits, ``R (t_out - t_in)``.
     safety_factor : float or None
         capacity / |drag| (inf without drag).
     critical_speed_bearing : float or None
@@ -189,7 +195,8 @@ class RollerAudit:
 
     @property
     def audited(self) -> bool:
-        """Whether the roller was checked for slip (idlers and dancers with a cof)."""
+        """Whether the roller was checked for slip (idlers, dancers and driven rollers with a cof
+        and both tensions known)."""
         return self.status in ("ok", "slips", "slack")
 
 
@@ -489,10 +496,18 @@ class _Auditor:
     """Audits one line; one call per operating point."""
 
     def __init__(self, line: Line, *, span_tensions, applied_torques, air, default_cof,
-                 air_viscosity):
+                 air_viscosity, entry_tension=None, exit_tension=None):
         if not isinstance(line, Line):
             raise LineDefinitionError("audit", "line", "must be a webline Line", type(line).__name__)
         self.arrays = arrays = _LineArrays(line, default_cof, air_viscosity)
+        # beyond an unwind or a rewind the web is wound on the roll: no free web to slip on
+        first, last = arrays.rollers[0], arrays.rollers[-1]
+        self.entry_tension = None
+        self.exit_tension = None
+        if entry_tension is not None and isinstance(first, DrivenRoller):
+            self.entry_tension = _tension_value(entry_tension, "entry_tension")
+        if exit_tension is not None and isinstance(last, DrivenRoller):
+            self.exit_tension = _tension_value(exit_tension, "exit_tension")
         self.air = bool(air)
         n = len(arrays.rollers)
         self.applied = np.zeros(n)
@@ -562,6 +577,11 @@ class _Auditor:
         n = len(rollers)
         spans, (viscous, coulomb, inertia, applied), drag, reference = self.tensions(speed, acceleration, tension)
         t_in, t_out = self._roller_tensions(spans, n)
+        # the section boundaries' tensions beyond the end rollers, where given
+        if self.entry_tension is not None:
+            t_in[0] = self.entry_tension
+        if self.exit_tension is not None:
+            t_out[n - 1] = self.exit_tension
         # The film forms under the mean of the two tensions (as in the engine); under a
         # boundary roller, where only one span is known, under that span's tension.
         t_film = np.where(np.isnan(t_in), t_out, np.where(np.isnan(t_out), t_in, 0.5 * (t_in + t_out)))
@@ -601,6 +621,20 @@ class _Auditor:
                     speeds[key] = float(speed_for_film_height(multiple * sigma, roller.radius,
                                                               side_tension / arrays.width,
                                                               air_viscosity=arrays.air_viscosity))
+            if isinstance(roller, DrivenRoller) and not (math.isnan(t_low[i]) or math.isnan(arrays.cof[i])):
+                # A driven roller's motor turns it; what its contact must carry is the tension
+                # step between its two sides, R (t_out - t_in) (the web on a massless arc,
+                # physics-notes 4): the steady (or accelerating) tensions the walk gives on
+                # either side, or the section boundary's beyond an end roller.
+                transmitted = float(roller.radius * (t_out[i] - t_in[i]))
+                capacity = float(roller.radius * max(t_low[i], 0.0) * factor[i])
+                safety = capacity / abs(transmitted) if transmitted != 0 else math.inf
+                status = "slack" if t_low[i] <= 0 else ("ok" if safety >= 1.0 else "slips")
+                audits.append(RollerAudit(status=status, capacity_factor=float(factor[i]),
+                                          traction_capacity=capacity,
+                                          **base, **film, **{**empty, "drag": transmitted, "safety_factor": safety},
+                                          **speeds))
+                continue
             if not arrays.audited[i]:
                 status = "boundary" if i in (0, n - 1) and roller.kind in AUDITED_KINDS else "driven"
                 # capacity only where both tensions are known (the far side is then an assumption)
@@ -730,7 +764,8 @@ def _values(value, name: str, *, allow_none: bool = False) -> list:
 
 def audit(line: Line, speed, tension=None, accel=0.0, applied_torques: Mapping[str, float] | None = None,
           air: bool = True, *, span_tensions: Mapping[str, float] | None = None,
-          default_cof: float | None = None, air_viscosity: float = AIR_VISCOSITY) -> LineAudit:
+          default_cof: float | None = None, air_viscosity: float = AIR_VISCOSITY,
+          entry_tension: float | None = None, exit_tension: float | None = None) -> LineAudit:
     """Slip audit of every roller of a line at one or more steady operating points.
 
     Parameters
@@ -760,6 +795,10 @@ def audit(line: Line, speed, tension=None, accel=0.0, applied_torques: Mapping[s
         reported with status ``"no cof"``.
     air_viscosity : float
         [Pa s], default :data:`webline.air.AIR_VISCOSITY`.
+    entry_tension, exit_tension : float, optional
+        Tension [N] of the web beyond the first / last roller (the section boundaries, as
+        the scenario's ``exit_tension``), used where that roller is a driven roller: it is
+        then audited like an interior one (an unwind or rewind has its web wound on it).
 
     Returns
     -------
@@ -792,7 +831,8 @@ def audit(line: Line, speed, tension=None, accel=0.0, applied_torques: Mapping[s
     if default_cof is not None and not (math.isfinite(default_cof) and default_cof > 0):
         raise LineDefinitionError("audit", "default_cof", "must be a positive coefficient", default_cof)
     auditor = _Auditor(line, span_tensions=span_tensions, applied_torques=applied_torques,
-                       air=air, default_cof=default_cof, air_viscosity=air_viscosity)
+                       air=air, default_cof=default_cof, air_viscosity=air_viscosity,
+                       entry_tension=entry_tension, exit_tension=exit_tension)
     points = tuple(auditor.point(v, a, t) for v in speeds for t in tensions for a in accelerations)
     return LineAudit(line=line.name, air=bool(air), air_viscosity=air_viscosity, points=points)
 

@@ -618,10 +618,11 @@ def _print_audit_summary(result) -> None:
             continue
         worst_point, worst = min(rows, key=lambda pr: pr[1].safety_factor)
         slipping = sum(1 for _, r in rows if r.status in ("slips", "slack"))
-        critical = [r.critical_speed_bearing for _, r in rows]
+        # (none for a driven roller: the audit gives its safety factor only)
+        critical = [r.critical_speed_bearing for _, r in rows if r.critical_speed_bearing is not None]
         critical_air = [r.critical_speed_air for _, r in rows if r.critical_speed_air is not None]
         table.add_row(escape(name), _safety_text(worst.safety_factor), f"{worst_point.speed / FPM:.4g}",
-                      str(slipping), _speed_text(min(critical)),
+                      str(slipping), _speed_text(min(critical)) if critical else "-",
                       _speed_text(min(critical_air)) if critical_air else "-")
     console.print(table)
 
