@@ -97,3 +97,15 @@ def test_reverse_running_span_settles_on_the_exit_tension_side(reversed_result):
     v_b = result.speed("idler")[-1]
     expected = WEB.EA - (WEB.EA - 90.0) * v_c / v_b
     assert result.tension("span b")[-1] == pytest.approx(expected, rel=1e-9)
+
+
+def test_a_scenario_file_may_run_the_line_backwards(tmp_path):
+    """Negative speeds in a file's profile are accepted (the model runs backwards): the
+    points load as given, in SI (100 FPM = 0.508 m/s exactly)."""
+    from file_cases import LINE, SCENARIO, edit, write_case
+    from webline.files import load_scenario
+
+    scenario = edit(SCENARIO, 'points = [["0 s", "100 fpm"]]', 'points = [["0 s", "100 fpm"], ["1 s", "-100 fpm"]]')
+    _, path = write_case(tmp_path, LINE, scenario)
+    _, loaded = load_scenario(path)
+    assert loaded.profile.points == ((0.0, 0.508), (1.0, -0.508))

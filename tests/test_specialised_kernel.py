@@ -147,6 +147,40 @@ def test_short_overload_with_re_stick_is_bit_identical(monkeypatch, model):
     assert_identical(general, specialised)
 
 
+def test_reverse_running_through_zero_speed_is_bit_identical(monkeypatch):
+    """The upwinded fluxes (physics-notes 9): forward, through zero, backwards, with a
+    Coulomb idler that stops and breaks away the other way and the exit strain entering
+    the last span."""
+    line = idler_section(Bearing(viscous=1e-4, coulomb=0.01, static=0.02))
+    scenario = Scenario(profile=SpeedProfile([(0.1, 2.0), (0.5, -2.0)], rounding=0.1), duration=1.0,
+                        control=ideal_control(1.0, 1.001), initial_tension=90.0, exit_tension=80.0,
+                        dt=1e-4, output_interval=1e-3)
+    general, specialised = both(monkeypatch, line, scenario)
+    assert general.speed("idler")[-1] < 0
+    assert_identical(general, specialised)
+
+
+@pytest.mark.parametrize("end", ["lead", "pull"])
+def test_slipping_driven_end_roller_is_bit_identical(monkeypatch, end):
+    """A driven first roller (against the entry tension, speed loop) or last roller (against
+    the exit tension, speed-set) that sticks, then slips: the fast path's cone test with the
+    boundary tensions, the boundary-held projection and flux solve in the general step."""
+    from test_driven_slip import DRAW, lead_line, pull_line
+    from webline import IdealSpeed, SpeedLoop
+    if end == "lead":
+        line = lead_line()
+        control = {"lead": SpeedLoop(kp=1000.0, ki=1e5, inertia_feedforward=False),
+                   "roller C": IdealSpeed(speed_ratio=DRAW)}
+    else:
+        line = pull_line()
+        control = {"roller A": IdealSpeed(), "pull": IdealSpeed(speed_ratio=DRAW)}
+    scenario = Scenario(profile=SpeedProfile([(0.0, 2.0)]), duration=1.0, control=control, initial_tension=90.0,
+                        exit_tension=90.0, dt=1e-4, output_interval=1e-3, slip_model="stick_slip")
+    general, specialised = both(monkeypatch, line, scenario)
+    assert np.any(general.slip_mode(end) != 0)
+    assert_identical(general, specialised)
+
+
 def test_batched_sweep_with_the_generated_kernel_is_bit_identical(monkeypatch):
     """The sweep's batch loop over the generated kernel (one shared topology: the EWL
     at three top speeds) equals the general batch and the

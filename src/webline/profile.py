@@ -21,7 +21,9 @@ class SpeedProfile:
     points : sequence of (time [s], speed [m/s])
         Corner points of the underlying linear profile, times strictly increasing.
         Speed is held at the first value before the first point and at the last
-        value after the last point.
+        value after the last point. A negative speed runs the line backwards (the
+        kernel upwinds its strain transport, physics-notes 9); a profile may pass
+        through zero to reverse it.
     rounding : float
         Duration tau [s] of each rounded corner, centred on its point; the
         acceleration changes linearly over tau (constant jerk). 0 gives sharp corners.
