@@ -142,7 +142,9 @@ def test_braking_roller_capacity_uses_the_lower_outgoing_tension():
 
 
 def test_driven_rollers_are_reported_not_audited():
-    """Driven rollers isolate and their motor torque is unknown: status 'driven', no drag, no safety factor."""
+    """Driven end rollers without a cof (and with the section boundary's tension not given)
+    isolate and are not audited: status 'driven', no drag, no safety factor. Driven rollers
+    with a cof and both tensions known are audited: tests/test_driven_slip.py."""
     result = audit(line_of(idler("idler")), speed=1.0, tension=50.0)
     for name in ("roller A", "roller C"):
         r = roller(result, name)

@@ -191,3 +191,18 @@ def test_audit_end_driven_roller_against_the_boundary_tension():
     assert pull.status == "slips" and pull.safety_factor == pytest.approx(27.49 / 30.0, rel=1e-3)
     unknown = audit(line, speed=2.0, tension=60.0, air=False).points[0].rollers[-1]
     assert unknown.status == "driven" and unknown.safety_factor is None
+
+
+def test_adaptive_integrator_locates_the_end_roller_slip(pull):
+    """simulate_adaptive treats the end roller's cone against the exit tension as an event:
+    its located onset lies within one fixed step (1e-4 s) of the fixed-step one, and it then
+    holds the same kinetic ratio (1e-9, both keep the constraint to solver accuracy)."""
+    from webline import simulate_adaptive
+    scenario = Scenario(profile=SpeedProfile([(0.0, V)]), duration=1.5,
+                        control={"roller A": IdealSpeed(), "pull": IdealSpeed(speed_ratio=DRAW)},
+                        initial_tension=T0, exit_tension=T0, output_interval=1e-2, slip_model="stick_slip")
+    adaptive = simulate_adaptive(pull_line(), scenario)
+    (event,) = adaptive.slip_events()
+    assert event["roller"] == "pull" and event["to"] == 1
+    assert abs(event["time [s]"] - pull.slip_events()[0]["time [s]"]) < 1e-4
+    assert T0 / adaptive.tension("span 1")[-1] == pytest.approx(math.exp(MU_K * THETA), rel=1e-9)
