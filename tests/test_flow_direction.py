@@ -9,6 +9,7 @@ import pytest
 
 from conftest import WEB, ideal_control, ideal_roller, idler_section
 from webline import Bearing, Line, Scenario, Span, SpeedProfile, simulate
+from webline.kernel import layout as K
 
 V = 2.0  # m/s
 
@@ -109,3 +110,35 @@ def test_a_scenario_file_may_run_the_line_backwards(tmp_path):
     _, path = write_case(tmp_path, LINE, scenario)
     _, loaded = load_scenario(path)
     assert loaded.profile.points == ((0.0, 0.508), (1.0, -0.508))
+
+
+def test_a_braked_idler_slips_backwards_on_the_mirrored_capstan():
+    """Running backwards (-2 m/s) a brake on the idler (torque +2 N m against its negative
+    rotation, beyond its capacity R t (e^{mu_s theta} - 1) = 1.57 N m) makes it slower than
+    the web in magnitude, i.e. faster in the forward sense:
+    slip- (Ind = -1), and the span the web runs into (span 0, downstream in travel) is the
+    tight one, t_1 = t_0 e^{-mu_k theta}, held to 1e-9 as forward. The web arrives over the
+    idler from span 1, at q / (1 - e_1) (physics-notes 4 and 9): to 1e-12 relative (the
+    saved flux and strain reproduce it to round-off). The inventory balance holds, 1e-10 m."""
+    import math
+
+    from test_slip import braked_idler_line
+    from webline import TorqueDisturbance
+
+    mu_s, mu_k, theta = 0.24, 0.2, math.pi / 2
+    line = braked_idler_line(mu_s, theta, kinetic=mu_k)
+    result = simulate(line, Scenario(
+        profile=SpeedProfile([(0.0, -V)]), duration=0.15, initial_tension=90.0, exit_tension=90.0,
+        control=ideal_control(), dt=1e-4, output_interval=1e-4, slip_model="stick_slip",
+        disturbances=[TorqueDisturbance(element="idler 1", torque=2.0)]))
+    slipping = result.slip_mode("idler 1") == -1
+    assert slipping.sum() > 1000
+    ratio = result.tension("span 1") / result.tension("span 0")
+    assert np.max(np.abs(ratio[slipping] / math.exp(-mu_k * theta) - 1)) < 1e-9
+    assert np.all(result.slip_velocity("idler 1")[slipping] < 0)
+    flux = result.roller_outputs[:, 1, K.RO_FLUX]  # the idler is roller 1 (0-based)
+    e1 = result.tension("span 1") / WEB.EA
+    assert np.allclose(result.web_speed("idler 1")[slipping], (flux / (1 - e1))[slipping], rtol=1e-12, atol=0)
+    stored = sum(result.span_length(s.name) * (1 - result.tension(s.name) / WEB.EA) for s in line.spans)
+    flow = result.state("roller A", "web paid out") - result.state("roller C", "web taken up")
+    assert np.max(np.abs((stored - stored[0]) - flow)) < 1e-10
