@@ -205,8 +205,11 @@ def update_stick_slip_modes(t, y, ri, rp, si, sp, gp, so, ro, slip_mode, events,
     unchanged), jointly with slipping neighbours; they are put back on it whenever
     the limit itself moves (air film, slip-speed dependent COF). Slip -> stick when
     the slip velocity has crossed zero; a stick/slip roller then takes the web's
-    speed (the stick inequality holds there since mu_k <= mu_s). Dwivedula-Pagilla
-    rollers keep their tensions (their slip law {2} fixes the web speed instead).
+    speed (the stick inequality holds there since mu_k <= mu_s), except a speed-set
+    (ideal) one, whose speed stays prescribed. Dwivedula-Pagilla rollers keep their
+    tensions (their slip law {2} fixes the web speed instead). End rollers (compile_line
+    allows only stick_slip there) test their cone against the section boundary's
+    tension, and a run that reaches a boundary is held by it (project_slipping_run).
     Returns True if a mode changed.
     """
     n_r = ri.shape[0]
