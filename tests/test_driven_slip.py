@@ -206,3 +206,28 @@ def test_adaptive_integrator_locates_the_end_roller_slip(pull):
     assert event["roller"] == "pull" and event["to"] == 1
     assert abs(event["time [s]"] - pull.slip_events()[0]["time [s]"]) < 1e-4
     assert T0 / adaptive.tension("span 1")[-1] == pytest.approx(math.exp(MU_K * THETA), rel=1e-9)
+
+
+def test_a_section_where_every_roller_could_slip_is_refused():
+    """With the tensions fixed at both boundaries and every roller slipping, the span tensions
+    would be fixed from both sides (no flux solves both constraints): compile_line refuses the
+    line, naming the field, rather than run into a singular solve."""
+    from webline.compile import compile_line
+    line = Line(web=WEB, elements=[gripping("lead"), Span(name="span 1", length=1.0), gripping("pull")])
+    scenario = Scenario(profile=SpeedProfile([(0.0, V)]), duration=0.1, initial_tension=T0, exit_tension=T0,
+                        control={"lead": IdealSpeed(), "pull": IdealSpeed()}, slip_model="stick_slip")
+    with pytest.raises(LineDefinitionError, match="pull: field 'slip model': every roller of this section"):
+        compile_line(line, scenario)
+
+
+def test_projected_models_are_refused_at_an_end_roller():
+    """Whitworth's projection and SFDR are formulated between two spans: asked for by name at
+    the last roller they are an error; as the line's model they leave it adhering."""
+    from webline.compile import compile_line
+    from webline.kernel import layout as K
+    control = {"roller A": IdealSpeed(), "pull": IdealSpeed()}
+    base = dict(profile=SpeedProfile([(0.0, V)]), duration=0.1, initial_tension=T0, control=control)
+    with pytest.raises(LineDefinitionError, match="pull: field 'slip model': 'whitworth' needs spans on both sides"):
+        compile_line(pull_line(), Scenario(**base, slip_models={"pull": "whitworth"}))
+    compiled = compile_line(pull_line(), Scenario(**base, slip_model="whitworth"))
+    assert compiled.ri[-1, K.RI_SLIP_MODEL] == K.SLIP_NONE
