@@ -70,10 +70,18 @@ _SUPPORTED_CODES = (K.SLIP_NONE, K.SLIP_STICK_SLIP, K.SLIP_DWIVEDULA_PAGILLA, K.
 
 #: Rounds of the kernel's per-step mode decisions after one switch before giving up.
 MAX_CASCADE = 20
-#: A run of this many switches inside ``ZENO_WINDOW * event_tolerance`` is an
-#: accumulation of switches (Zeno behaviour), reported instead of looping forever.
-ZENO_SWITCHES = 50
-ZENO_WINDOW = 1000.0
+#: Stall guard (docs/integrators.md, "Guards"). Between restarts the run advances only by
+#: the solver's accepted steps (scipy refuses one below 10 ulp of t: a solver failure) and
+#: by located events, each at least ``event_tolerance / 4`` after the step it ends. A run
+#: of ``STALL_EVENTS`` located events within ``STALL_WINDOW * event_tolerance`` is an
+#: accumulation of switches (Zeno behaviour), and ``STALL_IDLE_EVENTS`` consecutive
+#: events that change no mode are a switching function re-triggering on a surface the
+#: state sits on; either is reported instead of crawling on by a fraction of a
+#: tolerance per event. (A legitimate event changes no mode only when its function is
+#: exactly zero at the bracket's end, which the next event then resolves.)
+STALL_EVENTS = 50
+STALL_WINDOW = 1000.0
+STALL_IDLE_EVENTS = 20
 
 
 @dataclass
@@ -204,7 +212,10 @@ class _AdaptiveRun:
         self.mode_switches = 0
         self.event_calls = 0
         self.rhs_calls = 0
-        self.recent_switches: deque[float] = deque(maxlen=ZENO_SWITCHES)
+        # (time, slot, switching function in words) of the last located events
+        self.recent_events: deque[tuple[float, int, str]] = deque(maxlen=STALL_EVENTS)
+        self.idle_events = 0  # consecutive located events of one slot that changed no mode
+        self.idle_slot = -1
         # rollers with stick / slip+ / slip- modes; only stick_slip ones have the capstan
         # constraint (projection on entry, the roller taking the web's speed on re-stick)
         self.slipping_rollers = [i for i in range(1, n_r - 1)
@@ -234,16 +245,58 @@ class _AdaptiveRun:
     # -- switches ------------------------------------------------------------------
     def record(self, t, i, old, new, slip):
         self.mode_switches += 1
-        self.recent_switches.append(t)
         if slip:
             self.event_count += 1
             if len(self.events) < MAX_SLIP_EVENTS:
                 self.events.append((t, i, old, new))
         elif len(self.bearing_events) < MAX_SLIP_EVENTS:
             self.bearing_events.append((t, i, old, new))
-        if len(self.recent_switches) == ZENO_SWITCHES and \
-                self.recent_switches[-1] - self.recent_switches[0] < ZENO_WINDOW * self.tol:
-            raise _Zeno(t, self.compiled.roller_names[i])
+
+    def switching_function(self, slot):
+        """What switching function ``slot`` is under the current modes, in words."""
+        i, kind = divmod(int(slot), EVENT_SLOTS)
+        if kind == SLOT_BEARING:
+            if self.stuck[i]:
+                return "breakaway |torque| - breakaway torque (held by stiction)"
+            return "stop -direction * omega (turning against dry friction)"
+        mode = int(self.slip_mode[i])
+        if mode != 0:
+            return f"re-stick -({mode:+d}) (v_web - v_roller) (slipping)"
+        if kind == SLOT_SLIP_POSITIVE:
+            return "stick -> slip+ t_out - e^{mu_s theta} t_in (sticking)"
+        return "stick -> slip- t_in - e^{mu_s theta} t_out (sticking)"
+
+    def take_event(self, t, y, slots, first):
+        """Apply the located switches (:meth:`apply`) and check that the run advances.
+
+        ``first`` is the slot whose zero set the event time ``t``. Raises :class:`_Stall`
+        when events accumulate or keep changing nothing (module constants ``STALL_*``)."""
+        function = self.switching_function(first)
+        switches, direction = self.mode_switches, self.direction.copy()
+        self.apply(t, y, slots)
+        changed = self.mode_switches != switches or not np.array_equal(self.direction, direction)
+        if changed:
+            self.idle_events = 0
+        else:
+            self.idle_events = self.idle_events + 1 if first == self.idle_slot else 1
+            self.idle_slot = int(first)
+        self.recent_events.append((t, int(first), function))
+        roller = self.compiled.roller_names[int(first) // EVENT_SLOTS]
+        if self.idle_events >= STALL_IDLE_EVENTS:
+            span = t - self.recent_events[-STALL_IDLE_EVENTS][0]
+            raise _Stall(t, roller, (
+                f"time no longer advances: the switching function '{function}' of '{roller}' re-triggered "
+                f"{STALL_IDLE_EVENTS} times in a row within {span:.3g} s without changing any mode (the state "
+                "sits on its switching surface)"))
+        if len(self.recent_events) == STALL_EVENTS and t - self.recent_events[0][0] < STALL_WINDOW * self.tol:
+            slots_seen = [slot for _, slot, _ in self.recent_events]
+            busiest = max(set(slots_seen), key=slots_seen.count)
+            function = next(f for _, slot, f in reversed(self.recent_events) if slot == busiest)
+            roller = self.compiled.roller_names[busiest // EVENT_SLOTS]
+            raise _Stall(t, roller, (
+                f"time no longer advances: {STALL_EVENTS} located switches within {STALL_WINDOW * self.tol:.3g} s, "
+                f"{slots_seen.count(busiest)} of them by the switching function '{function}' of '{roller}': "
+                "switches accumulate (Zeno behaviour)"))
 
     def tensions(self, i, y):
         return y[self.si[i - 1, K.SI_TENSION]], y[self.si[i, K.SI_TENSION]]
@@ -297,7 +350,7 @@ class _AdaptiveRun:
         ``update_stick_slip_modes``, on purpose: it differs where a located switch needs
         it (the cone slack and the zero slip velocity under ``strict``, and a re-stick
         that re-checks the cone at once, :meth:`restick`), and each switch is recorded
-        per roller for the Zeno check. Entry and re-stick otherwise test the kernel's
+        per roller. Entry and re-stick otherwise test the kernel's
         inequalities, and the projection is the kernel's ``project_slipping_run``. The
         Coulomb part is the kernel's ``update_friction_modes`` itself. As in the kernel's
         step, both parts decide from the outputs at ``(t, y)`` before any of this
@@ -425,9 +478,12 @@ class _AdaptiveRun:
         return b
 
 
-class _Zeno(Exception):
-    def __init__(self, t, roller):
-        self.t, self.roller = t, roller
+class _Stall(Exception):
+    """The run stopped advancing in time (:meth:`_AdaptiveRun.take_event`)."""
+
+    def __init__(self, t, roller, message):
+        super().__init__(message)
+        self.t, self.roller, self.message = t, roller, message
 
 
 def simulate_adaptive(line: Line, scenario: Scenario, *, rtol: float = 1e-8, atol: float | np.ndarray = 1e-9,
@@ -468,8 +524,10 @@ def simulate_adaptive(line: Line, scenario: Scenario, *, rtol: float = 1e-8, ato
         docs/integrators.md) or bad tolerances.
     SimulationError
         When the integration fails (the fixed-step checks: NaN, runaway, slack web,
-        empty roll, dancer stop; or the solver's own failure, or an accumulation of
-        switches); ``error.partial`` holds the result so far.
+        empty roll, dancer stop; or the solver's own failure; or a run whose time no
+        longer advances: switches that accumulate, or a switching function that keeps
+        re-triggering without a switch, the message naming the roller and the
+        function); ``error.partial`` holds the result so far.
     """
     if method not in _METHODS:
         raise LineDefinitionError("simulate_adaptive", "method", f"must be one of {sorted(_METHODS)}", method)
@@ -560,14 +618,15 @@ def simulate_adaptive(line: Line, scenario: Scenario, *, rtol: float = 1e-8, ato
                 if len(triggered) or (row < n_rows and sample_times[row] < t_new):
                     dense = solver.dense_output()
                 if len(triggered):
-                    t_event = min(run.locate(dense, t_old, t_new, g_old[slot], slot) for slot in triggered)
+                    t_event, first = min((run.locate(dense, t_old, t_new, g_old[slot], slot), int(slot))
+                                         for slot in triggered)
                     y_event = dense(t_event)
                     run.evaluate(t_event, y_event)
                     slots = [slot for slot in triggered if run.g[slot] >= 0.0]
                     while row < n_rows and sample_times[row] < t_event:
                         save(sample_times[row], dense(sample_times[row]))
                     t, y = t_event, y_event.copy()
-                    run.apply(t, y, slots)
+                    run.take_event(t, y, slots, first)
                     break
                 if status != K.STATUS_OK:
                     element_name = _failure_element(compiled, int(status), int(element))
@@ -588,9 +647,9 @@ def simulate_adaptive(line: Line, scenario: Scenario, *, rtol: float = 1e-8, ato
                         run.resolve(t, y, strict=True)
                     break
             run.rhs_calls += solver.nfev
-    except _Zeno as zeno:
-        fail(zeno.t, y, f"mode switches accumulate ({ZENO_SWITCHES} within {ZENO_WINDOW * event_tolerance:.3g} s): "
-             "Zeno behaviour the model cannot continue through; use simulate() (one switch per step)", zeno.roller)
+    except _Stall as stall:
+        fail(stall.t, y, f"{stall.message}; the model cannot continue through this; use simulate() (one "
+             "switch decision per step)", stall.roller)
     while row < n_rows:  # a sample exactly at the end of the run
         save(sample_times[row], y)
     return result(sample_times)

@@ -59,6 +59,19 @@ def breakaway_torque(i, t, driving_torque, ri, rp):
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
+def dry_friction_acts(i, t, ri, rp):
+    """Whether roller i has dry (Coulomb-type) friction at time t: a breakaway torque in
+    either sense (the bearing's M_s, a band brake inside its window with a weight).
+
+    Stiction and the Coulomb direction are modes of dry friction only. Without it (a
+    band brake before or after its window on a bearing without Coulomb friction) the
+    roller is free: held at a zero breakaway torque, its stiction switching function
+    |torque| - 0 sits on zero at rest and fires at every rounding of the torque, and a
+    Coulomb direction would make the zero-crossing clamp stop a roller nothing brakes."""
+    return breakaway_torque(i, t, 1.0, ri, rp) > 0.0 or breakaway_torque(i, t, -1.0, ri, rp) > 0.0
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def band_brake_meter(i, t, omega, stuck, driving_torque, ri, rp):
     """Force meter reading of the band brake [N]: W e^{mu_c theta_c} while the roller
     turns forward, W e^{-mu_c theta_c} backward; on a stopped roller the weight plus

@@ -27,7 +27,7 @@ from .layout import (
     STATUS_CORE_REACHED, STATUS_DANCER_STOP, STATUS_NOT_FINITE, STATUS_OK,
     STATUS_RUNAWAY_SPEED, STATUS_RUNAWAY_TENSION, STATUS_SLACK,
 )
-from .friction import band_brake_meter, breakaway_torque
+from .friction import band_brake_meter, breakaway_torque, dry_friction_acts
 from .profile import profile_speed_accel
 from .rhs import line_rhs_at
 from .specialise import specialised_kernel
@@ -43,6 +43,9 @@ def update_friction_modes(t, y, ri, rp, ro, stuck, direction):
 
     A roller at exactly zero speed stays held while its net driving torque is at
     most the breakaway torque; otherwise it moves off in the torque's direction.
+    A roller without dry friction at ``t`` (a band brake outside its window, no
+    Coulomb bearing) is free, as a roller that never had any: not held, no direction
+    (so the zero-crossing clamp leaves it alone).
     Returns True if any mode changed (then the first RK4 stage is re-evaluated).
     """
     changed = False
@@ -51,17 +54,18 @@ def update_friction_modes(t, y, ri, rp, ro, stuck, direction):
             continue
         omega = y[ri[i, RI_OMEGA]]
         new_stuck = 0
-        if omega > 0.0:
-            new_direction = 1.0
-        elif omega < 0.0:
-            new_direction = -1.0
-        else:
-            torque = ro[i, RO_TORQUE]
-            if abs(torque) <= breakaway_torque(i, t, torque, ri, rp):
-                new_stuck = 1
-                new_direction = 0.0
+        new_direction = 0.0  # free while no dry friction acts
+        if dry_friction_acts(i, t, ri, rp):
+            if omega > 0.0:
+                new_direction = 1.0
+            elif omega < 0.0:
+                new_direction = -1.0
             else:
-                new_direction = 1.0 if torque > 0.0 else -1.0
+                torque = ro[i, RO_TORQUE]
+                if abs(torque) <= breakaway_torque(i, t, torque, ri, rp):
+                    new_stuck = 1
+                else:
+                    new_direction = 1.0 if torque > 0.0 else -1.0
         if new_stuck != stuck[i] or new_direction != direction[i]:
             changed = True
             stuck[i] = new_stuck

@@ -50,7 +50,7 @@ import numpy as np
 from . import layout as K
 
 #: Bump when the generator's output changes in a way the source hash would not show.
-GENERATOR_VERSION = 3
+GENERATOR_VERSION = 4
 
 _loaded: dict[str, object] = {}
 
@@ -334,16 +334,17 @@ def generate_source(ri, si, gp, di, n_y) -> str:
         for i in coulomb:
             omega = y(ri[i, K.RI_OMEGA])
             body.emit(ind, "new_stuck = 0")
-            body.emit(ind, f"if {omega} > 0.0:")
-            body.emit(ind, "    new_direction = 1.0")
-            body.emit(ind, f"elif {omega} < 0.0:")
-            body.emit(ind, "    new_direction = -1.0")
-            body.emit(ind, "else:")
-            body.emit(ind, f"    if abs(tq{i}) <= breakaway_torque(np.int64({i}), {t}, tq{i}, ri, rp):")
-            body.emit(ind, "        new_stuck = 1")
-            body.emit(ind, "        new_direction = 0.0")
+            body.emit(ind, "new_direction = 0.0")
+            body.emit(ind, f"if dry_friction_acts(np.int64({i}), {t}, ri, rp):")
+            body.emit(ind, f"    if {omega} > 0.0:")
+            body.emit(ind, "        new_direction = 1.0")
+            body.emit(ind, f"    elif {omega} < 0.0:")
+            body.emit(ind, "        new_direction = -1.0")
             body.emit(ind, "    else:")
-            body.emit(ind, f"        new_direction = 1.0 if tq{i} > 0.0 else -1.0")
+            body.emit(ind, f"        if abs(tq{i}) <= breakaway_torque(np.int64({i}), {t}, tq{i}, ri, rp):")
+            body.emit(ind, "            new_stuck = 1")
+            body.emit(ind, "        else:")
+            body.emit(ind, f"            new_direction = 1.0 if tq{i} > 0.0 else -1.0")
             body.emit(ind, f"if new_stuck != st{i} or new_direction != dr{i}:")
             body.emit(ind, "    changed = True")
             body.emit(ind, f"    st{i} = new_stuck")
@@ -466,7 +467,7 @@ def generate_source(ri, si, gp, di, n_y) -> str:
                     f"omega y{ri[i, K.RI_OMEGA]} coulomb {ri[i, K.RI_HAS_COULOMB]}")
     batch = _batch_source()
     head += ['"""', "", "import math", "", "import numba", "import numpy as np", "",
-             "from webline.kernel.friction import band_brake_drag, breakaway_torque",
+             "from webline.kernel.friction import band_brake_drag, breakaway_torque, dry_friction_acts",
              "from webline.kernel.integrate import check_outputs, general_step, refresh_outputs",
              "from webline.kernel.profile import profile_speed_accel",
              "", f"STATUS_OK = {K.STATUS_OK}", "", "",
