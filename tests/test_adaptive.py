@@ -10,9 +10,14 @@ import pytest
 
 from conftest import WEB, ideal_control, ideal_roller, idler_section
 from webline import (
-    Bearing, Idler, Line, LineDefinitionError, Scenario, Span, SpeedProfile, TorqueDisturbance, simulate,
-    simulate_adaptive,
+    BandBrake, Bearing, Idler, Line, LineDefinitionError, Scenario, SimulationError, Span, SpeedProfile,
+    TorqueDisturbance, simulate, simulate_adaptive,
 )
+from webline import adaptive as adaptive_module
+from webline.adaptive import discontinuity_times
+from webline.compile import compile_line
+from webline.kernel import layout as K
+from webline.kernel.friction import breakaway_torque
 
 R = 0.0381  # idler radius [m]
 J = 3.5e-3  # idler inertia [kg m^2]
@@ -265,3 +270,137 @@ def test_projection_models_are_refused_with_the_reason(model):
     what it supports."""
     with pytest.raises(LineDefinitionError, match="supports \\['none', 'stick_slip'"):
         simulate_adaptive(braked_idlers(), scenario([], 0.1, model=model))
+
+
+# --- A band brake before its window (issue 10: the adaptive hang) and the stall guard ------
+BRAKE_START = 10.0  # [s] the window of the issue's case
+
+
+def four_idler_line(brake_on: int | None = 2) -> Line:
+    """The issue's case: an open line, speed-set roller A -> 4 idlers -> roller C, a band
+    brake (10 N on a quarter wrap, mu_c 0.3) on idler ``brake_on`` from 10 s, bearings
+    viscous only (no Coulomb friction: before the window the brake idler has no dry
+    friction at all)."""
+    elements = [ideal_roller("roller A"), Span(name="span 0", length=L_IN)]
+    for n in range(1, 5):
+        brake = BandBrake(weight=10.0, wrap=math.pi / 2, cof=0.3, start=BRAKE_START) if n == brake_on else None
+        elements += [Idler(name=f"idler {n}", radius=R, inertia=J, wrap=THETA, cof=0.24, bearing=Bearing(viscous=B),
+                           band_brake=brake),
+                     Span(name=f"span {n}", length=L_OUT)]
+    elements.append(ideal_roller("roller C"))
+    return Line(web=WEB, elements=elements)
+
+
+START_UP = SpeedProfile([(0.0, 0.0), (5.0, V)])  # from rest to 2 m/s in 5 s
+AT_REST = SpeedProfile([(0.0, 0.0)])
+#: a short push that rocks the brake idler of a line at rest through zero speed (its
+#: 30 Hz mode on the spans), many zero crossings before the window
+ROCKING_PUSH = [TorqueDisturbance(element="idler 2", torque=0.05, start=0.0, end=0.02)]
+
+
+@pytest.mark.parametrize("profile, push", [(START_UP, []), (AT_REST, ROCKING_PUSH)], ids=["start-up", "rocking"])
+def test_band_brake_before_its_window_changes_nothing(profile, push):
+    """Before its window a band brake exerts nothing, so the line must move exactly as the
+    same line without it: both integrators give bit-identical states. This fails if the
+    idler is held by stiction at a zero breakaway torque (the adaptive hang: its
+    switching function |torque| - 0 sat on zero and fired every event_tolerance / 4,
+    365,544 restarts for the first 1e-4 s), or if the fixed-step engine's zero-crossing
+    clamp stops it as if braked (before the fix: 1.4e-4 m/s, 2 % of the rocking
+    amplitude). Without a switch to locate, every adaptive restart is a known
+    discontinuity (the push's end)."""
+    sc = Scenario(profile=profile, duration=0.5, control=ideal_control(), initial_tension=T0, dt=1e-4,
+                  output_interval=1e-3, disturbances=push, slip_model="stick_slip")
+    braked, free = four_idler_line(), four_idler_line(brake_on=None)
+    assert np.array_equal(simulate(braked, sc).states, simulate(free, sc).states)
+    adaptive = simulate_adaptive(braked, sc)
+    assert np.array_equal(adaptive.states, simulate_adaptive(free, sc).states)
+    assert adaptive.statistics.mode_switches == 0 and adaptive.statistics.bearing_events == []
+    assert adaptive.statistics.restarts == len(discontinuity_times(compile_line(braked, sc), sc.duration)) + 1
+
+
+def test_band_brake_case_of_the_issue_finishes_and_agrees_with_fixed_step():
+    """The issue's case run through its window: start-up from rest, the brake hangs from
+    10 s, 11 s simulated. The idler turns forward throughout and the brake's drag,
+    W (e^{mu_c theta_c} - 1) = 6.0 N, is far below what its wrap transmits
+    (T0 (e^{mu theta} - 1) = 41 N), so the physics has no switch at all: the run locates
+    no event, and restarts only at the profile's corner and the window's start.
+    Its accepted steps are within 2x of the brake-free line's run (measured 2129 against
+    1911 at this tolerance: the brake adds one restart and a constant drag; the hang took
+    365,544 restarts for 1e-4 s). Both integrators solve the same smooth ODE here, and
+    fixed-step RK4 at 2e-4 s is ~1e-9 from the solution (a 30 Hz mode, order 4, steps on the
+    corner and the window start), so the difference is the adaptive run's own error:
+    rtol 1e-10 accumulated over ~2000 steps, bounded by 1e-7 relative (measured 4e-9 of
+    the speed, 2e-8 of the tension; 50 times larger at rtol 1e-8, as it should be)."""
+    sc = Scenario(profile=START_UP, duration=11.0, control=ideal_control(), initial_tension=T0, dt=2e-4,
+                  output_interval=1e-2, slip_model="stick_slip")
+    line = four_idler_line()
+    adaptive = simulate_adaptive(line, sc, rtol=1e-10, atol=1e-11)
+    free = simulate_adaptive(four_idler_line(brake_on=None), sc, rtol=1e-10, atol=1e-11)
+    stats = adaptive.statistics
+    assert stats.mode_switches == 0 and stats.bearing_events == [] and stats.restarts == 3
+    assert stats.steps <= 2 * free.statistics.steps
+    fixed = simulate(line, sc)
+    for n in range(1, 5):
+        assert np.max(np.abs(adaptive.speed(f"idler {n}") - fixed.speed(f"idler {n}"))) < 1e-7 * V
+    for k in range(5):
+        assert np.max(np.abs(adaptive.tension(f"span {k}") - fixed.tension(f"span {k}"))) < 1e-7 * T0
+    # the brake acts from its window on: its meter reads W e^{mu_c theta_c} while the idler turns
+    meter = adaptive.brake_meter("idler 2")
+    assert np.all(meter[adaptive.time < BRAKE_START] == 0.0)
+    assert meter[-1] == pytest.approx(10.0 * math.exp(0.3 * math.pi / 2), rel=1e-12)
+
+
+def held_at_zero_breakaway(t, y, ri, rp, ro, stuck, direction):
+    """The stiction rule before the fix (update_friction_modes without its dry-friction
+    test), in Python: a roller at rest is held while |torque| <= breakaway, also when the
+    breakaway torque is zero. Used to rebuild the hang and check that the guard stops it."""
+    changed = False
+    for i in range(ri.shape[0]):
+        if ri[i, K.RI_HAS_COULOMB] == 0 or ri[i, K.RI_CONTROL] == K.CTRL_IDEAL:
+            continue
+        omega, torque = y[ri[i, K.RI_OMEGA]], ro[i, K.RO_TORQUE]
+        new_stuck, new_direction = 0, float(np.sign(omega))
+        if omega == 0.0:
+            if abs(torque) <= breakaway_torque(i, t, torque, ri, rp):
+                new_stuck, new_direction = 1, 0.0
+            else:
+                new_direction = 1.0 if torque > 0.0 else -1.0
+        if new_stuck != stuck[i] or new_direction != direction[i]:
+            changed = True
+            stuck[i], direction[i] = new_stuck, new_direction
+    return changed
+
+
+def test_switching_function_that_re_triggers_stops_the_run_naming_it(monkeypatch):
+    """The hang rebuilt (the old stiction rule): the brake idler held at rest with a zero
+    breakaway torque, its function |torque| - 0 fires again and again without a switch,
+    each time a quarter tolerance later. The guard stops the run after 20 such events
+    with a SimulationError naming the roller and the function, and the partial result."""
+    monkeypatch.setattr(adaptive_module, "update_friction_modes", held_at_zero_breakaway)
+    sc = Scenario(profile=START_UP, duration=0.05, control=ideal_control(), initial_tension=T0,
+                  output_interval=1e-3, slip_model="stick_slip")
+    with pytest.raises(SimulationError, match="time no longer advances") as failure:
+        simulate_adaptive(four_idler_line(), sc)
+    message = str(failure.value)
+    assert "'idler 2'" in message and "breakaway |torque| - breakaway torque" in message
+    assert f"re-triggered {adaptive_module.STALL_IDLE_EVENTS} times in a row" in message
+    assert failure.value.partial.time[-1] < 1e-3  # it stopped where it stalled
+
+
+def test_switches_that_accumulate_stop_the_run_naming_the_roller(monkeypatch):
+    """Zeno: a stick -> slip+ switch that is taken and at once undone (a patched apply:
+    slip, then stick again at the same instant) fires again a quarter tolerance later,
+    every time changing modes; 50 such switches inside 1000 event tolerances stop the run
+    with a SimulationError naming the roller and the function."""
+    def slip_and_undo(self, t, y, slots):
+        for slot in slots:
+            i = int(slot) // adaptive_module.EVENT_SLOTS
+            self.record(t, i, 0, 1, True)
+            self.record(t, i, 1, 0, True)
+    monkeypatch.setattr(adaptive_module._AdaptiveRun, "apply", slip_and_undo)
+    overload = [TorqueDisturbance(element="idler 1", torque=-2.0, start=0.01)]
+    with pytest.raises(SimulationError, match="switches accumulate") as failure:
+        simulate_adaptive(braked_idlers(cof=0.24), scenario(overload, duration=0.1, interval=1e-3))
+    message = str(failure.value)
+    assert "'idler 1'" in message and "stick -> slip+" in message
+    assert f"{adaptive_module.STALL_EVENTS} located switches" in message
