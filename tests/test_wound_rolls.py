@@ -172,8 +172,9 @@ def test_web_leaves_the_unwind_with_its_wound_in_strain(wound_in):
     - L dt_1/dt / v_2 (8e-5 N); dt_1/dt is the slope of the last 0.5 s of tension.
 
     Tolerance 1e-5 N: what is left of the transient (~1e-7 N at the span's 30 Hz mode, whose
-    rate enters as L / v_2 times 190 /s times that: 3e-6 N; measured 1.5e-6 N). A t_0 taken from anywhere
-    else (the span's own tension, or the other case's value) is off by 10 to 40 N."""
+    rate enters as L / v_2 times 190 /s times that: 3e-6 N; measured 1.5e-6 N). A t_0 taken
+    from anywhere else (the span's own tension, or the other case's value) is off by 10 to
+    40 N."""
     result = unwind_run(wound_in)
     t0 = 60.0 if wound_in is None else wound_in
     v1, v2 = result.speed("unwind")[-1], result.speed("roller C")[-1]
