@@ -29,7 +29,13 @@ Rules mirrored from ``kernel/integrate.py``:
 - ``dwivedula_pagilla``: the same stick/slip switches, without the projection and
   without the roller taking the web's speed (the kernel keeps its tensions);
 - band brake and Stribeck bearing: the breakaway torque includes the cloth's hold, and
-  the brake's window edges are restart points.
+  the brake's window edges are restart points; outside its window a brake on a bearing
+  without Coulomb friction leaves the roller free (no stiction, no stop function).
+
+Every located event is watched: events that accumulate (Zeno) or that keep changing no
+mode (a switching function re-triggering on a surface the state sits on) stop the run
+with a message naming the roller and the function (``STALL_*``; docs/integrators.md,
+"Guards").
 
 Supported slip models: ``none``, ``stick_slip``, ``dwivedula_pagilla`` and
 ``regularized`` (smooth, no modes; it is stiff for a light web arc, so consider
