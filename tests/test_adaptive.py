@@ -318,6 +318,18 @@ def test_band_brake_before_its_window_changes_nothing(profile, push):
     assert adaptive.statistics.restarts == len(discontinuity_times(compile_line(braked, sc), sc.duration)) + 1
 
 
+@pytest.mark.slow
+def test_generated_kernel_frees_the_brake_idler_before_its_window_too(monkeypatch):
+    """The generated fixed-step kernel (kernel/specialise.py) carries its own copy of the
+    friction-mode rule: on the rocking case it must give the general kernel's states bit
+    for bit, and so the brake-free line's. (Slow: one topology compiled, 30 to 100 s.)"""
+    sc = Scenario(profile=AT_REST, duration=0.5, control=ideal_control(), initial_tension=T0, dt=1e-4,
+                  output_interval=1e-3, disturbances=ROCKING_PUSH, slip_model="stick_slip")
+    general = simulate(four_idler_line(brake_on=None), sc).states
+    monkeypatch.setenv("WEBLINE_KERNEL", "specialised")
+    assert np.array_equal(simulate(four_idler_line(), sc).states, general)
+
+
 def test_band_brake_case_of_the_issue_finishes_and_agrees_with_fixed_step():
     """The issue's case run through its window: start-up from rest, the brake hangs from
     10 s, 11 s simulated. The idler turns forward throughout and the brake's drag,
