@@ -416,3 +416,22 @@ def test_switches_that_accumulate_stop_the_run_naming_the_roller(monkeypatch):
     message = str(failure.value)
     assert "'idler 1'" in message and "stick -> slip+" in message
     assert f"{adaptive_module.STALL_EVENTS} located switches" in message
+
+
+def test_solver_crawling_without_a_switching_function_stops_the_run(monkeypatch):
+    """A right-hand side that switches inside a segment with no switching function for it
+    (patched in: a state driven by -1000 sign(y - y*), which chatters on y* once there)
+    makes the solver crawl at steps of about 1e-11 s (measured 1.2e-11 to 1.6e-11 s),
+    forever: 1e10 steps for this 0.1 s run. The step guard stops it after 1000 accepted
+    steps in a row shorter than 1e-9 of the run (1e-10 s here), with a SimulationError
+    saying so."""
+    original = adaptive_module._AdaptiveRun.fun
+
+    def chattering(self, t, y):
+        dy = original(self, t, y)
+        k = int(self.gp[K.GP_OUTFLOW])  # the web taken up: nothing else depends on it
+        dy[k] -= 1000.0 * np.sign(y[k] - 1e-4)
+        return dy
+    monkeypatch.setattr(adaptive_module._AdaptiveRun, "fun", chattering)
+    with pytest.raises(SimulationError, match="time no longer advances: 1000 accepted DOP853 steps in a row"):
+        simulate_adaptive(braked_idlers(), scenario([], duration=0.1, interval=1e-3))

@@ -88,6 +88,12 @@ MAX_CASCADE = 20
 STALL_EVENTS = 50
 STALL_WINDOW = 1000.0
 STALL_IDLE_EVENTS = 20
+#: ... and ``STALL_STEPS`` accepted steps in a row each shorter than ``STEP_FLOOR`` times
+#: the run's duration: at that rate the run would need over 1e9 steps (days at tens of
+#: microseconds per step), a solver crawling through a right-hand side that switches
+#: inside a segment (no switching function for it) rather than a run that will finish.
+STEP_FLOOR = 1e-9
+STALL_STEPS = 1000
 
 
 @dataclass
@@ -589,6 +595,8 @@ def simulate_adaptive(line: Line, scenario: Scenario, *, rtol: float = 1e-8, ato
         raise SimulationError(stats.message, time=t, element=element, partial=partial)
 
     breaks = discontinuity_times(compiled, duration) + [duration]
+    step_floor = STEP_FLOOR * duration
+    short_steps = 0  # accepted steps in a row below step_floor
     t = 0.0
     y = compiled.y0.copy()
     try:
@@ -616,6 +624,13 @@ def simulate_adaptive(line: Line, scenario: Scenario, *, rtol: float = 1e-8, ato
                 stats.steps += 1
                 stats.min_step, stats.max_step = min(stats.min_step, h), max(stats.max_step, h)
                 h_last = h
+                short_steps = short_steps + 1 if h < step_floor else 0
+                if short_steps >= STALL_STEPS:
+                    fail(t_new, solver.y, f"time no longer advances: {STALL_STEPS} accepted {method} steps in a row "
+                         f"shorter than {step_floor:.3g} s ({STEP_FLOOR:g} of the run; the last {h:.3g} s) with no "
+                         "switch located: the right-hand side changes abruptly here without a switching function "
+                         "(try method='Radau', looser tolerances, or simulate())"
+                         + (f"; max_step = {max_step:g} s alone forces this" if max_step < step_floor else ""), "line")
                 status, element = run.evaluate(t_new, solver.y)
                 # a function that starts a segment at exactly zero (a state left on a
                 # switching surface) switches as soon as it turns positive
