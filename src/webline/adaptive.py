@@ -78,7 +78,7 @@ _SUPPORTED_CODES = (K.SLIP_NONE, K.SLIP_STICK_SLIP, K.SLIP_DWIVEDULA_PAGILLA, K.
 MAX_CASCADE = 20
 #: Stall guard (docs/integrators.md, "Guards"). Between restarts the run advances only by
 #: the solver's accepted steps (scipy refuses one below 10 ulp of t: a solver failure) and
-#: by located events, each at least ``event_tolerance / 4`` after the step it ends. A run
+#: by located events, each at least ``event_tolerance / 4`` after the start of its step. A run
 #: of ``STALL_EVENTS`` located events within ``STALL_WINDOW * event_tolerance`` is an
 #: accumulation of switches (Zeno behaviour), and ``STALL_IDLE_EVENTS`` consecutive
 #: events that change no mode are a switching function re-triggering on a surface the
