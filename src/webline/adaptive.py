@@ -34,7 +34,8 @@ Rules mirrored from ``kernel/integrate.py``:
 
 Every located event is watched: events that accumulate (Zeno) or that keep changing no
 mode (a switching function re-triggering on a surface the state sits on) stop the run
-with a message naming the roller and the function (``STALL_*``; docs/integrators.md,
+with a message naming the roller and the function; so do accepted steps that stay far
+too short for the run to finish (``STALL_*``, ``STEP_FLOOR``; docs/integrators.md,
 "Guards").
 
 Supported slip models: ``none``, ``stick_slip``, ``dwivedula_pagilla`` and
@@ -539,7 +540,8 @@ def simulate_adaptive(line: Line, scenario: Scenario, *, rtol: float = 1e-8, ato
         empty roll, dancer stop; or the solver's own failure; or a run whose time no
         longer advances: switches that accumulate, or a switching function that keeps
         re-triggering without a switch, the message naming the roller and the
-        function); ``error.partial`` holds the result so far.
+        function, or accepted steps that stay below ``STEP_FLOOR`` of the run);
+        ``error.partial`` holds the result so far.
     """
     if method not in _METHODS:
         raise LineDefinitionError("simulate_adaptive", "method", f"must be one of {sorted(_METHODS)}", method)
