@@ -29,7 +29,14 @@ Rules mirrored from ``kernel/integrate.py``:
 - ``dwivedula_pagilla``: the same stick/slip switches, without the projection and
   without the roller taking the web's speed (the kernel keeps its tensions);
 - band brake and Stribeck bearing: the breakaway torque includes the cloth's hold, and
-  the brake's window edges are restart points.
+  the brake's window edges are restart points; outside its window a brake on a bearing
+  without Coulomb friction leaves the roller free (no stiction, no stop function).
+
+Every located event is watched: events that accumulate (Zeno) or that keep changing no
+mode (a switching function re-triggering on a surface the state sits on) stop the run
+with a message naming the roller and the function; so do accepted steps that stay far
+too short for the run to finish (``STALL_*``, ``STEP_FLOOR``; docs/integrators.md,
+"Guards").
 
 Supported slip models: ``none``, ``stick_slip``, ``dwivedula_pagilla`` and
 ``regularized`` (smooth, no modes; it is stiff for a light web arc, so consider
@@ -72,10 +79,24 @@ _SUPPORTED_CODES = (K.SLIP_NONE, K.SLIP_STICK_SLIP, K.SLIP_DWIVEDULA_PAGILLA, K.
 
 #: Rounds of the kernel's per-step mode decisions after one switch before giving up.
 MAX_CASCADE = 20
-#: A run of this many switches inside ``ZENO_WINDOW * event_tolerance`` is an
-#: accumulation of switches (Zeno behaviour), reported instead of looping forever.
-ZENO_SWITCHES = 50
-ZENO_WINDOW = 1000.0
+#: Stall guard (docs/integrators.md, "Guards"). Between restarts the run advances only by
+#: the solver's accepted steps (scipy refuses one below 10 ulp of t: a solver failure) and
+#: by located events, each at least ``event_tolerance / 4`` after the start of its step. A run
+#: of ``STALL_EVENTS`` located events within ``STALL_WINDOW * event_tolerance`` is an
+#: accumulation of switches (Zeno behaviour), and ``STALL_IDLE_EVENTS`` consecutive
+#: events that change no mode are a switching function re-triggering on a surface the
+#: state sits on; either is reported instead of crawling on by a fraction of a
+#: tolerance per event. (A legitimate event changes no mode only when its function is
+#: exactly zero at the bracket's end, which the next event then resolves.)
+STALL_EVENTS = 50
+STALL_WINDOW = 1000.0
+STALL_IDLE_EVENTS = 20
+#: ... and ``STALL_STEPS`` accepted steps in a row each shorter than ``STEP_FLOOR`` times
+#: the run's duration: at that rate the run would need over 1e9 steps (days at tens of
+#: microseconds per step), a solver crawling through a right-hand side that switches
+#: inside a segment (no switching function for it) rather than a run that will finish.
+STEP_FLOOR = 1e-9
+STALL_STEPS = 1000
 
 
 @dataclass
@@ -206,7 +227,10 @@ class _AdaptiveRun:
         self.mode_switches = 0
         self.event_calls = 0
         self.rhs_calls = 0
-        self.recent_switches: deque[float] = deque(maxlen=ZENO_SWITCHES)
+        # (time, slot, switching function in words) of the last located events
+        self.recent_events: deque[tuple[float, int, str]] = deque(maxlen=STALL_EVENTS)
+        self.idle_events = 0  # consecutive located events of one slot that changed no mode
+        self.idle_slot = -1
         # rollers with stick / slip+ / slip- modes; only stick_slip ones have the capstan
         # constraint (projection on entry, the roller taking the web's speed on re-stick)
         self.slipping_rollers = [i for i in range(n_r)
@@ -236,16 +260,58 @@ class _AdaptiveRun:
     # -- switches ------------------------------------------------------------------
     def record(self, t, i, old, new, slip):
         self.mode_switches += 1
-        self.recent_switches.append(t)
         if slip:
             self.event_count += 1
             if len(self.events) < MAX_SLIP_EVENTS:
                 self.events.append((t, i, old, new))
         elif len(self.bearing_events) < MAX_SLIP_EVENTS:
             self.bearing_events.append((t, i, old, new))
-        if len(self.recent_switches) == ZENO_SWITCHES and \
-                self.recent_switches[-1] - self.recent_switches[0] < ZENO_WINDOW * self.tol:
-            raise _Zeno(t, self.compiled.roller_names[i])
+
+    def switching_function(self, slot):
+        """What switching function ``slot`` is under the current modes, in words."""
+        i, kind = divmod(int(slot), EVENT_SLOTS)
+        if kind == SLOT_BEARING:
+            if self.stuck[i]:
+                return "breakaway |torque| - breakaway torque (held by stiction)"
+            return "stop -direction * omega (turning against dry friction)"
+        mode = int(self.slip_mode[i])
+        if mode != 0:
+            return f"re-stick -({mode:+d}) (v_web - v_roller) (slipping)"
+        if kind == SLOT_SLIP_POSITIVE:
+            return "stick -> slip+ t_out - e^{mu_s theta} t_in (sticking)"
+        return "stick -> slip- t_in - e^{mu_s theta} t_out (sticking)"
+
+    def take_event(self, t, y, slots, first):
+        """Apply the located switches (:meth:`apply`) and check that the run advances.
+
+        ``first`` is the slot whose zero set the event time ``t``. Raises :class:`_Stall`
+        when events accumulate or keep changing nothing (module constants ``STALL_*``)."""
+        function = self.switching_function(first)
+        switches, direction = self.mode_switches, self.direction.copy()
+        self.apply(t, y, slots)
+        changed = self.mode_switches != switches or not np.array_equal(self.direction, direction)
+        if changed:
+            self.idle_events = 0
+        else:
+            self.idle_events = self.idle_events + 1 if first == self.idle_slot else 1
+            self.idle_slot = int(first)
+        self.recent_events.append((t, int(first), function))
+        roller = self.compiled.roller_names[int(first) // EVENT_SLOTS]
+        if self.idle_events >= STALL_IDLE_EVENTS:
+            span = t - self.recent_events[-STALL_IDLE_EVENTS][0]
+            raise _Stall(t, roller, (
+                f"time no longer advances: the switching function '{function}' of '{roller}' re-triggered "
+                f"{STALL_IDLE_EVENTS} times in a row within {span:.3g} s without changing any mode (the state "
+                "sits on its switching surface)"))
+        if len(self.recent_events) == STALL_EVENTS and t - self.recent_events[0][0] < STALL_WINDOW * self.tol:
+            slots_seen = [slot for _, slot, _ in self.recent_events]
+            busiest = max(set(slots_seen), key=slots_seen.count)
+            function = next(f for _, slot, f in reversed(self.recent_events) if slot == busiest)
+            roller = self.compiled.roller_names[busiest // EVENT_SLOTS]
+            raise _Stall(t, roller, (
+                f"time no longer advances: {STALL_EVENTS} located switches within {STALL_WINDOW * self.tol:.3g} s, "
+                f"{slots_seen.count(busiest)} of them by the switching function '{function}' of '{roller}': "
+                "switches accumulate (Zeno behaviour)"))
 
     def tensions(self, i, y):
         return span_tensions_around(i, y, self.si, self.gp, self.ri)
@@ -299,7 +365,7 @@ class _AdaptiveRun:
         ``update_stick_slip_modes``, on purpose: it differs where a located switch needs
         it (the cone slack and the zero slip velocity under ``strict``, and a re-stick
         that re-checks the cone at once, :meth:`restick`), and each switch is recorded
-        per roller for the Zeno check. Entry and re-stick otherwise test the kernel's
+        per roller. Entry and re-stick otherwise test the kernel's
         inequalities, and the projection is the kernel's ``project_slipping_run``. The
         Coulomb part is the kernel's ``update_friction_modes`` itself. As in the kernel's
         step, both parts decide from the outputs at ``(t, y)`` before any of this
@@ -427,9 +493,12 @@ class _AdaptiveRun:
         return b
 
 
-class _Zeno(Exception):
-    def __init__(self, t, roller):
-        self.t, self.roller = t, roller
+class _Stall(Exception):
+    """The run stopped advancing in time (:meth:`_AdaptiveRun.take_event`)."""
+
+    def __init__(self, t, roller, message):
+        super().__init__(message)
+        self.t, self.roller, self.message = t, roller, message
 
 
 def simulate_adaptive(line: Line, scenario: Scenario, *, rtol: float = 1e-8, atol: float | np.ndarray = 1e-9,
@@ -470,8 +539,11 @@ def simulate_adaptive(line: Line, scenario: Scenario, *, rtol: float = 1e-8, ato
         docs/integrators.md) or bad tolerances.
     SimulationError
         When the integration fails (the fixed-step checks: NaN, runaway, slack web,
-        empty roll, dancer stop; or the solver's own failure, or an accumulation of
-        switches); ``error.partial`` holds the result so far.
+        empty roll, dancer stop; or the solver's own failure; or a run whose time no
+        longer advances: switches that accumulate, or a switching function that keeps
+        re-triggering without a switch, the message naming the roller and the
+        function, or accepted steps that stay below ``STEP_FLOOR`` of the run);
+        ``error.partial`` holds the result so far.
     """
     if method not in _METHODS:
         raise LineDefinitionError("simulate_adaptive", "method", f"must be one of {sorted(_METHODS)}", method)
@@ -527,6 +599,8 @@ def simulate_adaptive(line: Line, scenario: Scenario, *, rtol: float = 1e-8, ato
         raise SimulationError(stats.message, time=t, element=element, partial=partial)
 
     breaks = discontinuity_times(compiled, duration) + [duration]
+    step_floor = STEP_FLOOR * duration
+    short_steps = 0  # accepted steps in a row below step_floor
     t = 0.0
     y = compiled.y0.copy()
     try:
@@ -554,6 +628,13 @@ def simulate_adaptive(line: Line, scenario: Scenario, *, rtol: float = 1e-8, ato
                 stats.steps += 1
                 stats.min_step, stats.max_step = min(stats.min_step, h), max(stats.max_step, h)
                 h_last = h
+                short_steps = short_steps + 1 if h < step_floor else 0
+                if short_steps >= STALL_STEPS:
+                    fail(t_new, solver.y, f"time no longer advances: {STALL_STEPS} accepted {method} steps in a row "
+                         f"shorter than {step_floor:.3g} s ({STEP_FLOOR:g} of the run; the last {h:.3g} s) with no "
+                         "switch located: the right-hand side changes abruptly here without a switching function "
+                         "(try method='Radau', looser tolerances, or simulate())"
+                         + (f"; max_step = {max_step:g} s alone forces this" if max_step < step_floor else ""), "line")
                 status, element = run.evaluate(t_new, solver.y)
                 # a function that starts a segment at exactly zero (a state left on a
                 # switching surface) switches as soon as it turns positive
@@ -562,14 +643,15 @@ def simulate_adaptive(line: Line, scenario: Scenario, *, rtol: float = 1e-8, ato
                 if len(triggered) or (row < n_rows and sample_times[row] < t_new):
                     dense = solver.dense_output()
                 if len(triggered):
-                    t_event = min(run.locate(dense, t_old, t_new, g_old[slot], slot) for slot in triggered)
+                    t_event, first = min((run.locate(dense, t_old, t_new, g_old[slot], slot), int(slot))
+                                         for slot in triggered)
                     y_event = dense(t_event)
                     run.evaluate(t_event, y_event)
                     slots = [slot for slot in triggered if run.g[slot] >= 0.0]
                     while row < n_rows and sample_times[row] < t_event:
                         save(sample_times[row], dense(sample_times[row]))
                     t, y = t_event, y_event.copy()
-                    run.apply(t, y, slots)
+                    run.take_event(t, y, slots, first)
                     break
                 if status != K.STATUS_OK:
                     element_name = _failure_element(compiled, int(status), int(element))
@@ -590,9 +672,9 @@ def simulate_adaptive(line: Line, scenario: Scenario, *, rtol: float = 1e-8, ato
                         run.resolve(t, y, strict=True)
                     break
             run.rhs_calls += solver.nfev
-    except _Zeno as zeno:
-        fail(zeno.t, y, f"mode switches accumulate ({ZENO_SWITCHES} within {ZENO_WINDOW * event_tolerance:.3g} s): "
-             "Zeno behaviour the model cannot continue through; use simulate() (one switch per step)", zeno.roller)
+    except _Stall as stall:
+        fail(stall.t, y, f"{stall.message}; the model cannot continue through this; use simulate() (one "
+             "switch decision per step)", stall.roller)
     while row < n_rows:  # a sample exactly at the end of the run
         save(sample_times[row], y)
     return result(sample_times)

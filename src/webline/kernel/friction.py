@@ -97,6 +97,27 @@ def breakaway_torque(i, driving_torque, ri, rp, ro):
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
+def dry_friction_acts(i, ri, rp, ro):
+    """Whether roller i has dry (Coulomb-type) friction now: a breakaway torque in
+    either sense (the bearing's M_s, a friction brake's level, a band brake's weight,
+    at the last right-hand side evaluation, ``ro``).
+
+    Stiction and the Coulomb direction are modes of dry friction only. Without it (a
+    brake before or after its window on a bearing without Coulomb friction) the
+    roller is free: held at a zero breakaway torque, its stiction switching function
+    |torque| - 0 sits on zero at rest and fires at every rounding of the torque, and a
+    Coulomb direction would make the zero-crossing clamp stop a roller nothing brakes."""
+    return dry_friction_from(i, ro[i, RO_BRAKE_TORQUE], ro[i, RO_BAND_WEIGHT], ri, rp)
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def dry_friction_from(i, brake_torque, band_weight, ri, rp):
+    """:func:`dry_friction_acts` at the given brake levels (the generated kernel's scalars)."""
+    return (breakaway_from(i, 1.0, brake_torque, band_weight, ri, rp) > 0.0
+            or breakaway_from(i, -1.0, brake_torque, band_weight, ri, rp) > 0.0)
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def band_brake_meter(i, omega, stuck, driving_torque, ri, rp, ro):
     """Force meter reading of the band brake [N]: W e^{mu_c theta_c} while the roller
     turns forward, W e^{-mu_c theta_c} backward; on a stopped roller the weight plus
