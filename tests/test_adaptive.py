@@ -373,7 +373,7 @@ def held_at_zero_breakaway(t, y, ri, rp, ro, stuck, direction):
         omega, torque = y[ri[i, K.RI_OMEGA]], ro[i, K.RO_TORQUE]
         new_stuck, new_direction = 0, float(np.sign(omega))
         if omega == 0.0:
-            if abs(torque) <= breakaway_torque(i, t, torque, ri, rp):
+            if abs(torque) <= breakaway_torque(i, torque, ri, rp, ro):
                 new_stuck, new_direction = 1, 0.0
             else:
                 new_direction = 1.0 if torque > 0.0 else -1.0
