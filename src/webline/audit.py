@@ -90,6 +90,7 @@ from .air import AIR_VISCOSITY, TRACTION_LOST_AT, combined_roughness, effective_
 from .air import speed_for_film_height
 from .elements import Dancer, Idler
 from .errors import LineDefinitionError
+from .guards import check_audit_size
 from .line import Line
 
 FPM = 0.00508  # m/s per ft/min, exact
@@ -797,7 +798,8 @@ def audit(line: Line, speed, tension=None, accel=0.0, applied_torques: Mapping[s
     return LineAudit(line=line.name, air=bool(air), air_viscosity=air_viscosity, points=points)
 
 
-def audit_speed_range(line: Line, start: float, stop: float, step: float, **options) -> LineAudit:
+def audit_speed_range(line: Line, start: float, stop: float, step: float, *, max_points: int | None = None,
+                      **options) -> LineAudit:
     """:func:`audit` at speeds ``start, start + step, ...`` up to ``stop`` (included) [m/s].
 
     Parameters
@@ -805,6 +807,9 @@ def audit_speed_range(line: Line, start: float, stop: float, step: float, **opti
     line : Line
     start, stop, step : float
         Speeds [m/s]; ``step > 0``, ``stop >= start``.
+    max_points : int, optional
+        Most speeds to audit (default :data:`webline.guards.MAX_AUDIT_POINTS`); more are
+        refused before anything is computed.
     **options
         Passed to :func:`audit` (``tension``, ``accel``, ``applied_torques``, ``air``, ...).
 
@@ -816,7 +821,8 @@ def audit_speed_range(line: Line, start: float, stop: float, step: float, **opti
         raise LineDefinitionError("audit", "speed range", "the step must be a positive speed", step)
     if not (math.isfinite(start) and math.isfinite(stop) and stop >= start):
         raise LineDefinitionError("audit", "speed range", f"must run upwards from {start} m/s", stop)
-    count = int(math.floor((stop - start) / step * (1 + 1e-12))) + 1
+    count = math.floor((stop - start) / step * (1 + 1e-12)) + 1
+    check_audit_size(line, count, max_points)  # webline.guards, before any point is built
     return audit(line, start + step * np.arange(count), **options)
 
 

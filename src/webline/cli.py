@@ -132,10 +132,16 @@ def reported_errors():
 
     from pydantic import ValidationError
 
+    from . import signals
+
     try:
-        yield
+        with signals.interrupts():
+            yield
     except typer.Exit:
         raise
+    except signals.Interrupted as error:  # SIGINT or SIGTERM: say what the disk holds, exit 130 / 143
+        errors.print(f"[bold yellow]{escape(getattr(error, 'message', str(error)))}[/bold yellow]")
+        raise typer.Exit(error.exit_status) from None
     except _Failed as error:
         message = str(error)
     except WeblineError as error:  # FileFormatError, LineDefinitionError, SimulationError, UnitError, ...
@@ -370,8 +376,10 @@ def run(
     csv: bool = typer.Option(False, "--csv", help="Also write result.csv."),
     duration: Optional[str] = typer.Option(None, help="Run for this long instead, e.g. '2 s'."),
     plots: bool = typer.Option(True, "--plots/--no-plots", help="Write the PNG plots."),
+    overwrite: bool = typer.Option(False, "--overwrite", help="Replace the results of an earlier run in OUTPUT."),
+    max_memory: Optional[str] = typer.Option(None, "--max-memory", help="Allow the saved samples this much memory, e.g. '8 GB' (default 2 GiB)."),
 ) -> None:
-    """Simulate a scenario; write result.parquet, summary.json and plots to OUTPUT."""
+    """Simulate a scenario; write result.parquet, summary.json and plots to OUTPUT (one set, docs/outputs.md)."""
     with reported_errors():
         from .files.load import LoadedScenario, explain
         from .outputs import write_outputs
@@ -383,21 +391,28 @@ def run(
         if not isinstance(loaded, LoadedScenario):
             fail(f"{file}: is a line file; run a scenario file, which names its line (line = \"{file.name}\"), "
                  "or use 'webline check' on the line")
+        from . import signals
+        from .guards import parse_size
+        from .outputset import check_target, read_manifest
+
+        memory = parse_size(max_memory, "--max-memory") if max_memory is not None else None
+        check_target(output, overwrite=overwrite)  # refuse now, not after the run
+        signals.note("nothing written" + (f"; {output} keeps its previous results" if read_manifest(output) else ""))
         started = time.perf_counter()
         # The engine is one compiled call: there is no progress to report, only that it runs.
         with console.status(f"simulating {escape(loaded.scenario.name)} ({loaded.scenario.duration:g} s; "
                             "the first run compiles the engine, about 30 s)", spinner="dots"):
             try:
-                result = simulate(loaded.line.line, loaded.scenario)
+                result = simulate(loaded.line.line, loaded.scenario, max_memory=memory)
             except LineDefinitionError as error:
                 raise explain(error, loaded) from None
             except SimulationError as error:
                 if error.partial is not None:
-                    written = write_outputs(error.partial, output, csv=csv, plots=plots)
+                    written = write_outputs(error.partial, output, csv=csv, plots=plots, overwrite=overwrite)
                     fail(f"{file}: {error} (results up to the failure written to {written['table'].parent})")
                 raise
         elapsed = time.perf_counter() - started
-        written = write_outputs(result, output, csv=csv, plots=plots)
+        written = write_outputs(result, output, csv=csv, plots=plots, overwrite=overwrite)
         stats = result.statistics
         console.print(f"[green]done[/green]: {stats.steps} steps of {stats.dt:.3g} s in {stats.wall_time:.3g} s "
                       f"of engine time ({elapsed:.3g} s in all)")
@@ -452,12 +467,14 @@ def draw(
     """Draw the web path: to scale when rollers have positions, else a schematic."""
     with reported_errors():
         from .files.load import LoadedScenario
+        from .outputset import atomic_file
         from .plots import draw_line
 
         loaded = _read(file)
         loaded_line = loaded.line if isinstance(loaded, LoadedScenario) else loaded
-        output.parent.mkdir(parents=True, exist_ok=True)
-        path, to_scale = draw_line(loaded_line, output)
+        with atomic_file(output) as staged:
+            _, to_scale = draw_line(loaded_line, staged)
+        path = output
         note = "to scale" if to_scale else "schematic: the file has no roller positions, rollers drawn in a row"
         console.print(f"wrote {escape(str(path))} ({note})")
 
@@ -638,6 +655,8 @@ def audit_command(
     csv: Optional[Path] = typer.Option(None, "--csv", help="Write the full table (every column) to this CSV file."),
     as_json: bool = typer.Option(False, "--json", help="Print the audit as JSON (only JSON on stdout)."),
     plot: Optional[Path] = typer.Option(None, "--plot", help="Folder for the PNG plots (created if needed)."),
+    overwrite: bool = typer.Option(False, "--overwrite", help="Replace the plots of an earlier audit in the --plot folder."),
+    max_points: Optional[int] = typer.Option(None, "--max-points", help="Allow a --speed-range of more speeds (default 100,000)."),
 ) -> None:
     """Slip audit: traction capacity, drag, safety factor and critical speeds of every idler (docs/audit.md)."""
     with reported_errors():
@@ -646,6 +665,7 @@ def audit_command(
         from .audit import audit, audit_speed_range, plot_safety_against_speed, plot_safety_along_line
         from .elements import Dancer
         from .files.load import LoadedScenario
+        from .outputset import atomic_file, check_target, output_set
         from .units import FPM, to_si
 
         loaded = _read(file)
@@ -660,8 +680,10 @@ def audit_command(
         accelerations = [to_si(a, "acceleration", "--accel") for a in accel or []] or [0.0]
         options = dict(tension=tensions or None, accel=accelerations, applied_torques=_applied_torques(torque or []),
                        air=air)
+        if plot is not None:
+            check_target(plot, overwrite=overwrite)  # refuse now, not after the audit
         if speed_range is not None:
-            result = audit_speed_range(line, *_speed_range(speed_range), **options)
+            result = audit_speed_range(line, *_speed_range(speed_range), max_points=max_points, **options)
         else:
             speeds = [to_si(v, "speed", "--speed") for v in speed or []]
             if not speeds:
@@ -684,13 +706,10 @@ def audit_command(
                 console.print(escape("note: no roughness in the line file (web and rollers), so air entrainment was not "
                                      "assessed; give [web] roughness and roller roughness (docs/audit.md)"))
         if csv is not None:
-            csv.parent.mkdir(parents=True, exist_ok=True)
-            result.to_pandas().to_csv(csv, index=False)
+            with atomic_file(csv) as staged_csv:
+                result.to_pandas().to_csv(staged_csv, index=False)
             say.print(f"wrote {escape(str(csv))}")
         if plot is not None:
-            plot.mkdir(parents=True, exist_ok=True)
-            along = plot / "safety_along_line.png"
-            plot_safety_along_line(result, along)
             sweep = result
             if len({p.speed for p in result.points}) < 2:
                 # one speed given: sweep from rest to three times it for the speed plot
@@ -699,9 +718,12 @@ def audit_command(
                 sweep = audit(line, np.linspace(top / 20, 3 * top, 60), **{
                     **options, "tension": first.reference_tension if tensions else None,
                     "accel": first.acceleration})
-            against = plot / "safety_against_speed.png"
-            plot_safety_against_speed(sweep, against)
-            say.print(f"wrote {escape(str(along))} and {escape(str(against))}")
+            with output_set(plot, "audit", name=line.name, overwrite=overwrite) as staged:
+                along = staged.staging / "safety_along_line.png"
+                plot_safety_along_line(result, along)
+                against = staged.staging / "safety_against_speed.png"
+                plot_safety_against_speed(sweep, against)
+            say.print(f"wrote {escape(str(staged.final(along)))} and {escape(str(staged.final(against)))}")
 
 
 # -- experiments -------------------------------------------------------------------------
@@ -738,8 +760,10 @@ def spindown(
         else:
             _print_spindown(result, data)
         if plot is not None:
-            plot.parent.mkdir(parents=True, exist_ok=True)
-            plot_spindown(result, plot)
+            from .outputset import atomic_file
+
+            with atomic_file(plot) as staged:
+                plot_spindown(result, staged)
             _say(as_json).print(f"wrote {escape(str(plot))}")
 
 
@@ -861,6 +885,7 @@ def parasitic_command(
     dt: Optional[str] = typer.Option(None, "--dt", help="Fixed step (default: the engine's, half the stability limit; the file's dt is not used)."),
     output: Optional[Path] = typer.Option(None, "-o", "--output", help="Folder for parasitic_<model>.png, parasitic_table.csv, parasitic_traces.csv."),
     as_json: bool = typer.Option(False, "--json", help="Print the table and thresholds as JSON (only JSON on stdout)."),
+    overwrite: bool = typer.Option(False, "--overwrite", help="Replace the files of an earlier experiment in OUTPUT."),
 ) -> None:
     """Sweep hanging weights on a roller through the start-up, for each slip model (paper Figures 9-15)."""
     with reported_errors():
@@ -869,6 +894,10 @@ def parasitic_command(
         from .units import FPM, LBF, to_si
 
         line, scenario = load_scenario(file)
+        if output is not None:
+            from .outputset import check_target, output_set
+
+            check_target(output, overwrite=overwrite)  # refuse now, not after the runs
         weight_list = _quantity_list(weights, "force", "--weights") if weights else None
         model_list = [m.strip() for m in models.split(",") if m.strip()]
         sweep = P.parasitic_sweep(
@@ -878,9 +907,10 @@ def parasitic_command(
             dt=to_si(dt, "time", "--dt") if dt else None)
         say = _say(as_json)
         if output is not None:
-            plots = P.plot_sweep(sweep, output)
-            sweep.to_pandas().to_csv(output / "parasitic_table.csv", index=False)
-            P.write_traces(sweep, output / "parasitic_traces.csv")
+            with output_set(output, "experiment", name=f"parasitic {roller}", overwrite=overwrite) as staged:
+                plots = P.plot_sweep(sweep, staged.staging)
+                sweep.to_pandas().to_csv(staged.staging / "parasitic_table.csv", index=False)
+                P.write_traces(sweep, staged.staging / "parasitic_traces.csv")
             say.print(f"wrote {escape(str(output))}: {', '.join(p.name for p in plots)}, parasitic_table.csv, parasitic_traces.csv")
         if as_json:
             _print_json({"file": str(file), **sweep.to_dict()})

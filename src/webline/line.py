@@ -8,6 +8,7 @@ from typing import Sequence
 
 from .elements import ELEMENT_KINDS, Dancer, Rewind, Roller, Span, Unwind, Web
 from .errors import LineDefinitionError
+from .guards import check_line
 
 
 @dataclass(frozen=True)
@@ -81,6 +82,7 @@ class Line:
                 raise LineDefinitionError(
                     roller.name, "wrap", "is required on a roller with spans on both sides (0 < wrap < 2 pi)"
                 )
+        check_line(self)  # printable names, plausibility bounds (webline.guards)
 
     @property
     def rollers(self) -> tuple[Roller, ...]:

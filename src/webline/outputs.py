@@ -185,8 +185,13 @@ def summary(result: Result) -> dict[str, Any]:
     }
 
 
-def write_outputs(result: Result, folder: str | Path, *, csv: bool = False, plots: bool = True) -> dict[str, Path]:
-    """Write a run's results to ``folder`` (created if needed).
+def write_outputs(result: Result, folder: str | Path, *, csv: bool = False, plots: bool = True,
+                  overwrite: bool = False) -> dict[str, Path]:
+    """Write a run's results to ``folder`` (created if needed) as one output set.
+
+    The files are written under temporary names and put in place together with a
+    ``manifest.json`` naming them (:mod:`webline.outputset`): an interrupted write
+    leaves the folder as it was.
 
     Parameters
     ----------
@@ -197,28 +202,32 @@ def write_outputs(result: Result, folder: str | Path, *, csv: bool = False, plot
         Also write ``result.csv``.
     plots : bool
         Write the PNG plots.
+    overwrite : bool
+        Replace the set of an earlier run in ``folder`` (else refused).
 
     Returns
     -------
     dict of str to Path
         What was written, by short name.
     """
-    folder = Path(folder)
-    folder.mkdir(parents=True, exist_ok=True)
-    frame = result.to_pandas()
-    written: dict[str, Path] = {}
-    written["table"] = folder / "result.parquet"
-    frame.to_parquet(written["table"], index=False)
-    if csv:
-        written["csv"] = folder / "result.csv"
-        frame.to_csv(written["csv"], index=False)
-    written["summary"] = folder / "summary.json"
-    written["summary"].write_text(json.dumps(summary(result), indent=2) + "\n")
-    if plots:
-        from .plots import plot_result
+    from .outputset import output_set
 
-        written.update(plot_result(result, folder))
-    return written
+    frame = result.to_pandas()
+    staged_paths: dict[str, Path] = {}
+    with output_set(folder, "run", name=result.compiled.scenario.name, overwrite=overwrite) as staged:
+        stage = staged.staging
+        staged_paths["table"] = stage / "result.parquet"
+        frame.to_parquet(staged_paths["table"], index=False)
+        if csv:
+            staged_paths["csv"] = stage / "result.csv"
+            frame.to_csv(staged_paths["csv"], index=False)
+        staged_paths["summary"] = stage / "summary.json"
+        staged_paths["summary"].write_text(json.dumps(summary(result), indent=2) + "\n")
+        if plots:
+            from .plots import plot_result
+
+            staged_paths.update(plot_result(result, stage))
+    return {key: staged.files[path.name] for key, path in staged_paths.items() if path.name in staged.files}
 
 
 __all__ = ["SLIP_MODE_NAMES", "SUMMARY_FORMAT", "slip_rollers", "slip_summary", "slipping_rollers", "summary",

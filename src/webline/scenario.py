@@ -10,6 +10,7 @@ import difflib
 
 from .control import Controller
 from .errors import LineDefinitionError
+from .guards import check_scenario
 from .profile import SpeedProfile
 
 
@@ -194,3 +195,4 @@ class Scenario:
             raise LineDefinitionError(
                 "scenario", "stick_slip_torque", "must be 'tension' or 'sfdr'", self.stick_slip_torque
             )
+        check_scenario(self)  # plausibility bounds, output_interval <= duration (webline.guards)

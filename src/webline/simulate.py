@@ -9,6 +9,7 @@ import numpy as np
 
 from .compile import CompiledLine, compile_line
 from .errors import LineDefinitionError, SimulationError
+from .guards import check_run_size, run_memory
 from .kernel import layout as K
 from .kernel.integrate import integrate_rk4
 from .line import Line
@@ -88,7 +89,8 @@ def failure_message(compiled: CompiledLine, status: int, step: int, element_inde
     return f"simulation stopped at t = {t_fail:.6g} s at '{element}': {_FAILURES[status]}; {hint}"
 
 
-def simulate(line: Line, scenario: Scenario, *, check_stability: bool = True) -> Result:
+def simulate(line: Line, scenario: Scenario, *, check_stability: bool = True,
+             max_memory: float | None = None) -> Result:
     """Simulate ``scenario`` on ``line`` with the compiled fixed-step RK4 engine.
 
     Parameters
@@ -98,6 +100,9 @@ def simulate(line: Line, scenario: Scenario, *, check_stability: bool = True) ->
     check_stability : bool
         Estimate the stable step (used as the default dt, and to reject a given dt
         above the limit). Turn off only to study instability on purpose.
+    max_memory : float, optional
+        Largest memory the saved samples may take [bytes] (default
+        :data:`webline.guards.MAX_RUN_MEMORY`); a larger run is refused before it allocates.
 
     Returns
     -------
@@ -121,6 +126,8 @@ def simulate(line: Line, scenario: Scenario, *, check_stability: bool = True) ->
     n_steps, save_every = step_plan(scenario, dt)
     n_rows = n_steps // save_every + 2
     n_r, n_s, n_y = compiled.ri.shape[0], compiled.si.shape[0], compiled.y0.shape[0]
+    check_run_size(scenario, n_steps, save_every, dt, run_memory(1, n_y, n_r, n_s, K.N_RO, K.N_SO),
+                   max_memory=max_memory)
     out_t = np.zeros(n_rows)
     out_y = np.zeros((n_rows, n_y))
     out_roller = np.zeros((n_rows, n_r, K.N_RO))

@@ -28,6 +28,7 @@ from ..control import DancerTrim, IdealSpeed, SpeedLoop, TorqueControl
 from ..elements import BandBrake, Bearing, Dancer, DrivenRoller, Idler, Motor, Rewind, Span, Unwind, Web
 from ..errors import LineDefinitionError
 from ..geometry import SENSES, Circle, GeometryError, Layout, solve_layout
+from ..guards import check_line_file
 from ..line import Line
 from ..profile import SpeedProfile
 from ..scenario import STICK_SLIP_TORQUES, Scenario, TorqueDisturbance
@@ -281,6 +282,7 @@ def line_from_data(data: dict[str, Any], file: str | Path = "<input>", prefix: s
         elements.append(_element(table, raw, file, label, geometry))
         paths[table.name] = label
     name = top.name or (Path(file).stem if not prefix else "line")
+    paths.setdefault("web", at("web"))  # where a Line-level check of the web (webline.guards) points
     try:
         line = Line(web=web, elements=elements, name=name)
     except LineDefinitionError as error:
@@ -433,7 +435,9 @@ def scenario_from_data(
         line_path = base / reference
         if not line_path.is_file():
             raise FileFormatError(file, [("line", f"the line file {reference!r} was not found (looked for {line_path})")])
-        loaded_line = line_from_data(read_toml(line_path), line_path)
+        line_data = read_toml(line_path)
+        check_line_file(file, reference, line_path, line_data)  # not itself, not another scenario file
+        loaded_line = line_from_data(line_data, line_path)
     elif isinstance(reference, dict):
         loaded_line = line_from_data(reference, file, prefix="line")
     else:

@@ -26,6 +26,7 @@ def sweep_command(
     dask: Optional[str] = typer.Option(None, "--dask", help="Run on the Dask scheduler at this address."),
     dask_local: Optional[int] = typer.Option(None, "--dask-local", help="Start a Dask LocalCluster of N workers."),
     chunk_size: Optional[int] = typer.Option(None, "--chunk-size", help="Scenarios per chunk (default: the file's, else 16; ignored with --resume)."),
+    max_scenarios: Optional[int] = typer.Option(None, "--max-scenarios", help="Allow a sweep of more scenarios (default 1,000,000)."),
 ) -> None:
     """Run every scenario of a sweep file; key figures per chunk into OUTPUT (docs/sweeps.md)."""
     from ..cli import console, fail, reported_errors
@@ -41,7 +42,9 @@ def sweep_command(
             fail("give --dask ADDRESS or --dask-local N, not both")
         if resume and overwrite:
             fail("--resume keeps the finished chunks, --overwrite deletes them: give one")
-        plan = read_sweep(file)
+        from ..guards import MAX_SWEEP_SCENARIOS
+
+        plan = read_sweep(file, max_scenarios=max_scenarios or MAX_SWEEP_SCENARIOS)
         if chunk_size is not None:
             if chunk_size < 1:
                 fail(f"--chunk-size must be >= 1; got {chunk_size}")
@@ -91,7 +94,8 @@ def sweep_command(
             f"[green]done[/green]: {report.chunks_run} chunks run ({report.chunks_done_before} were done already), "
             f"{report.failed} failed scenarios, {report.wall_time:.3g} s, {rate / 1e6:.3g} million scenario-steps/s")
         if report.failed:
-            console.print("  failed scenarios are in the table with status = 'failed' and their message")
+            console.print("  failed scenarios are in the table with status = 'failed' and their message "
+                          "(a worker that died or a chunk that raised is named there)")
         console.print(f"  results in {escape(str(output))} (webline sweep-plot {escape(str(output))})")
 
 
@@ -114,8 +118,11 @@ def sweep_plot_command(
         frame = load_results(folder)
         if frame.empty:
             raise SweepStoreError(f"{folder}: no finished chunk yet")
-        path = sweep_plot(frame, manifest, output or Path(folder) / "sweep-plot.png", figure=figure, x=x, y=y,
-                          reduce=reduce)
+        from ..outputset import atomic_file
+
+        path = Path(output or Path(folder) / "sweep-plot.png")
+        with atomic_file(path) as staged:
+            sweep_plot(frame, manifest, staged, figure=figure, x=x, y=y, reduce=reduce)
         console.print(f"wrote {escape(str(path))} ({len(frame)} of {manifest['scenarios']} scenarios)")
 
 

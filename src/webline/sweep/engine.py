@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..compile import CompiledLine, compile_line
+from ..guards import check_run_size, run_memory
 from ..kernel import layout as K
 from ..line import Line
 from ..scenario import Scenario
@@ -43,6 +44,9 @@ def prepare(line: Line, scenario: Scenario) -> Prepared:
     compiled = compile_line(line, scenario)
     dt, max_dt = choose_step(compiled)
     n_steps, save_every = step_plan(scenario, dt)
+    # each worker thread holds one scenario's samples at a time (run_batch): the same guard as a run
+    check_run_size(scenario, n_steps, save_every, dt, run_memory(1, compiled.y0.shape[0], compiled.ri.shape[0],
+                                                                 compiled.si.shape[0], K.N_RO, K.N_SO))
     return Prepared(compiled, dt, n_steps, save_every, max_dt)
 
 

@@ -15,6 +15,13 @@ where or with what it runs):
   OpenMP threads do not survive a fork of a process that ran a ``prange`` kernel;
 - :class:`DaskExecutor`: a Dask distributed cluster (``pip install -e .[dask]``), at a
   scheduler address or a ``LocalCluster`` of N workers started here.
+
+Faults of the environment do not stop a sweep (docs/sweeps.md): a chunk whose worker
+process dies (killed, out of memory) or whose run raises is run once more; if it fails
+again its scenarios are stored as failed with the reason, and the sweep goes on. In
+the process pool a chunk retried after a worker death runs alone, so that a second
+death is surely its own. :meth:`terminate` stops every worker at once (an
+interrupted sweep), leaving no process behind.
 """
 
 from __future__ import annotations
@@ -22,6 +29,7 @@ from __future__ import annotations
 import math
 import multiprocessing
 import os
+import signal
 import time
 from dataclasses import dataclass, field
 from typing import Callable, Iterator
@@ -29,6 +37,7 @@ from typing import Callable, Iterator
 import numpy as np
 import pandas as pd
 
+from .. import signals
 from ..errors import WeblineError
 from ..kernel import layout as K
 from .batch import (
@@ -95,6 +104,22 @@ class ChunkOutput:
     steps: int = 0
 
 
+def failed_chunk(plan: SweepPlan, index: int, scenario_ids: list[int], reason: str) -> ChunkOutput:
+    """A chunk that could not be run: each of its scenarios failed, with the reason."""
+    rows = [{"scenario": s, **{c: plan.table[c][s] for c in plan.parameter_columns}, "status": "failed",
+             "message": reason, "end time [s]": math.nan, "steps": 0, "slip events [-]": 0,
+             **figure_row(plan, None, None)} for s in scenario_ids]
+    return ChunkOutput(index, rows)
+
+
+#: How often a chunk is run in all before its scenarios are recorded as failed.
+ATTEMPTS = 2
+
+
+def _raised(error: BaseException) -> str:
+    return f"{type(error).__name__}: {error}".rstrip(": ")
+
+
 def run_chunk(plan: SweepPlan, index: int, scenario_ids: list[int], threads: int | None = None) -> ChunkOutput:
     """Run the scenarios ``scenario_ids`` of ``plan`` (chunk ``index``) in the batched kernel."""
     from ..errors import SimulationError
@@ -155,15 +180,62 @@ class InlineExecutor:
 
     def map(self, plan: SweepPlan, chunks: list[tuple[int, list[int]]]) -> Iterator[ChunkOutput]:
         for index, ids in chunks:
-            yield run_chunk(plan, index, ids, self.threads)
+            for attempt in range(1, ATTEMPTS + 1):
+                try:
+                    yield run_chunk(plan, index, ids, self.threads)
+                    break
+                except Exception as error:  # a chunk that raises: retry, then record it
+                    if attempt == ATTEMPTS:
+                        yield failed_chunk(plan, index, ids, f"the chunk raised {_raised(error)} "
+                                                             f"({ATTEMPTS} attempts)")
 
     def close(self) -> None:
+        pass
+
+    def terminate(self) -> None:
         pass
 
 
 def _pool_context():
     methods = multiprocessing.get_all_start_methods()
     return multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
+
+
+def _worker_start() -> None:
+    """In each worker: Ctrl-C is the main process's to handle (it stops the workers), and a
+    worker whose parent dies is killed with it (Linux), so none runs on as an orphan."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    try:
+        import ctypes
+
+        ctypes.CDLL(None, use_errno=True).prctl(1, int(signal.SIGKILL))  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):  # pragma: no cover - not Linux
+        pass
+
+
+def _death(exitcode: int | None) -> str:
+    """How a worker process ended, in words."""
+    if exitcode is None:
+        return "the worker process died"
+    if exitcode < 0:
+        name = signal.Signals(-exitcode).name if -exitcode in signal.valid_signals() else str(-exitcode)
+        hint = " (often the out-of-memory killer)" if -exitcode == signal.SIGKILL else ""
+        return f"the worker process was killed by {name}{hint}"
+    return f"the worker process exited with status {exitcode}"
+
+
+def stop_helpers() -> None:
+    """Stop multiprocessing's forkserver and resource tracker, if this process started them."""
+    from multiprocessing import forkserver, resource_tracker
+
+    for helper in (getattr(forkserver, "_forkserver", None), getattr(resource_tracker, "_resource_tracker", None)):
+        stop = getattr(helper, "_stop", None)
+        if stop is not None:
+            try:
+                stop()
+            except (OSError, ChildProcessError, ValueError):  # already gone
+                pass
 
 
 class ProcessExecutor:
@@ -178,29 +250,89 @@ class ProcessExecutor:
     """
 
     def __init__(self, workers: int = 1, threads: int | None = None):
-        from concurrent.futures import ProcessPoolExecutor
-
         self.workers = max(1, int(workers))
         self.threads = threads or max(1, (os.cpu_count() or 1) // self.workers)
-        self.pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=_pool_context())
+        self.pool = self._new_pool()
         self.description = f"process pool ({self.workers} x {self.threads} threads)"
 
-    def map(self, plan: SweepPlan, chunks: list[tuple[int, list[int]]]) -> Iterator[ChunkOutput]:
-        from concurrent.futures import as_completed
+    def _new_pool(self):
+        from concurrent.futures import ProcessPoolExecutor
 
-        # keep at most two chunks per worker in flight, so a kill loses little work
+        return ProcessPoolExecutor(max_workers=self.workers, mp_context=_pool_context(), initializer=_worker_start)
+
+    def _processes(self) -> list:
+        return list((getattr(self.pool, "_processes", None) or {}).values())
+
+    def map(self, plan: SweepPlan, chunks: list[tuple[int, list[int]]]) -> Iterator[ChunkOutput]:
+        from concurrent.futures import FIRST_COMPLETED, wait
+        from concurrent.futures.process import BrokenProcessPool
+
+        # at most two chunks per worker in flight, so a kill loses little work; a chunk
+        # retried after a worker death runs alone ("suspects"), so that its own fault is told
+        # apart from a neighbour's
         pending = list(chunks)
-        running = set()
-        while pending or running:
-            while pending and len(running) < 2 * self.workers:
+        suspects: list[tuple[int, list[int]]] = []
+        attempts: dict[int, int] = {}
+        running: dict = {}
+        processes: list = []
+        while pending or suspects or running:
+            if suspects and not running:
+                index, ids = suspects.pop(0)
+                attempts[index] = attempts.get(index, 0) + 1
+                running[self.pool.submit(run_chunk, plan, index, ids, self.threads)] = (index, ids)
+            while not suspects and pending and len(running) < 2 * self.workers:
                 index, ids = pending.pop(0)
-                running.add(self.pool.submit(run_chunk, plan, index, ids, self.threads))
-            future = next(as_completed(running))
-            running.discard(future)
-            yield future.result()
+                attempts[index] = attempts.get(index, 0) + 1
+                running[self.pool.submit(run_chunk, plan, index, ids, self.threads)] = (index, ids)
+            processes = self._processes() or processes
+            done, _ = wait(list(running), return_when=FIRST_COMPLETED)
+            broken = []
+            for future in done:
+                index, ids = running.pop(future)
+                try:
+                    yield future.result()
+                except BrokenProcessPool:
+                    broken.append((index, ids))
+                except Exception as error:  # the chunk raised in the worker
+                    if attempts[index] < ATTEMPTS:
+                        pending.insert(0, (index, ids))
+                    else:
+                        yield failed_chunk(plan, index, ids, f"the chunk raised {_raised(error)} ({ATTEMPTS} attempts)")
+            if broken:
+                # every chunk in flight fails with the pool; the pool is replaced
+                for future, item in running.items():
+                    broken.append(item)
+                running.clear()
+                # the pool terminates its other workers (SIGTERM) when one dies: name the other death
+                dead = sorted((p.exitcode for p in processes if p.exitcode not in (None, 0)),
+                              key=lambda code: code == -signal.SIGTERM)
+                reason = _death(dead[0] if dead else None)
+                self.pool.shutdown(wait=False, cancel_futures=True)
+                self.pool = self._new_pool()
+                processes = []
+                for index, ids in sorted(broken):
+                    if attempts[index] < ATTEMPTS:
+                        suspects.append((index, ids))
+                    else:
+                        yield failed_chunk(plan, index, ids, f"{reason} while running this chunk, on each of "
+                                                             f"{ATTEMPTS} attempts")
 
     def close(self) -> None:
         self.pool.shutdown(wait=True, cancel_futures=True)
+
+    def terminate(self) -> None:
+        """Stop now: kill the workers (their chunks are lost, not stored), then the helpers."""
+        processes = self._processes()
+        for process in processes:
+            if process.is_alive():
+                process.terminate()
+        for process in processes:
+            process.join(timeout=2)
+            if process.is_alive():
+                process.kill()
+                process.join(timeout=2)
+        self.pool.shutdown(wait=False, cancel_futures=True)
+        stop_helpers()
 
 
 class DaskExecutor:
@@ -238,10 +370,32 @@ class DaskExecutor:
 
         # a fresh key per call (hash=False): releasing an earlier call's copy must not drop this one
         plan_future = self.client.scatter(plan, broadcast=True, hash=False)
-        futures = [self.client.submit(run_chunk, plan_future, index, ids, self.threads, pure=False)
-                   for index, ids in chunks]
-        for future in as_completed(futures):
-            yield future.result()
+        items = {}
+        for index, ids in chunks:
+            items[self.client.submit(run_chunk, plan_future, index, ids, self.threads, pure=False)] = (index, ids, 1)
+        self._futures = list(items)
+        queue = as_completed(list(items))
+        for future in queue:
+            index, ids, attempt = items.pop(future)
+            try:
+                yield future.result()
+            except Exception as error:  # raised, or the worker died (KilledWorker)
+                if attempt < ATTEMPTS:
+                    again = self.client.submit(run_chunk, plan_future, index, ids, self.threads, pure=False)
+                    items[again] = (index, ids, attempt + 1)
+                    self._futures.append(again)
+                    queue.add(again)
+                else:
+                    yield failed_chunk(plan, index, ids, f"the chunk failed on Dask: {_raised(error)} "
+                                                         f"({ATTEMPTS} attempts)")
+
+    def terminate(self) -> None:
+        """Stop now: cancel every chunk, close the client and a cluster started here."""
+        try:
+            self.client.cancel(getattr(self, "_futures", []), force=True)
+        except Exception:  # noqa: BLE001 - the cluster may be gone already
+            pass
+        self.close()
 
     def close(self) -> None:
         self.client.close()
@@ -250,6 +404,12 @@ class DaskExecutor:
 
 
 # -- the driver ---------------------------------------------------------------------
+
+def _stored(finished: int, total: int, folder) -> str:
+    """What an interrupted sweep keeps, for its last line."""
+    left = "; continue with --resume" if finished < total else ""
+    return f"{finished:,} of {total:,} scenarios stored in {folder}{left}"
+
 
 @dataclass
 class SweepReport:
@@ -302,6 +462,7 @@ def run_sweep(
     failed = 0
     steps = 0
     started = time.perf_counter()
+    signals.note(_stored(finished, plan.size, folder))
     try:
         for output in executor.map(plan, todo):
             frame = pd.DataFrame(output.rows)
@@ -311,8 +472,12 @@ def run_sweep(
             finished += len(output.rows)
             failed += int((frame["status"] == "failed").sum())
             steps += output.steps
+            signals.note(_stored(finished, plan.size, folder))
             if on_chunk is not None:
                 on_chunk(output, finished, plan.size)
+    except BaseException:  # interrupted (or a store error): stop every worker now, keep what is stored
+        executor.terminate()
+        raise
     finally:
         if own:
             executor.close()
@@ -321,6 +486,6 @@ def run_sweep(
 
 
 __all__ = [
-    "ChunkOutput", "DaskExecutor", "InlineExecutor", "ProcessExecutor", "SweepReport", "figure_columns",
-    "run_chunk", "run_sweep",
+    "ATTEMPTS", "ChunkOutput", "DaskExecutor", "InlineExecutor", "ProcessExecutor", "SweepReport", "failed_chunk",
+    "figure_columns", "run_chunk", "run_sweep", "stop_helpers",
 ]

@@ -34,6 +34,7 @@ from ..control import DancerTrim, IdealSpeed, SpeedLoop, TorqueControl
 from ..errors import LineDefinitionError
 from ..files.errors import FileFormatError, field_dimension, suggest
 from ..files.load import read_scenario, read_toml
+from ..guards import MAX_SWEEP_SCENARIOS, SWEEP_BYTES_PER_VALUE, SizeLimitError, check_count
 from ..files.schema import (
     CONTROLLER_TABLES, ELEMENT_TABLES, BearingTable, DisturbanceTable, MotorTable, ProfileTable,
     ScenarioFileTable, WebTable,
@@ -370,7 +371,19 @@ def _number(value: Any, file: str, where: str, *, minimum: int | None = None) ->
     return value
 
 
-def _axis(index: int, raw: Any, line, scenario, profile_fields, file: str) -> Axis:
+def _check_size(where: str, count: float, limit: int, file: str, *, coarser: str = "fewer values") -> None:
+    """Refuse a sweep (or one of its axes) of more than ``limit`` scenarios before building its table."""
+    try:
+        check_count("sweep", where, count, limit, what="scenarios",
+                    reduce=f"use {coarser} (a coarser grid) or fewer random samples, or split the sweep in parts",
+                    flag=f"--max-scenarios {int(min(count, 1e18)):d} (Python: read_sweep(..., max_scenarios=...))",
+                    bytes_each=SWEEP_BYTES_PER_VALUE * 4)
+    except SizeLimitError as error:
+        raise FileFormatError(file, [(where, error.expected)]) from None
+
+
+def _axis(index: int, raw: Any, line, scenario, profile_fields, file: str,
+          max_scenarios: int = MAX_SWEEP_SCENARIOS) -> Axis:
     if not isinstance(raw, dict):
         raise FileFormatError(file, [(f"parameter[{index}]", f"must be a table with a name; got {raw!r}")])
     name = raw.get("name")
@@ -420,6 +433,7 @@ def _axis(index: int, raw: Any, line, scenario, profile_fields, file: str) -> Ax
                 raise FileFormatError(file, [(f"{entry}.range.num", f"the range is empty: num must be >= 1; got {num}")])
             if num == 1 and start != stop:
                 raise FileFormatError(file, [(f"{entry}.range.num", "num = 1 takes start = stop; use num >= 2")])
+            _check_size(f"{entry}.range.num", num, max_scenarios, file)
             values = tuple(float(v) for v in np.linspace(start, stop, num))
         else:
             step = get("step")
@@ -428,7 +442,9 @@ def _axis(index: int, raw: Any, line, scenario, profile_fields, file: str) -> Ax
             if stop < start:
                 raise FileFormatError(file, [(f"{entry}.range", f"the range is empty: stop ({spec['stop']!r}) is "
                                               f"below start ({spec['start']!r})")])
-            count = int(math.floor((stop - start) / step * (1 + 1e-12) + 1e-9)) + 1
+            count_exact = math.floor((stop - start) / step * (1 + 1e-12) + 1e-9) + 1
+            _check_size(f"{entry}.range.step", count_exact, max_scenarios, file, coarser="a larger step")
+            count = int(count_exact)
             values = tuple(float(start + k * step) for k in range(count))
         return Axis(target, entry, "values", values)
     if form == "uniform":
@@ -526,8 +542,12 @@ def sample_table(axes: list[Axis], combine: str, samples: int, sampling: str, se
     return {"scenario": table["scenario"], **{a.target.column: table[a.target.column] for a in axes}}
 
 
-def read_sweep(path: str | Path) -> SweepPlan:
+def read_sweep(path: str | Path, *, max_scenarios: int = MAX_SWEEP_SCENARIOS) -> SweepPlan:
     """Read a sweep file (docs/sweeps.md) into a :class:`SweepPlan`.
+
+    ``max_scenarios`` (default :data:`webline.guards.MAX_SWEEP_SCENARIOS`) is the most
+    scenarios the file may define: a larger grid, range or sample count is refused
+    before its table is built.
 
     Raises
     ------
@@ -600,7 +620,8 @@ def read_sweep(path: str | Path) -> SweepPlan:
     if not isinstance(raw_axes, list) or not raw_axes:
         raise FileFormatError(file, [("parameter", "needs at least one [[parameter]] with a name and values, "
                                       "range, uniform or normal")])
-    axes = [_axis(k, raw, line, scenario, profile_fields, file) for k, raw in enumerate(raw_axes, start=1)]
+    axes = [_axis(k, raw, line, scenario, profile_fields, file, max_scenarios)
+            for k, raw in enumerate(raw_axes, start=1)]
     seen: dict[str, str] = {}
     for axis in axes:
         if axis.target.address in seen:
@@ -637,6 +658,10 @@ def read_sweep(path: str | Path) -> SweepPlan:
     if seed is not None:
         seed = _number(seed, file, "seed", minimum=0)
     chunk_size = _number(data.get("chunk_size", 16), file, "chunk_size", minimum=1)
+    grid_size = (min(len(a.values) for a in axes if not a.random) if combine == "zip" and any(not a.random for a in axes)
+                 else math.prod(len(a.values) for a in axes if not a.random))
+    _check_size("samples" if random_axes and grid_size * samples > max_scenarios >= grid_size else "parameter",
+                grid_size * samples, max_scenarios, file)
     table = sample_table(axes, combine, samples, sampling, seed)
     keep = _keep(data.get("keep"), line, file)
     for k, number in enumerate(keep.traces, start=1):

@@ -75,9 +75,17 @@ class SweepStore:
     # -- creating and opening -----------------------------------------------------
     def create(self, plan, *, overwrite: bool = False) -> dict:
         """Start a new sweep in the folder (refuses one that holds another sweep)."""
+        if self.folder.exists() and not self.folder.is_dir():
+            raise SweepStoreError(f"{self.folder}: is a file, not a folder; give a folder for the sweep")
+        if self.manifest_path.is_file() and json.loads(self.manifest_path.read_text() or "{}").get("format") != FORMAT:
+            raise SweepStoreError(f"{self.folder}: holds the results of 'webline run' (or another command), not a "
+                                  "sweep; give another folder")
         if self.manifest_path.exists() and not overwrite:
             raise SweepStoreError(f"{self.folder}: already holds a sweep; use --resume to finish it, or another "
                                   "folder")
+        from ..outputset import prepare_folder
+
+        prepare_folder(self.folder)  # a clear error for a folder that cannot be created or written
         (self.folder / "chunks").mkdir(parents=True, exist_ok=True)
         (self.folder / "traces").mkdir(parents=True, exist_ok=True)
         if overwrite:

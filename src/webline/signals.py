@@ -1,0 +1,120 @@
+"""SIGINT and SIGTERM: stop a command cleanly and say what was kept.
+
+Every ``webline`` command runs inside :func:`interrupts` (through
+``cli.reported_errors``): Ctrl-C (SIGINT) or ``kill`` (SIGTERM) raises
+:class:`Interrupted` in the main thread; the command's clean-up runs (a sweep stops its
+workers, a half-written output set is removed), and the command prints one line with
+what the disk holds, kept current by :func:`note` as the command goes ("nothing
+written", "1,200 of 2,000 scenarios stored; continue with --resume"), then exits with
+128 + the signal number (130 for SIGINT, 143 for SIGTERM), as a shell reports a
+process ended by that signal.
+
+The few renames that put a finished output set in place run under :func:`deferred`:
+a signal arriving then is acted on once the set is whole, so it never splits one.
+
+Python handles signals between bytecodes: while the compiled engine runs one call (a
+single run's integration, a sweep chunk inside a worker) the interrupt takes effect
+when that call returns. A sweep's main process only waits, so it reacts at once and
+stops its workers itself.
+"""
+
+from __future__ import annotations
+
+import signal
+import threading
+import time
+from contextlib import contextmanager
+from typing import Iterator
+
+#: The signals a command handles.
+HANDLED = (signal.SIGINT, signal.SIGTERM)
+
+_state: dict = {"defer": 0, "pending": None, "note": "nothing written", "started": None, "stopping": False}
+
+
+class Interrupted(KeyboardInterrupt):
+    """The command received SIGINT or SIGTERM (a KeyboardInterrupt, so ``except Exception`` lets it pass)."""
+
+    def __init__(self, signum: int):
+        self.signum = int(signum)
+        super().__init__(self.name)
+
+    @property
+    def name(self) -> str:
+        return signal.Signals(self.signum).name
+
+    @property
+    def exit_status(self) -> int:
+        """128 + the signal number: 130 for SIGINT, 143 for SIGTERM."""
+        return 128 + self.signum
+
+
+def note(text: str) -> None:
+    """Say what the disk holds now, for the line printed if the command is interrupted."""
+    _state["note"] = text
+
+
+def kept() -> str:
+    """The current :func:`note`."""
+    return _state["note"]
+
+
+def elapsed() -> float:
+    """Seconds since :func:`interrupts` was entered."""
+    started = _state["started"]
+    return 0.0 if started is None else time.monotonic() - started
+
+
+def _handler(signum, frame) -> None:
+    if _state["defer"]:
+        _state["pending"] = _state["pending"] or signum
+        return
+    if _state.get("stopping"):
+        return  # already stopping: a second Ctrl-C must not cut the clean-up short
+    _state["stopping"] = True
+    raise Interrupted(signum)
+
+
+@contextmanager
+def interrupts(first_note: str = "nothing written") -> Iterator[None]:
+    """Turn SIGINT and SIGTERM into :class:`Interrupted` for the duration (main thread only)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = {s: signal.getsignal(s) for s in HANDLED}
+    saved = dict(_state)
+    _state.update(defer=0, pending=None, note=first_note, started=time.monotonic(), stopping=False)
+    for s in HANDLED:
+        signal.signal(s, _handler)
+    try:
+        yield
+    except Interrupted as error:
+        error.message = message(error)  # while the note is still this command's
+        raise
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+        _state.update(saved)
+
+
+@contextmanager
+def deferred() -> Iterator[None]:
+    """Hold SIGINT and SIGTERM during a short critical section; raise the held one after it."""
+    _state["defer"] += 1
+    try:
+        yield
+    finally:
+        _state["defer"] -= 1
+        pending = _state["pending"]
+        if not _state["defer"] and pending is not None:
+            _state["pending"] = None
+            _state["stopping"] = True
+            raise Interrupted(pending)
+
+
+def message(error: Interrupted) -> str:
+    """The one line an interrupted command prints."""
+    return f"interrupted by {error.name} after {elapsed():.1f} s: {kept()}"
+
+
+__all__ = ["HANDLED", "Interrupted", "deferred", "elapsed", "interrupts", "kept", "message", "note"]
