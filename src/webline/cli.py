@@ -377,7 +377,7 @@ def run(
     duration: Optional[str] = typer.Option(None, help="Run for this long instead, e.g. '2 s'."),
     plots: bool = typer.Option(True, "--plots/--no-plots", help="Write the PNG plots."),
     overwrite: bool = typer.Option(False, "--overwrite", help="Replace the results of an earlier run in OUTPUT."),
-    max_memory: Optional[str] = typer.Option(None, "--max-memory", help="Allow the saved samples this much memory, e.g. '8 GB' (default 2 GiB)."),
+    max_memory: Optional[str] = typer.Option(None, "--max-memory", help="Allow the saved samples this much memory, e.g. '8 GB' (default 2 GB)."),
 ) -> None:
     """Simulate a scenario; write result.parquet, summary.json and plots to OUTPUT (one set, docs/outputs.md)."""
     with reported_errors():

@@ -32,7 +32,7 @@ from .errors import LineDefinitionError
 
 #: Largest memory a run's saved samples may take [bytes] unless allowed more. The saved
 #: arrays are copied once into the result table, so the run needs about twice this.
-MAX_RUN_MEMORY = 2 * 1024**3
+MAX_RUN_MEMORY = 2_000_000_000
 #: Most scenarios a sweep file may define unless allowed more (the parameter table is
 #: held in memory, about 100 bytes per scenario and parameter, and fingerprinted).
 MAX_SWEEP_SCENARIOS = 1_000_000
@@ -108,8 +108,7 @@ def check_run_size(scenario, n_steps: int, save_every: int, dt: float, per_row: 
         f"{per_row // 8:,} values each, about {human_bytes(need)} of memory, above the limit of "
         f"{human_bytes(limit)}: raise output_interval to {fitting:.3g} s or more (the default gives 2,000 "
         f"samples), or shorten the duration; to allow it, give --max-memory {human_bytes(2 * need).replace(' ', '')} "
-        "(Python: simulate(..., max_memory=...))",
-        scenario.output_interval if scenario.output_interval is not None else interval)
+        "(Python: simulate(..., max_memory=...))")
 
 
 def check_count(element: str, field_name: str, count: float, limit: int, *, what: str, reduce: str, flag: str,
@@ -120,7 +119,7 @@ def check_count(element: str, field_name: str, count: float, limit: int, *, what
     raise SizeLimitError(
         element, field_name,
         f"gives {count:,.0f} {what}, about {human_bytes(count * bytes_each)} of memory, above the limit of "
-        f"{limit:,}: {reduce}; to allow it, give {flag}", int(count) if count < 1e18 else count)
+        f"{limit:,}: {reduce}; to allow it, give {flag}")
 
 
 def check_audit_size(line, count: float, max_points: int | None = None) -> None:
@@ -208,7 +207,7 @@ def check_line(line) -> None:
     check_name("line", line.name)
     check_plausible("web", line.web)
     for element in line.elements:
-        check_name(element.kind if hasattr(element, "kind") else "element", element.name)
+        check_name(element.name, element.name)
         check_plausible(element.name, element)
 
 

@@ -1,8 +1,8 @@
 """Output sets: the files of one run (audit, experiment) put in place whole, or not at all.
 
 A command writes its files into a hidden staging folder inside the target folder
-(``OUT/.set.XXXXXXXX.tmp/``, a name from :mod:`webline.sweep.store`'s temporary-name
-helper, so it is on the same file system), then :func:`output_set` moves them into
+(``OUT/.set.XXXXXXXX.tmp/``, from :func:`temporary_name`, the helper the sweep store
+uses too, so it is on the same file system), then :func:`output_set` moves them into
 place (``os.replace``, atomic per file) and writes ``manifest.json`` last, naming the
 set's files. During those renames SIGINT and SIGTERM are held
 (:func:`webline.signals.deferred`), so an interrupt leaves either the previous set or
@@ -24,14 +24,13 @@ import json
 import os
 import shutil
 import time
+import uuid
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Iterator
 
 from . import signals
 from .errors import WeblineError
-from .sweep.store import FORMAT as SWEEP_FORMAT
-from .sweep.store import _atomic_write_bytes, _temporary
 
 MANIFEST = "manifest.json"
 FORMAT = "webline-outputs/1"
@@ -39,6 +38,23 @@ FORMAT = "webline-outputs/1"
 LEGACY_RUN_FILES = ("result.parquet", "result.csv", "summary.json", "speeds.png", "tensions.png", "dancer.png",
                     "currents.png", "slip_velocity.png", "slip_modes.png", "tension_ratio.png")
 _STAGING_GLOB = ".set.*.tmp"
+
+
+def temporary_name(path: Path) -> Path:
+    """A fresh hidden name beside ``path`` (``.NAME.XXXXXXXX.tmp``), on the same file system, so a
+    rename puts it in place atomically. The one temporary-name helper of webline: the sweep
+    store (:mod:`webline.sweep.store`) uses it too, and removes such names a killed run left."""
+    return path.with_name(f".{path.name}.{uuid.uuid4().hex[:8]}.tmp")
+
+
+def atomic_write_bytes(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` whole or not at all (temporary name, fsync, rename)."""
+    tmp = temporary_name(path)
+    with open(tmp, "wb") as handle:
+        handle.write(data)
+        handle.flush()
+        os.fsync(handle.fileno())
+    os.replace(tmp, path)
 
 
 class OutputFolderError(WeblineError, ValueError):
@@ -81,7 +97,7 @@ def read_manifest(folder: str | Path) -> dict | None:
 def _existing_set(folder: Path) -> tuple[str | None, list[str]]:
     """What the folder holds (a description, or None) and the files of that set."""
     manifest = read_manifest(folder)
-    if manifest is not None and manifest.get("format") == SWEEP_FORMAT:
+    if manifest is not None and str(manifest.get("format", "")).startswith("webline-sweep/"):
         return "sweep", []
     if manifest is not None and manifest.get("format") == FORMAT:
         name = f" '{manifest.get('name')}'" if manifest.get("name") else ""
@@ -142,7 +158,7 @@ def commit(folder: Path, staging: Path, kind: str, name: str = "") -> dict[str, 
                 (folder / stale).unlink(missing_ok=True)
         for file in files:
             os.replace(staging / file, folder / file)
-        _atomic_write_bytes(folder / MANIFEST, (json.dumps(manifest, indent=2) + "\n").encode())
+        atomic_write_bytes(folder / MANIFEST, (json.dumps(manifest, indent=2) + "\n").encode())
         shutil.rmtree(staging, ignore_errors=True)
         _fsync_folder(folder)
         signals.note(f"the {kind} set is complete in {folder}")
@@ -182,7 +198,7 @@ def output_set(folder: str | Path, kind: str, *, name: str = "", overwrite: bool
     """
     folder = check_target(folder, overwrite=overwrite, option=option)
     clean_staging(folder)
-    staged = StagedSet(folder, _temporary(folder / "set"))
+    staged = StagedSet(folder, temporary_name(folder / "set"))
     staged.staging.mkdir()
     try:
         yield staged
@@ -199,7 +215,7 @@ def atomic_file(path: str | Path) -> Iterator[Path]:
     prepare_folder(path.parent)
     if path.is_dir():
         raise OutputFolderError(f"{path}: is a folder; give a file name, e.g. {path / 'out.png'}")
-    staging = _temporary(path)
+    staging = temporary_name(path)
     staging.mkdir()
     try:
         yield staging / path.name
@@ -210,5 +226,5 @@ def atomic_file(path: str | Path) -> Iterator[Path]:
         shutil.rmtree(staging, ignore_errors=True)
 
 
-__all__ = ["FORMAT", "MANIFEST", "OutputFolderError", "StagedSet", "atomic_file", "check_target", "commit",
-           "output_set", "prepare_folder", "read_manifest"]
+__all__ = ["FORMAT", "MANIFEST", "OutputFolderError", "StagedSet", "atomic_file", "atomic_write_bytes", "check_target",
+           "commit", "output_set", "prepare_folder", "read_manifest", "temporary_name"]

@@ -117,6 +117,9 @@ def simulate(line: Line, scenario: Scenario, *, check_stability: bool = True,
         step to try, and ``error.partial`` holds the result up to the failure.
     """
     compiled = compile_line(line, scenario)
+    per_row = run_memory(1, compiled.y0.shape[0], compiled.ri.shape[0], compiled.si.shape[0], K.N_RO, K.N_SO)
+    if scenario.dt is not None:  # the size is known already: refuse before the stability estimate loads the engine
+        check_run_size(scenario, *step_plan(scenario, scenario.dt), scenario.dt, per_row, max_memory=max_memory)
     if check_stability:
         dt, max_dt = choose_step(compiled)
     else:
@@ -126,8 +129,7 @@ def simulate(line: Line, scenario: Scenario, *, check_stability: bool = True,
     n_steps, save_every = step_plan(scenario, dt)
     n_rows = n_steps // save_every + 2
     n_r, n_s, n_y = compiled.ri.shape[0], compiled.si.shape[0], compiled.y0.shape[0]
-    check_run_size(scenario, n_steps, save_every, dt, run_memory(1, n_y, n_r, n_s, K.N_RO, K.N_SO),
-                   max_memory=max_memory)
+    check_run_size(scenario, n_steps, save_every, dt, per_row, max_memory=max_memory)
     out_t = np.zeros(n_rows)
     out_y = np.zeros((n_rows, n_y))
     out_roller = np.zeros((n_rows, n_r, K.N_RO))

@@ -34,9 +34,7 @@ def sweep_command(
     with reported_errors():
         from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
-        from .runner import DaskExecutor, InlineExecutor, ProcessExecutor, run_sweep
         from .spec import read_sweep
-        from .store import SweepStore
 
         if dask is not None and dask_local is not None:
             fail("give --dask ADDRESS or --dask-local N, not both")
@@ -49,6 +47,10 @@ def sweep_command(
             if chunk_size < 1:
                 fail(f"--chunk-size must be >= 1; got {chunk_size}")
             plan.chunk_size = chunk_size
+        # imported after the size guards, which then fail before pandas and the engine are loaded
+        from .runner import DaskExecutor, InlineExecutor, ProcessExecutor, run_sweep
+        from .store import SweepStore
+
         if resume:
             manifest = SweepStore(output).manifest()
             plan.chunk_size = manifest["chunk_size"]  # the chunks are those of the first session

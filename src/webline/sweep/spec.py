@@ -371,19 +371,19 @@ def _number(value: Any, file: str, where: str, *, minimum: int | None = None) ->
     return value
 
 
-def _check_size(where: str, count: float, limit: int, file: str, *, coarser: str = "fewer values") -> None:
+def _check_size(where: str, count: float, limit: int, file: str, columns: int, *, coarser: str = "fewer values") -> None:
     """Refuse a sweep (or one of its axes) of more than ``limit`` scenarios before building its table."""
     try:
         check_count("sweep", where, count, limit, what="scenarios",
                     reduce=f"use {coarser} (a coarser grid) or fewer random samples, or split the sweep in parts",
                     flag=f"--max-scenarios {int(min(count, 1e18)):d} (Python: read_sweep(..., max_scenarios=...))",
-                    bytes_each=SWEEP_BYTES_PER_VALUE * 4)
+                    bytes_each=SWEEP_BYTES_PER_VALUE * columns)
     except SizeLimitError as error:
         raise FileFormatError(file, [(where, error.expected)]) from None
 
 
 def _axis(index: int, raw: Any, line, scenario, profile_fields, file: str,
-          max_scenarios: int = MAX_SWEEP_SCENARIOS) -> Axis:
+          max_scenarios: int = MAX_SWEEP_SCENARIOS, columns: int = 2) -> Axis:
     if not isinstance(raw, dict):
         raise FileFormatError(file, [(f"parameter[{index}]", f"must be a table with a name; got {raw!r}")])
     name = raw.get("name")
@@ -433,7 +433,7 @@ def _axis(index: int, raw: Any, line, scenario, profile_fields, file: str,
                 raise FileFormatError(file, [(f"{entry}.range.num", f"the range is empty: num must be >= 1; got {num}")])
             if num == 1 and start != stop:
                 raise FileFormatError(file, [(f"{entry}.range.num", "num = 1 takes start = stop; use num >= 2")])
-            _check_size(f"{entry}.range.num", num, max_scenarios, file)
+            _check_size(f"{entry}.range.num", num, max_scenarios, file, columns)
             values = tuple(float(v) for v in np.linspace(start, stop, num))
         else:
             step = get("step")
@@ -443,7 +443,7 @@ def _axis(index: int, raw: Any, line, scenario, profile_fields, file: str,
                 raise FileFormatError(file, [(f"{entry}.range", f"the range is empty: stop ({spec['stop']!r}) is "
                                               f"below start ({spec['start']!r})")])
             count_exact = math.floor((stop - start) / step * (1 + 1e-12) + 1e-9) + 1
-            _check_size(f"{entry}.range.step", count_exact, max_scenarios, file, coarser="a larger step")
+            _check_size(f"{entry}.range.step", count_exact, max_scenarios, file, columns, coarser="a larger step")
             count = int(count_exact)
             values = tuple(float(start + k * step) for k in range(count))
         return Axis(target, entry, "values", values)
@@ -620,7 +620,8 @@ def read_sweep(path: str | Path, *, max_scenarios: int = MAX_SWEEP_SCENARIOS) ->
     if not isinstance(raw_axes, list) or not raw_axes:
         raise FileFormatError(file, [("parameter", "needs at least one [[parameter]] with a name and values, "
                                       "range, uniform or normal")])
-    axes = [_axis(k, raw, line, scenario, profile_fields, file, max_scenarios)
+    columns = len(raw_axes) + 1  # the parameters and the scenario number
+    axes = [_axis(k, raw, line, scenario, profile_fields, file, max_scenarios, columns)
             for k, raw in enumerate(raw_axes, start=1)]
     seen: dict[str, str] = {}
     for axis in axes:
@@ -661,7 +662,7 @@ def read_sweep(path: str | Path, *, max_scenarios: int = MAX_SWEEP_SCENARIOS) ->
     grid_size = (min(len(a.values) for a in axes if not a.random) if combine == "zip" and any(not a.random for a in axes)
                  else math.prod(len(a.values) for a in axes if not a.random))
     _check_size("samples" if random_axes and grid_size * samples > max_scenarios >= grid_size else "parameter",
-                grid_size * samples, max_scenarios, file)
+                grid_size * samples, max_scenarios, file, columns)
     table = sample_table(axes, combine, samples, sampling, seed)
     keep = _keep(data.get("keep"), line, file)
     for k, number in enumerate(keep.traces, start=1):

@@ -19,32 +19,20 @@ from __future__ import annotations
 import json
 import os
 import time
-import uuid
 from pathlib import Path
 
 import pandas as pd
 
 from ..errors import WeblineError
+from ..outputset import atomic_write_bytes as _atomic_write_bytes
+from ..outputset import prepare_folder
+from ..outputset import temporary_name as _temporary
 
 FORMAT = "webline-sweep/1"
 
 
 class SweepStoreError(WeblineError, ValueError):
     """A sweep folder cannot be used as asked (exists already, belongs to another sweep, ...)."""
-
-
-def _temporary(path: Path) -> Path:
-    """A fresh hidden name beside ``path`` (``.NAME.XXXXXXXX.tmp``, what clean_temporaries removes)."""
-    return path.with_name(f".{path.name}.{uuid.uuid4().hex[:8]}.tmp")
-
-
-def _atomic_write_bytes(path: Path, data: bytes) -> None:
-    tmp = _temporary(path)
-    with open(tmp, "wb") as handle:
-        handle.write(data)
-        handle.flush()
-        os.fsync(handle.fileno())
-    os.replace(tmp, path)
 
 
 def atomic_parquet(frame: pd.DataFrame, path: Path) -> None:
@@ -83,8 +71,6 @@ class SweepStore:
         if self.manifest_path.exists() and not overwrite:
             raise SweepStoreError(f"{self.folder}: already holds a sweep; use --resume to finish it, or another "
                                   "folder")
-        from ..outputset import prepare_folder
-
         prepare_folder(self.folder)  # a clear error for a folder that cannot be created or written
         (self.folder / "chunks").mkdir(parents=True, exist_ok=True)
         (self.folder / "traces").mkdir(parents=True, exist_ok=True)
