@@ -226,16 +226,17 @@ def _death(exitcode: int | None) -> str:
 
 
 def stop_helpers() -> None:
-    """Stop multiprocessing's forkserver and resource tracker, if this process started them."""
-    from multiprocessing import forkserver, resource_tracker
+    """Stop multiprocessing's forkserver, if this process started one. (The resource tracker
+    is left to end with this process: stopping it while the pool's queues still exist would
+    report their semaphores as leaked.)"""
+    from multiprocessing import forkserver
 
-    for helper in (getattr(forkserver, "_forkserver", None), getattr(resource_tracker, "_resource_tracker", None)):
-        stop = getattr(helper, "_stop", None)
-        if stop is not None:
-            try:
-                stop()
-            except (OSError, ChildProcessError, ValueError):  # already gone
-                pass
+    stop = getattr(getattr(forkserver, "_forkserver", None), "_stop", None)
+    if stop is not None:
+        try:
+            stop()
+        except (OSError, ChildProcessError, ValueError):  # already gone
+            pass
 
 
 class ProcessExecutor:
