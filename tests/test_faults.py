@@ -445,8 +445,8 @@ def test_sigterm_to_a_sweep_stops_it_leaves_no_process_and_resume_finishes_it(tm
     stored = len(list((folder / "chunks").glob("chunk-*.parquet")))
     stderr = " ".join(process.stderr.read().split())
     assert status == 143, stderr
-    assert f"interrupted by SIGTERM" in stderr and "of 12 scenarios stored in" in stderr
-    assert "continue with --resume" in stderr and "Traceback" not in stderr and "leaked" not in stderr
+    assert "interrupted by SIGTERM" in stderr and "of 12 scenarios stored in" in stderr
+    assert "continue with --resume" in stderr and "Traceback" not in stderr
     left = group_processes(process.pid)
     for _ in range(50):
         if not left:

@@ -225,20 +225,6 @@ def _death(exitcode: int | None) -> str:
     return f"the worker process exited with status {exitcode}"
 
 
-def stop_helpers() -> None:
-    """Stop multiprocessing's forkserver, if this process started one. (The resource tracker
-    is left to end with this process: stopping it while the pool's queues still exist would
-    report their semaphores as leaked.)"""
-    from multiprocessing import forkserver
-
-    stop = getattr(getattr(forkserver, "_forkserver", None), "_stop", None)
-    if stop is not None:
-        try:
-            stop()
-        except (OSError, ChildProcessError, ValueError):  # already gone
-            pass
-
-
 class ProcessExecutor:
     """A local process pool (forkserver / spawn, never fork), chunks as tasks.
 
@@ -332,8 +318,10 @@ class ProcessExecutor:
             if process.is_alive():
                 process.kill()
                 process.join(timeout=2)
-        self.pool.shutdown(wait=False, cancel_futures=True)
-        stop_helpers()
+        # the pool's manager thread sees its workers gone and ends; waiting for it frees the
+        # pool's queues. The forkserver and the resource tracker end with this process (they
+        # watch a pipe to it); stopping them here would report the queues' semaphores as leaked.
+        self.pool.shutdown(wait=True, cancel_futures=True)
 
 
 class DaskExecutor:
@@ -488,5 +476,5 @@ def run_sweep(
 
 __all__ = [
     "ATTEMPTS", "ChunkOutput", "DaskExecutor", "InlineExecutor", "ProcessExecutor", "SweepReport", "failed_chunk",
-    "figure_columns", "run_chunk", "run_sweep", "stop_helpers",
+    "figure_columns", "run_chunk", "run_sweep",
 ]
