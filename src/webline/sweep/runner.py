@@ -457,11 +457,12 @@ def run_sweep(
             frame = pd.DataFrame(output.rows)
             frame["chunk"] = output.index
             frame["session"] = session
-            store.write_chunk(output.index, frame, output.traces)
-            finished += len(output.rows)
+            with signals.deferred():  # a computed chunk is stored whole before an interrupt acts
+                store.write_chunk(output.index, frame, output.traces)
+                finished += len(output.rows)
+                signals.note(_stored(finished, plan.size, folder))
             failed += int((frame["status"] == "failed").sum())
             steps += output.steps
-            signals.note(_stored(finished, plan.size, folder))
             if on_chunk is not None:
                 on_chunk(output, finished, plan.size)
     except BaseException:  # interrupted (or a store error): stop every worker now, keep what is stored

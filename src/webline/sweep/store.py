@@ -38,10 +38,14 @@ class SweepStoreError(WeblineError, ValueError):
 def atomic_parquet(frame: pd.DataFrame, path: Path) -> None:
     """Write ``frame`` to ``path`` as Parquet, atomically (temporary name, then rename)."""
     tmp = _temporary(path)
-    frame.to_parquet(tmp, index=False)
-    with open(tmp, "rb") as handle:
-        os.fsync(handle.fileno())
-    os.replace(tmp, path)
+    try:
+        frame.to_parquet(tmp, index=False)
+        with open(tmp, "rb") as handle:
+            os.fsync(handle.fileno())
+        os.replace(tmp, path)
+    except BaseException:  # interrupted or failed: leave no temporary behind
+        tmp.unlink(missing_ok=True)
+        raise
 
 
 class SweepStore:
