@@ -27,11 +27,11 @@ OVERLOAD = '\n[[disturbance]]\nelement = "idler 2"\ntorque = "-2 N m"\nstart = "
 LIGHT_LOAD = OVERLOAD.replace('"-2 N m"', '"-0.5 N m"')
 
 
-def run(folder, scenario: str):
+def run(folder, scenario: str, *options: str):
     """`webline run run.toml -o out` on SLIP_LINE and ``scenario``; (CLI result, out folder, run.toml)."""
     _, path = write_case(folder, SLIP_LINE, scenario)
     out = folder / "out"
-    result = CliRunner().invoke(app, ["run", str(path), "-o", str(out)], catch_exceptions=False)
+    result = CliRunner().invoke(app, ["run", str(path), "-o", str(out), *options], catch_exceptions=False)
     return result, out, path
 
 
@@ -93,11 +93,11 @@ def test_terminal_summary_mentions_the_slip(slipping):
 
 def test_run_without_slip_writes_no_slip_plots(tmp_path):
     """With the stick/slip model but a load the idler can carry: no slip plots (and none left over
-    from an earlier slipping run into the same folder), an empty events table, and the terminal says
-    no roller slipped."""
+    from an earlier slipping run whose set it replaces, --overwrite), an empty events table, and the
+    terminal says no roller slipped."""
     result, out, _ = run(tmp_path, STICK_SLIP + OVERLOAD)
     assert all((out / name).is_file() for name in SLIP_PLOTS)
-    result, out, _ = run(tmp_path, STICK_SLIP + LIGHT_LOAD)
+    result, out, _ = run(tmp_path, STICK_SLIP + LIGHT_LOAD, "--overwrite")
     assert result.exit_code == 0, result.output
     assert not any((out / name).exists() for name in SLIP_PLOTS)
     assert (out / "speeds.png").is_file()

@@ -252,8 +252,9 @@ def test_a_signal_during_the_renames_waits_until_the_set_is_whole():
         assert finished and caught.value.exit_status == 143
 
 
-def test_an_interrupt_while_writing_keeps_the_previous_set_byte_for_byte(tmp_path, monkeypatch):
-    """SIGTERM delivered while the plots of a second run are drawn (in-process, through the command)."""
+@pytest.mark.parametrize("signum, status", [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
+def test_an_interrupt_while_writing_keeps_the_previous_set_byte_for_byte(tmp_path, monkeypatch, signum, status):
+    """A signal delivered while the plots of a second run are drawn (in-process, through the command)."""
     scenario = copy_scenario(tmp_path)
     out = tmp_path / "out"
     first = CliRunner().invoke(app, ["run", str(scenario), "-o", str(out), "--duration", "0.05 s", "--no-plots"])
@@ -263,14 +264,14 @@ def test_an_interrupt_while_writing_keeps_the_previous_set_byte_for_byte(tmp_pat
     import webline.plots
 
     def plot_then_interrupted(result, folder):
-        os.kill(os.getpid(), signal.SIGTERM)
+        os.kill(os.getpid(), signum)
         time.sleep(0.05)
         raise AssertionError("the signal should have stopped the command")
 
     monkeypatch.setattr(webline.plots, "plot_result", plot_then_interrupted)
     second = CliRunner().invoke(app, ["run", str(scenario), "-o", str(out), "--duration", "0.1 s", "--overwrite"])
-    assert second.exit_code == 143, second.output
-    assert "interrupted by SIGTERM" in second.output
+    assert second.exit_code == status, second.output
+    assert f"interrupted by {signal.Signals(signum).name}" in second.output
     assert f"nothing written; {out} keeps its previous results" in " ".join(second.output.split())
     assert digest(out) == before
     assert not list(out.glob(".*"))  # no staging folder left
@@ -471,3 +472,25 @@ def test_the_same_sweep_twice_gives_bit_identical_chunk_files(tmp_path):
         assert result.exit_code == 0, result.output
     assert digest(tmp_path / "a" / "chunks") == digest(tmp_path / "b" / "chunks")
     assert digest(tmp_path / "a" / "chunks")  # not vacuous: there are chunk files
+
+
+@pytest.mark.slow
+def test_on_dask_a_chunk_that_raises_is_retried_once_then_recorded_failed(tmp_path):
+    pytest.importorskip("dask.distributed")
+    from webline.sweep import load_results
+    from webline.sweep.runner import DaskExecutor, run_sweep
+
+    once, always = tmp_path / "once", tmp_path / "always"
+    once.mkdir()
+    always.mkdir()
+    dask = DaskExecutor(local_workers=1, threads=1)
+    try:
+        run_sweep(faulty(once, "raise", times=1), once / "out", executor=dask)
+        run_sweep(faulty(always, "raise", times=99), always / "out", executor=dask)
+    finally:
+        dask.close()
+    assert (load_results(once / "out")["status"] == "finished").all()
+    assert (once / "ledger").read_text() == "1"
+    frame = load_results(always / "out").set_index("scenario")
+    assert frame.loc[2, "message"] == "the chunk failed on Dask: RuntimeError: injected fault (2 attempts)"
+    assert (frame.drop(index=2)["status"] == "finished").all()

@@ -308,7 +308,7 @@ class ProcessExecutor:
         self.pool.shutdown(wait=True, cancel_futures=True)
 
     def terminate(self) -> None:
-        """Stop now: kill the workers (their chunks are lost, not stored), then the helpers."""
+        """Stop now: kill the workers (their chunks in flight are lost, not stored) and shut the pool down."""
         processes = self._processes()
         for process in processes:
             if process.is_alive():
@@ -466,7 +466,7 @@ def run_sweep(
             if on_chunk is not None:
                 on_chunk(output, finished, plan.size)
     except BaseException:  # interrupted (or a store error): stop every worker now, keep what is stored
-        executor.terminate()
+        getattr(executor, "terminate", executor.close)()
         raise
     finally:
         if own:
