@@ -156,6 +156,9 @@ def reported_errors():
         message = f"{error.filename}: is a folder, not a file"
     except OSError as error:
         message = f"{error.filename or ''}: {error.strerror or error}"
+    except MemoryError:  # a fault of the environment, not a bug: the size guards (webline.guards) let it through
+        message = ("out of memory: the machine could not give this command the memory it needs; make it smaller "
+                   "(a larger output_interval, a shorter duration, a coarser sweep grid) or free memory")
     except Exception as error:  # a bug: say so, without a wall of traceback
         if os.environ.get("WEBLINE_DEBUG"):
             raise

@@ -628,6 +628,13 @@ def read_sweep(path: str | Path, *, max_scenarios: int = MAX_SWEEP_SCENARIOS) ->
         if axis.target.address in seen:
             raise FileFormatError(file, [(axis.entry, f"is already swept by {seen[axis.target.address]}")])
         seen[axis.target.address] = axis.entry
+    # the size, before the values are checked one by one (that takes milliseconds each)
+    grid = [len(a.values) for a in axes if not a.random]
+    grid_size = min(grid) if data.get("combine") == "zip" and grid else math.prod(grid)
+    draws = data.get("samples", 1) if any(a.random for a in axes) else 1
+    draws = draws if isinstance(draws, int) and not isinstance(draws, bool) and draws > 0 else 1
+    _check_size("samples" if grid_size * draws > max_scenarios >= grid_size else "parameter",
+                grid_size * draws, max_scenarios, file, columns)
     # each listed value must make a valid line and scenario on its own (ranges, units)
     for axis in axes:
         for k, value in enumerate(axis.values, start=1):
@@ -659,10 +666,6 @@ def read_sweep(path: str | Path, *, max_scenarios: int = MAX_SWEEP_SCENARIOS) ->
     if seed is not None:
         seed = _number(seed, file, "seed", minimum=0)
     chunk_size = _number(data.get("chunk_size", 16), file, "chunk_size", minimum=1)
-    grid_size = (min(len(a.values) for a in axes if not a.random) if combine == "zip" and any(not a.random for a in axes)
-                 else math.prod(len(a.values) for a in axes if not a.random))
-    _check_size("samples" if random_axes and grid_size * samples > max_scenarios >= grid_size else "parameter",
-                grid_size * samples, max_scenarios, file, columns)
     table = sample_table(axes, combine, samples, sampling, seed)
     keep = _keep(data.get("keep"), line, file)
     for k, number in enumerate(keep.traces, start=1):
