@@ -208,6 +208,18 @@ def test_an_audit_over_a_trillion_speeds_is_refused(tmp_path):
                                               "100 fpm:400 fpm:50", "--max-points", "3")
 
 
+def test_running_out_of_memory_is_reported_as_such_not_as_a_bug(tmp_path, monkeypatch):
+    engine = sys.modules["webline.simulate"]  # the module (the package's ``simulate`` is the function)
+
+    def no_memory(*args, **kwargs):
+        raise MemoryError()
+
+    monkeypatch.setattr(engine, "simulate", no_memory)
+    message = error_of("run", copy_scenario(tmp_path), "-o", tmp_path / "out")
+    assert "out of memory: the machine could not give this command the memory it needs" in message
+    assert "bug" not in message
+
+
 # -- output sets ---------------------------------------------------------------------------
 
 @pytest.fixture(scope="module")
@@ -427,12 +439,15 @@ def group_processes(group: int) -> list[str]:
 
 
 @pytest.mark.slow
-def test_sigterm_to_a_sweep_stops_it_leaves_no_process_and_resume_finishes_it(tmp_path):
+@pytest.mark.parametrize("executor", [[], ["--dask-local", "1"]], ids=["process pool", "dask"])
+def test_sigterm_to_a_sweep_stops_it_leaves_no_process_and_resume_finishes_it(tmp_path, executor):
     from webline.sweep import SweepStore, load_results
 
+    if executor:
+        pytest.importorskip("dask.distributed")
     sweep = write_sweep(tmp_path, edit(TINY, 'values = [0.10, 0.30]', 'values = [0.10, 0.15, 0.20, 0.25, 0.30, 0.35]'))
     folder = tmp_path / "out"
-    process = subprocess.Popen([str(WEBLINE), "sweep", str(sweep), "-o", str(folder)], env=command_env(),
+    process = subprocess.Popen([str(WEBLINE), "sweep", str(sweep), "-o", str(folder), *executor], env=command_env(),
                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True)
     deadline = time.monotonic() + 300
     while time.monotonic() < deadline and process.poll() is None:
@@ -440,7 +455,7 @@ def test_sigterm_to_a_sweep_stops_it_leaves_no_process_and_resume_finishes_it(tm
             break
         time.sleep(0.01)
     assert process.poll() is None, f"the sweep ended before it could be stopped: {process.stderr.read()}"
-    assert len(group_processes(process.pid)) >= 3  # the command, the forkserver and a worker at least
+    assert len(group_processes(process.pid)) >= 3  # the command, a worker and a helper (forkserver, tracker) at least
     process.send_signal(signal.SIGTERM)  # to the command only, as `kill PID` does
     status = process.wait(timeout=60)
     stored = len(list((folder / "chunks").glob("chunk-*.parquet")))

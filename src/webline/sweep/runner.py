@@ -379,11 +379,22 @@ class DaskExecutor:
                                                          f"({ATTEMPTS} attempts)")
 
     def terminate(self) -> None:
-        """Stop now: cancel every chunk, close the client and a cluster started here."""
+        """Stop now: cancel every chunk, kill the workers of a cluster started here, close it and the client.
+
+        A worker busy in the engine cannot answer a polite close (the compiled call holds
+        its interpreter), so the local workers are killed first, as the process pool's are."""
         try:
             self.client.cancel(getattr(self, "_futures", []), force=True)
         except Exception:  # noqa: BLE001 - the cluster may be gone already
             pass
+        if self.cluster is not None:
+            for nanny in list(getattr(self.cluster, "workers", {}).values()):
+                pid = getattr(getattr(nanny, "process", None), "pid", None)
+                if pid:
+                    try:
+                        os.kill(pid, signal.SIGKILL)
+                    except OSError:  # already gone
+                        pass
         self.close()
 
     def close(self) -> None:
