@@ -129,6 +129,7 @@ def fail(message: str) -> None:
 def reported_errors():
     """Turn every expected failure into one red line on stderr and exit status 1."""
     import tomllib
+    from concurrent.futures.process import BrokenProcessPool
 
     from pydantic import ValidationError
 
@@ -156,6 +157,9 @@ def reported_errors():
         message = f"{error.filename}: is a folder, not a file"
     except OSError as error:
         message = f"{error.filename or ''}: {error.strerror or error}"
+    except BrokenProcessPool as error:  # a worker died where the sweep could not retry it (webline.sweep.runner)
+        message = (f"a worker process died ({error}); the finished chunks are stored: continue with --resume, "
+                   "and check the machine's memory (the out-of-memory killer is the usual cause)")
     except MemoryError:  # a fault of the environment, not a bug: the size guards (webline.guards) let it through
         message = ("out of memory: the machine could not give this command the memory it needs; make it smaller "
                    "(a larger output_interval, a shorter duration, a coarser sweep grid) or free memory")
