@@ -97,7 +97,8 @@ def test_compiled_kernels_are_reused_between_commands(tmp_path):
     _, scenario = write_case(tmp_path)
     home = tmp_path / "home"
     home.mkdir()
-    command = [str(WEBLINE), "run", str(scenario), "-o", str(tmp_path / "out")]
+    # --overwrite: each run replaces the previous one's output set (docs/outputs.md)
+    command = [str(WEBLINE), "run", str(scenario), "-o", str(tmp_path / "out"), "--overwrite"]
     first = subprocess.run(command, env=user_env(home), capture_output=True, text=True, timeout=600)
     assert first.returncode == 0, first.stderr
     cache = home / ".cache" / "webline" / "numba"

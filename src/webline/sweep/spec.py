@@ -34,11 +34,11 @@ from ..control import DancerTrim, IdealSpeed, SpeedLoop, TorqueControl
 from ..errors import LineDefinitionError
 from ..files.errors import FileFormatError, field_dimension, suggest
 from ..files.load import read_scenario, read_toml
-from ..guards import MAX_SWEEP_SCENARIOS, SWEEP_BYTES_PER_VALUE, SizeLimitError, check_count
 from ..files.schema import (
     CONTROLLER_TABLES, ELEMENT_TABLES, BearingTable, DisturbanceTable, MotorTable, ProfileTable,
     ScenarioFileTable, WebTable,
 )
+from ..guards import MAX_SWEEP_SCENARIOS, SWEEP_BYTES_PER_VALUE, SizeLimitError, check_count
 from ..line import Line
 from ..profile import SpeedProfile
 from ..scenario import SLIP_MODELS, STICK_SLIP_TORQUES, Scenario, TorqueDisturbance
