@@ -38,6 +38,7 @@ from ..files.schema import (
     CONTROLLER_TABLES, ELEMENT_TABLES, BearingTable, DisturbanceTable, MotorTable, ProfileTable,
     ScenarioFileTable, WebTable,
 )
+from ..guards import MAX_SWEEP_SCENARIOS, SWEEP_BYTES_PER_VALUE, SizeLimitError, check_count
 from ..line import Line
 from ..profile import SpeedProfile
 from ..scenario import SLIP_MODELS, STICK_SLIP_TORQUES, Scenario, TorqueDisturbance
@@ -370,7 +371,19 @@ def _number(value: Any, file: str, where: str, *, minimum: int | None = None) ->
     return value
 
 
-def _axis(index: int, raw: Any, line, scenario, profile_fields, file: str) -> Axis:
+def _check_size(where: str, count: float, limit: int, file: str, columns: int, *, coarser: str = "fewer values") -> None:
+    """Refuse a sweep (or one of its axes) of more than ``limit`` scenarios before building its table."""
+    try:
+        check_count("sweep", where, count, limit, what="scenarios",
+                    reduce=f"use {coarser} (a coarser grid) or fewer random samples, or split the sweep in parts",
+                    flag=f"--max-scenarios {int(min(count, 1e18)):d} (Python: read_sweep(..., max_scenarios=...))",
+                    bytes_each=SWEEP_BYTES_PER_VALUE * columns)
+    except SizeLimitError as error:
+        raise FileFormatError(file, [(where, error.expected)]) from None
+
+
+def _axis(index: int, raw: Any, line, scenario, profile_fields, file: str,
+          max_scenarios: int = MAX_SWEEP_SCENARIOS, columns: int = 2) -> Axis:
     if not isinstance(raw, dict):
         raise FileFormatError(file, [(f"parameter[{index}]", f"must be a table with a name; got {raw!r}")])
     name = raw.get("name")
@@ -420,6 +433,7 @@ def _axis(index: int, raw: Any, line, scenario, profile_fields, file: str) -> Ax
                 raise FileFormatError(file, [(f"{entry}.range.num", f"the range is empty: num must be >= 1; got {num}")])
             if num == 1 and start != stop:
                 raise FileFormatError(file, [(f"{entry}.range.num", "num = 1 takes start = stop; use num >= 2")])
+            _check_size(f"{entry}.range.num", num, max_scenarios, file, columns)
             values = tuple(float(v) for v in np.linspace(start, stop, num))
         else:
             step = get("step")
@@ -428,7 +442,9 @@ def _axis(index: int, raw: Any, line, scenario, profile_fields, file: str) -> Ax
             if stop < start:
                 raise FileFormatError(file, [(f"{entry}.range", f"the range is empty: stop ({spec['stop']!r}) is "
                                               f"below start ({spec['start']!r})")])
-            count = int(math.floor((stop - start) / step * (1 + 1e-12) + 1e-9)) + 1
+            count_exact = math.floor((stop - start) / step * (1 + 1e-12) + 1e-9) + 1
+            _check_size(f"{entry}.range.step", count_exact, max_scenarios, file, columns, coarser="a larger step")
+            count = int(count_exact)
             values = tuple(float(start + k * step) for k in range(count))
         return Axis(target, entry, "values", values)
     if form == "uniform":
@@ -526,8 +542,12 @@ def sample_table(axes: list[Axis], combine: str, samples: int, sampling: str, se
     return {"scenario": table["scenario"], **{a.target.column: table[a.target.column] for a in axes}}
 
 
-def read_sweep(path: str | Path) -> SweepPlan:
+def read_sweep(path: str | Path, *, max_scenarios: int = MAX_SWEEP_SCENARIOS) -> SweepPlan:
     """Read a sweep file (docs/sweeps.md) into a :class:`SweepPlan`.
+
+    ``max_scenarios`` (default :data:`webline.guards.MAX_SWEEP_SCENARIOS`) is the most
+    scenarios the file may define: a larger grid, range or sample count is refused
+    before its table is built.
 
     Raises
     ------
@@ -600,12 +620,21 @@ def read_sweep(path: str | Path) -> SweepPlan:
     if not isinstance(raw_axes, list) or not raw_axes:
         raise FileFormatError(file, [("parameter", "needs at least one [[parameter]] with a name and values, "
                                       "range, uniform or normal")])
-    axes = [_axis(k, raw, line, scenario, profile_fields, file) for k, raw in enumerate(raw_axes, start=1)]
+    columns = len(raw_axes) + 1  # the parameters and the scenario number
+    axes = [_axis(k, raw, line, scenario, profile_fields, file, max_scenarios, columns)
+            for k, raw in enumerate(raw_axes, start=1)]
     seen: dict[str, str] = {}
     for axis in axes:
         if axis.target.address in seen:
             raise FileFormatError(file, [(axis.entry, f"is already swept by {seen[axis.target.address]}")])
         seen[axis.target.address] = axis.entry
+    # the size, before the values are checked one by one (that takes milliseconds each)
+    grid = [len(a.values) for a in axes if not a.random]
+    grid_size = min(grid) if data.get("combine") == "zip" and grid else math.prod(grid)
+    draws = data.get("samples", 1) if any(a.random for a in axes) else 1
+    draws = draws if isinstance(draws, int) and not isinstance(draws, bool) and draws > 0 else 1
+    _check_size("samples" if grid_size * draws > max_scenarios >= grid_size else "parameter",
+                grid_size * draws, max_scenarios, file, columns)
     # each listed value must make a valid line and scenario on its own (ranges, units)
     for axis in axes:
         for k, value in enumerate(axis.values, start=1):

@@ -19,12 +19,14 @@ from __future__ import annotations
 import json
 import os
 import time
-import uuid
 from pathlib import Path
 
 import pandas as pd
 
 from ..errors import WeblineError
+from ..outputset import atomic_write_bytes as _atomic_write_bytes
+from ..outputset import prepare_folder
+from ..outputset import temporary_name as _temporary
 
 FORMAT = "webline-sweep/1"
 
@@ -33,27 +35,17 @@ class SweepStoreError(WeblineError, ValueError):
     """A sweep folder cannot be used as asked (exists already, belongs to another sweep, ...)."""
 
 
-def _temporary(path: Path) -> Path:
-    """A fresh hidden name beside ``path`` (``.NAME.XXXXXXXX.tmp``, what clean_temporaries removes)."""
-    return path.with_name(f".{path.name}.{uuid.uuid4().hex[:8]}.tmp")
-
-
-def _atomic_write_bytes(path: Path, data: bytes) -> None:
-    tmp = _temporary(path)
-    with open(tmp, "wb") as handle:
-        handle.write(data)
-        handle.flush()
-        os.fsync(handle.fileno())
-    os.replace(tmp, path)
-
-
 def atomic_parquet(frame: pd.DataFrame, path: Path) -> None:
     """Write ``frame`` to ``path`` as Parquet, atomically (temporary name, then rename)."""
     tmp = _temporary(path)
-    frame.to_parquet(tmp, index=False)
-    with open(tmp, "rb") as handle:
-        os.fsync(handle.fileno())
-    os.replace(tmp, path)
+    try:
+        frame.to_parquet(tmp, index=False)
+        with open(tmp, "rb") as handle:
+            os.fsync(handle.fileno())
+        os.replace(tmp, path)
+    except BaseException:  # interrupted or failed: leave no temporary behind
+        tmp.unlink(missing_ok=True)
+        raise
 
 
 class SweepStore:
@@ -75,9 +67,15 @@ class SweepStore:
     # -- creating and opening -----------------------------------------------------
     def create(self, plan, *, overwrite: bool = False) -> dict:
         """Start a new sweep in the folder (refuses one that holds another sweep)."""
+        if self.folder.exists() and not self.folder.is_dir():
+            raise SweepStoreError(f"{self.folder}: is a file, not a folder; give a folder for the sweep")
+        if self.manifest_path.is_file() and json.loads(self.manifest_path.read_text() or "{}").get("format") != FORMAT:
+            raise SweepStoreError(f"{self.folder}: holds the results of 'webline run' (or another command), not a "
+                                  "sweep; give another folder")
         if self.manifest_path.exists() and not overwrite:
             raise SweepStoreError(f"{self.folder}: already holds a sweep; use --resume to finish it, or another "
                                   "folder")
+        prepare_folder(self.folder)  # a clear error for a folder that cannot be created or written
         (self.folder / "chunks").mkdir(parents=True, exist_ok=True)
         (self.folder / "traces").mkdir(parents=True, exist_ok=True)
         if overwrite:
