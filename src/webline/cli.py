@@ -23,6 +23,7 @@ import math
 import os
 import re
 import time
+import warnings
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, Optional
@@ -376,6 +377,7 @@ def run(
         from .files.load import LoadedScenario, explain
         from .outputs import write_outputs
         from .simulate import simulate
+        from .stability import StepAccuracyWarning
         from .units import to_si
 
         duration_si = to_si(duration, "time", "--duration") if duration is not None else None
@@ -388,7 +390,9 @@ def run(
         with console.status(f"simulating {escape(loaded.scenario.name)} ({loaded.scenario.duration:g} s; "
                             "the first run compiles the engine, about 30 s)", spinner="dots"):
             try:
-                result = simulate(loaded.line.line, loaded.scenario)
+                with warnings.catch_warnings(record=True) as caught:
+                    warnings.simplefilter("always", StepAccuracyWarning)
+                    result = simulate(loaded.line.line, loaded.scenario)
             except LineDefinitionError as error:
                 raise explain(error, loaded) from None
             except SimulationError as error:
@@ -398,12 +402,28 @@ def run(
                 raise
         elapsed = time.perf_counter() - started
         written = write_outputs(result, output, csv=csv, plots=plots)
+        for warning in caught:
+            if issubclass(warning.category, StepAccuracyWarning):
+                console.print(f"[yellow]warning: {escape(str(warning.message))}[/yellow]")
         stats = result.statistics
         console.print(f"[green]done[/green]: {stats.steps} steps of {stats.dt:.3g} s in {stats.wall_time:.3g} s "
                       f"of engine time ({elapsed:.3g} s in all)")
+        console.print(_step_limit_line(stats))
         _print_slip(result)
         for name, path in written.items():
             console.print(f"  {name:18s} {escape(str(path))}")
+
+
+def _step_limit_line(stats) -> str:
+    """Which limit set the run's step, with both limits (summary.json "statistics")."""
+    stability = f"stability limit {stats.max_stable_dt:.3g} s"
+    accuracy = f"accuracy limit {stats.accuracy_dt:.3g} s" if stats.accuracy_dt is not None else None
+    if stats.step_limit == "accuracy":
+        return (f"step limit: accuracy (Whitworth/SFDR, physics-notes 8): {stats.slip_steps} steps of "
+                f"{stats.slip_dt:.3g} s while their rollers slipped ({accuracy}; elsewhere the {stability})")
+    if stats.step_limit == "given":
+        return "step: the scenario's dt (" + ", ".join(x for x in (stability, accuracy) if x) + ")"
+    return "step limit: stability (" + ", ".join(x for x in (stability, accuracy) if x) + ")"
 
 
 def _print_slip(result) -> None:

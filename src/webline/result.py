@@ -21,7 +21,13 @@ _STATE_COLUMNS = {
 
 @dataclass
 class RunStatistics:
-    """How a run went: steps taken, step size, wall time, and how it ended."""
+    """How a run went: steps taken, step size, wall time, and how it ended.
+
+    ``step_limit`` says what set the step (:class:`webline.simulate.StepPlan`):
+    "stability" (the RK4 stability limit ``max_stable_dt``), "accuracy" (that, and
+    while a Whitworth or SFDR roller slips the step ``slip_dt`` below their accuracy
+    limit ``accuracy_dt``, physics-notes 8; ``slip_steps`` of them were taken), or
+    "given" (the scenario's dt)."""
 
     steps: int
     dt: float
@@ -30,6 +36,10 @@ class RunStatistics:
     message: str = ""
     max_stable_dt: float | None = None
     slip_events: int = 0
+    step_limit: str = "stability"
+    accuracy_dt: float | None = None
+    slip_dt: float | None = None
+    slip_steps: int = 0
 
 
 @dataclass

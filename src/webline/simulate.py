@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import math
 import time as wallclock
+import warnings
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -14,7 +16,7 @@ from .kernel.integrate import integrate_rk4
 from .line import Line
 from .result import Result, RunStatistics
 from .scenario import Scenario
-from .stability import estimate_stable_step
+from .stability import ACCURACY_TENSION_FRACTION, StepAccuracyWarning, estimate_accuracy_step, estimate_stable_step
 
 #: Longest fixed-step run accepted (about an hour of compute at the engine's speed).
 MAX_STEPS = 5_000_000_000
@@ -32,12 +34,58 @@ _FAILURES = {
 }
 
 
-def choose_step(compiled: CompiledLine) -> tuple[float, float]:
-    """The run's step and the estimated stability limit; rejects a step above it."""
+@dataclass(frozen=True)
+class StepPlan:
+    """The run's step and the limits it was chosen against.
+
+    Attributes
+    ----------
+    dt : float
+        The step [s] (the sample grid; the whole run's step unless ``substeps > 1``).
+    max_stable_dt : float
+        Estimated RK4 stability limit [s] (:func:`webline.stability.estimate_stable_step`).
+    accuracy_dt : float or None
+        Accuracy limit of the Whitworth and SFDR models [s]
+        (:func:`webline.stability.estimate_accuracy_step`); None without such rollers.
+    substeps : int
+        Steps of ``dt / substeps`` taken for each step that starts with a Whitworth or
+        SFDR roller slipping (physics-notes 8); 1: ``dt`` throughout.
+    limit : str
+        What set the step: ``"stability"`` (the stability limit, for the whole run),
+        ``"accuracy"`` (the stability limit, and the accuracy limit while a Whitworth
+        or SFDR roller slips), or ``"given"`` (the scenario's dt).
+    """
+
+    dt: float
+    max_stable_dt: float
+    accuracy_dt: float | None = None
+    substeps: int = 1
+    limit: str = "stability"
+
+    @property
+    def slip_dt(self) -> float:
+        """The step taken while a Whitworth or SFDR roller slips [s]."""
+        return self.dt / self.substeps
+
+
+def plan_step(compiled: CompiledLine) -> StepPlan:
+    """Choose the run's step: the scenario's dt, else the default below the RK4 stability
+    limit, with the accuracy limit of the projected models while one of their rollers slips.
+
+    A given dt above the stability limit is an error; above the accuracy limit a
+    :class:`~webline.stability.StepAccuracyWarning` (the result then depends on dt, which
+    a user may want to study).
+    """
     estimate = estimate_stable_step(compiled)
+    accuracy = estimate_accuracy_step(compiled)
+    accuracy_dt = accuracy.max_dt if accuracy is not None else None
     dt = compiled.scenario.dt
     if dt is None:
-        return estimate.default_dt, estimate.max_dt
+        dt = estimate.default_dt
+        if accuracy_dt is not None and accuracy_dt < dt:
+            substeps = int(math.ceil(dt / accuracy_dt * (1.0 - 1e-12)))
+            return StepPlan(dt, estimate.max_dt, accuracy_dt, substeps, "accuracy")
+        return StepPlan(dt, estimate.max_dt, accuracy_dt)
     if dt > estimate.max_dt:
         raise LineDefinitionError(
             "scenario", "dt",
@@ -45,7 +93,28 @@ def choose_step(compiled: CompiledLine) -> tuple[float, float]:
             f"(fastest mode {estimate.fastest_mode:.3g} rad/s); use dt <= {estimate.default_dt:.3g} s",
             dt,
         )
-    return dt, estimate.max_dt
+    if accuracy_dt is not None and dt > accuracy_dt:
+        roller = compiled.roller_names[accuracy.roller]
+        warnings.warn(
+            f"scenario dt = {dt:.3g} s is above the accuracy limit {accuracy_dt:.3g} s of the "
+            f"{_model_name(compiled, accuracy.roller)} model at '{roller}': while it slips, one step moves its "
+            f"spans' tension by up to {100 * ACCURACY_TENSION_FRACTION * dt / accuracy_dt:.3g} % (physics-notes 8), "
+            "so the result depends on dt; leave dt out for a converged run",
+            StepAccuracyWarning, stacklevel=3,
+        )
+    return StepPlan(dt, estimate.max_dt, accuracy_dt, 1, "given")
+
+
+def _model_name(compiled: CompiledLine, index: int) -> str:
+    return "Whitworth" if compiled.ri[index, K.RI_SLIP_MODEL] == K.SLIP_WHITWORTH else "SFDR"
+
+
+def choose_step(compiled: CompiledLine) -> tuple[float, float]:
+    """The run's fixed step and the estimated stability limit, for engines that take one
+    step throughout (the sweep): :func:`plan_step`'s step while a Whitworth or SFDR
+    roller slips, so that their results are converged there too."""
+    plan = plan_step(compiled)
+    return plan.slip_dt, plan.max_stable_dt
 
 
 def _failure_element(compiled: CompiledLine, status: int, index: int) -> str:
@@ -107,17 +176,21 @@ def simulate(line: Line, scenario: Scenario, *, check_stability: bool = True) ->
     ------
     LineDefinitionError
         For inconsistent inputs, including a dt above the stability limit.
+    StepAccuracyWarning
+        (a warning) For a given dt above the accuracy limit of a Whitworth or SFDR roller.
     SimulationError
         When the integration fails; the message names the time, the element and a
         step to try, and ``error.partial`` holds the result up to the failure.
     """
     compiled = compile_line(line, scenario)
     if check_stability:
-        dt, max_dt = choose_step(compiled)
+        plan = plan_step(compiled)
+        dt, max_dt = plan.dt, plan.max_stable_dt
     else:
         dt, max_dt = scenario.dt, None
         if dt is None:
             raise LineDefinitionError("scenario", "dt", "must be given when check_stability=False")
+        plan = StepPlan(dt, math.nan, None, 1, "given")
     n_steps, save_every = step_plan(scenario, dt)
     n_rows = n_steps // save_every + 2
     n_r, n_s, n_y = compiled.ri.shape[0], compiled.si.shape[0], compiled.y0.shape[0]
@@ -129,12 +202,15 @@ def simulate(line: Line, scenario: Scenario, *, check_stability: bool = True) ->
     events = np.zeros((MAX_SLIP_EVENTS, 4))
     event_count = np.zeros(1, dtype=np.int64)
     start = wallclock.perf_counter()
+    fine_steps = np.zeros(1, dtype=np.int64)
     status, failed_step, element_index, rows = integrate_rk4(
         compiled.y0, 0.0, dt, n_steps, save_every, *compiled.kernel_args(),
-        out_t, out_y, out_roller, out_span, events, event_count,
+        out_t, out_y, out_roller, out_span, events, event_count, plan.substeps, fine_steps,
     )
     wall = wallclock.perf_counter() - start
-    stats = RunStatistics(steps=int(failed_step), dt=dt, wall_time=wall, max_stable_dt=max_dt)
+    stats = RunStatistics(steps=int(failed_step), dt=dt, wall_time=wall, max_stable_dt=max_dt,
+                          step_limit=plan.limit, accuracy_dt=plan.accuracy_dt, slip_dt=plan.slip_dt,
+                          slip_steps=int(fine_steps[0]))
     stats.slip_events = int(event_count[0])
     result = Result(
         compiled=compiled, time=out_t[:rows], states=out_y[:rows],

@@ -120,3 +120,75 @@ def estimate_stable_step(compiled: CompiledLine) -> StabilityEstimate:
         max_dt = compiled.scenario.duration
     default = min(_round_down(DEFAULT_STEP_FRACTION * max_dt), compiled.scenario.duration)
     return StabilityEstimate(max_dt=max_dt, default_dt=default, fastest_mode=fastest)
+
+
+# -- the accuracy limit of the projected slip models (Whitworth, SFDR) --------------------------
+
+class StepAccuracyWarning(UserWarning):
+    """A given dt is above the accuracy limit of the Whitworth or SFDR model: the run is
+    stable, but its slip results depend on the step (physics-notes 8)."""
+
+
+#: Largest tension change one adhering step may make at a slipping Whitworth or SFDR
+#: roller, as a fraction of its spans' tension (physics-notes 8: "well below the
+#: tension (say below 1e-3 of it)"). Measured on the EWL's parasitic runs and on a
+#: braked idler (docs/integrators.md): the results at this step and at half of it agree
+#: within 1 %.
+ACCURACY_TENSION_FRACTION = 1e-3
+
+
+@dataclass(frozen=True)
+class AccuracyEstimate:
+    """Result of :func:`estimate_accuracy_step`.
+
+    Attributes
+    ----------
+    max_dt : float
+        Largest step whose adhering tension change at the most sensitive slipping
+        roller, ``EA |s|_max dt / L``, stays within ``ACCURACY_TENSION_FRACTION`` of
+        its spans' tension [s].
+    roller : int
+        Index of that roller.
+    slip_speed : float
+        The bound ``|s|_max`` used there [m/s]: the web speed at the top line speed
+        (the slip speed of a stopped roller).
+    tension : float
+        The tension the change is measured against [N]: the smaller initial tension
+        of the roller's two spans.
+    """
+
+    max_dt: float
+    roller: int
+    slip_speed: float
+    tension: float
+
+
+def estimate_accuracy_step(compiled: CompiledLine) -> AccuracyEstimate | None:
+    """The accuracy limit of the Whitworth and SFDR models (physics-notes 8), or None
+    when no roller uses them.
+
+    One adhering step at a roller slipping at speed ``s`` moves its spans' tensions by
+    about ``EA |s| dt / L`` before the projection puts them back; the error of the run
+    is of that order. The bound keeps ``EA |s|_max dt / L <= f T`` at every such roller,
+    with ``f = ACCURACY_TENSION_FRACTION``, ``EA / L`` the stiffer of its two spans,
+    ``T`` their smaller initial tension (else the scenario's exit tension), and
+    ``|s|_max`` the web speed there at the top line speed: a roller the web drags or
+    brakes slips at most that fast, reached when it stops.
+    """
+    ri, rp, sp, si, y0 = compiled.ri, compiled.rp, compiled.sp, compiled.si, compiled.y0
+    top_speed = compiled.scenario.profile.top_speed
+    best: AccuracyEstimate | None = None
+    for i in range(1, ri.shape[0] - 1):
+        if ri[i, K.RI_SLIP_MODEL] not in (K.SLIP_WHITWORTH, K.SLIP_SFDR):
+            continue
+        stiffness = max(sp[i - 1, K.SP_EA] / sp[i - 1, K.SP_LENGTH], sp[i, K.SP_EA] / sp[i, K.SP_LENGTH])
+        tension = min(y0[si[i - 1, K.SI_TENSION]], y0[si[i, K.SI_TENSION]])
+        if tension <= 0.0:
+            tension = compiled.gp[K.GP_EXIT_TENSION]
+        slip_speed = abs(rp[i, K.RP_SPEED_RATIO]) * top_speed
+        if tension <= 0.0 or slip_speed <= 0.0:
+            continue
+        dt = ACCURACY_TENSION_FRACTION * tension / (stiffness * slip_speed)
+        if best is None or dt < best.max_dt:
+            best = AccuracyEstimate(max_dt=dt, roller=i, slip_speed=slip_speed, tension=float(tension))
+    return best

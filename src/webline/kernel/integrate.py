@@ -18,7 +18,7 @@ import numpy as np
 from .layout import (
     CTRL_IDEAL, GP_ANY_SLIP, GP_EXIT_TENSION, GP_ROUNDING, GP_SPEED_RUNAWAY, GP_TENSION_RUNAWAY,
     KIND_DANCER, KIND_REWIND, KIND_UNWIND, N_RO, N_SO,
-    RI_CONTROL, RI_GAMMA, RI_HAS_COULOMB, RI_KIND, RI_OMEGA, RI_RADIUS, RI_SLIP_MODEL, RI_VARIABLE_COF, RI_WEB_SPEED, RO_BRAKE_METER, RO_CAPSTAN_NOW_KINETIC,
+    RI_CONTROL, RI_ENERGY, RI_GAMMA, RI_HAS_COULOMB, RI_SLIDE, RI_KIND, RI_OMEGA, RI_RADIUS, RI_SLIP_MODEL, RI_VARIABLE_COF, RI_WEB_SPEED, RO_BRAKE_METER, RO_CAPSTAN_NOW_KINETIC,
     RO_CAPSTAN_NOW_STATIC, RP_REG_SPEED,
     SLIP_DWIVEDULA_PAGILLA,
     RO_CAPACITY, RO_FRICTION_FORCE, RO_LOAD_X, RO_LOAD_Y, RO_MARGIN, RO_NORMAL_FORCE, RO_RADIUS,
@@ -236,12 +236,24 @@ def update_stick_slip_modes(t, y, ri, rp, si, sp, so, ro, slip_mode, events, eve
 
 
 @numba.njit(cache=True, error_model="numpy")
-def whitworth_projection(t, y, ri, rp, si, sp, so, slip_mode, events, event_count):
+def whitworth_projection(t, dt, y, ri, rp, si, sp, so, ro, slip_mode, events, event_count):
     """After each step: Whitworth's criteria {12}, {13} on the adhesion tensions, and
     redistribution {14}, {15} where one holds (the Whitworth and SFDR models).
 
     The criteria use mu (static = dynamic in the paper). Adjacent slipping rollers are
     redistributed one after the other, upstream first (the paper treats one roller).
+
+    The slip the projection stands for (docs/outputs.md): moving the tension of the
+    incoming span a from its adhesion value t_a to t_a' takes the elongation
+    ``L_a (t_a' - t_a) / EA_a`` of web out of span a over the roller (and into span b:
+    {14} keeps their sum), which the adhesion step had not let through. Spread over the
+    step it is an extra flux ``dq = L_a (t_a' - t_a) / (EA_a dt)`` on top of the
+    roller's ``v (1 - e_a)``, so the web arrives at ``v + dq / (1 - e_a)``: the slip
+    velocity ``dq / (1 - e_a)`` goes to ``ro[:, RO_SLIP_VELOCITY]`` (0 where the roller
+    adheres), and the roller's sliding distance and friction energy states advance by
+    ``|s| dt`` and ``|F s| dt``, F the friction force of its model
+    (:func:`~webline.kernel.slip.sliding_friction_force`: ``t_out - t_in``, SFDR's
+    ``Ind mu_d F_n``) at the projected tensions.
     """
     for i in range(1, ri.shape[0] - 1):
         model = ri[i, RI_SLIP_MODEL]
@@ -257,13 +269,23 @@ def whitworth_projection(t, y, ri, rp, si, sp, so, slip_mode, events, event_coun
             new = 1
         elif t_out - t_in / limit < 0.0:  # {12}: web slower than roller
             new = -1
-        if new != 0:
-            ratio = limit if new > 0 else 1.0 / limit
-            y[k_in], y[k_out] = whitworth_redistribute(
-                t_in, t_out, so[i - 1, SO_LENGTH], so[i, SO_LENGTH], sp[i - 1, SP_EA], sp[i, SP_EA], ratio)
         if new != slip_mode[i]:
             record_event(t, i, slip_mode[i], new, events, event_count)
             slip_mode[i] = new
+        slip_velocity = 0.0
+        if new != 0:
+            ratio = limit if new > 0 else 1.0 / limit
+            length_in, ea_in = so[i - 1, SO_LENGTH], sp[i - 1, SP_EA]
+            y[k_in], y[k_out] = whitworth_redistribute(
+                t_in, t_out, length_in, so[i, SO_LENGTH], ea_in, sp[i, SP_EA], ratio)
+            flux = length_in * (y[k_in] - t_in) / (ea_in * dt)
+            slip_velocity = flux / (1.0 - y[k_in] / ea_in)
+            k_slide = ri[i, RI_SLIDE]
+            if k_slide >= 0:
+                friction_force = sliding_friction_force(i, y[k_in], y[k_out], slip_velocity, ri, rp, slip_mode)
+                y[k_slide] += abs(slip_velocity) * dt
+                y[ri[i, RI_ENERGY]] += abs(friction_force * slip_velocity) * dt
+        ro[i, RO_SLIP_VELOCITY] = slip_velocity
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -275,7 +297,14 @@ def record_roller_outputs(t, y, ri, rp, si, gp, ro, stuck, slip_mode):
     |slip velocity| exceeds 3 v_s, the speed at which tanh reaches 0.995."""
     for i in range(ri.shape[0]):
         t_in, t_out = span_tensions_around(i, y, si, gp, ri)
-        slip_velocity = ro[i, RO_WEB_SPEED] - ro[i, RO_SPEED]
+        model = ri[i, RI_SLIP_MODEL]
+        if model == SLIP_WHITWORTH or model == SLIP_SFDR:
+            # their web moves with the roller inside a step; the slip is the one their
+            # projection made over the last step (whitworth_projection)
+            slip_velocity = ro[i, RO_SLIP_VELOCITY]
+            ro[i, RO_WEB_SPEED] = ro[i, RO_SPEED] + slip_velocity
+        else:
+            slip_velocity = ro[i, RO_WEB_SPEED] - ro[i, RO_SPEED]
         mode = float(slip_mode[i])
         if ri[i, RI_WEB_SPEED] >= 0 and abs(slip_velocity) > 3.0 * rp[i, RP_REG_SPEED]:
             mode = 1.0 if slip_velocity > 0.0 else -1.0
@@ -370,7 +399,7 @@ def general_step(
         y[j] += sixth * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j])
     stop_at_zero_crossing(y, ri, stuck, direction)
     if any_slip:
-        whitworth_projection(t_next, y, ri, rp, si, sp, so, slip_mode, events, event_count)
+        whitworth_projection(t_next, dt, y, ri, rp, si, sp, so, ro, slip_mode, events, event_count)
     return status, element, row, v0, a0
 
 
@@ -381,7 +410,7 @@ SPECIALISE_FROM_STEPS = 100_000
 
 def integrate_rk4(
     y0, t0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,
-    out_t, out_y, out_roller, out_span, events, event_count,
+    out_t, out_y, out_roller, out_span, events, event_count, substeps=1, fine_steps=None,
 ):
     """Integrate ``n_steps`` RK4 steps: the kernel generated for this line's topology
     where there is one (:mod:`webline.kernel.specialise`: adhesion runs, and stick/slip
@@ -392,7 +421,16 @@ def integrate_rk4(
 
     A new topology's kernel takes 5 to 30 s to compile (once: it is cached on disk),
     so by default only runs of at least ``SPECIALISE_FROM_STEPS`` steps use it.
-    ``WEBLINE_KERNEL=general`` or ``=specialised`` in the environment forces one."""
+    ``WEBLINE_KERNEL=general`` or ``=specialised`` in the environment forces one.
+
+    ``substeps > 1`` (lines with Whitworth or SFDR rollers, which the generated kernels
+    do not cover): :func:`integrate_rk4_substepped`, ``fine_steps[0]`` receiving the
+    number of sub-steps taken."""
+    if substeps > 1:
+        if fine_steps is None:
+            fine_steps = np.zeros(1, dtype=np.int64)
+        return integrate_rk4_substepped(y0, t0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,
+                                        out_t, out_y, out_roller, out_span, events, event_count, substeps, fine_steps)
     choice = os.environ.get("WEBLINE_KERNEL", "auto")
     kernel = None
     if choice == "specialised" or (choice != "general" and n_steps >= SPECIALISE_FROM_STEPS):
@@ -421,6 +459,35 @@ def integrate_rk4_general(
         ``status`` is a ``STATUS_*`` code; on failure the state at the failed step
         is the last row written.
     """
+    fine_steps = np.zeros(1, dtype=np.int64)
+    return integrate_rk4_substepped(y0, t0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,
+                                    out_t, out_y, out_roller, out_span, events, event_count, 1, fine_steps)
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def projected_roller_slipping(ri, slip_mode):
+    """True while a Whitworth or SFDR roller slips (its last projection moved the tensions)."""
+    for i in range(1, ri.shape[0] - 1):
+        model = ri[i, RI_SLIP_MODEL]
+        if (model == SLIP_WHITWORTH or model == SLIP_SFDR) and slip_mode[i] != 0:
+            return True
+    return False
+
+
+@numba.njit(cache=True, error_model="numpy")
+def integrate_rk4_substepped(
+    y0, t0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,
+    out_t, out_y, out_roller, out_span, events, event_count, substeps, fine_steps,
+):
+    """:func:`integrate_rk4_general`, except that a step that starts with a Whitworth or
+    SFDR roller slipping is taken as ``substeps`` steps of ``dt / substeps``.
+
+    Physics-notes 8: one adhering step at a roller slipping at speed s moves its span
+    tensions by about EA |s| dt / L before the projection puts them back, an error of
+    that order; the accuracy-limited step bounds it where it arises, while the rest of
+    the run keeps the stability-limited ``dt`` (:func:`webline.simulate.plan_step`).
+    The samples stay on the ``dt`` grid; ``fine_steps[0]`` counts the sub-steps taken.
+    """
     n_y = y0.shape[0]
     n_r = ri.shape[0]
     n_s = si.shape[0]
@@ -437,6 +504,9 @@ def integrate_rk4_general(
     slip_mode = np.zeros(n_r, dtype=np.int64)
     half = 0.5 * dt
     sixth = dt / 6.0
+    fine_dt = dt / substeps
+    fine_half = 0.5 * fine_dt
+    fine_sixth = fine_dt / 6.0
     row = 0
 
     rounding = gp[GP_ROUNDING]
@@ -449,6 +519,23 @@ def integrate_rk4_general(
 
     for n in range(n_steps + 1):
         t = t0 + n * dt
+        if substeps > 1 and n < n_steps and projected_roller_slipping(ri, slip_mode):
+            # general_step on the fine grid t + j h: its step index is shifted by
+            # ``offset`` (and its grid origin back by offset h) so that only the first
+            # sub-step saves, and only when step n is due (n' % (substeps + 1) == 0
+            # exactly for n' = substeps + 1); -1 as its last step: it never ends the run.
+            offset = substeps + 1 if n % save_every == 0 else 1
+            fine_t0 = t - offset * fine_dt
+            for j in range(substeps):
+                status, element, row, v0, a0 = general_step(
+                    j + offset, -1, substeps + 1, fine_t0, fine_dt, fine_half, fine_sixth, t + j * fine_dt, v0, a0,
+                    row, y, stage, k1, k2, k3, k4,
+                    ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, slip_mode, ro, so,
+                    out_t, out_y, out_roller, out_span, events, event_count)
+                if status != STATUS_OK:
+                    return status, n, element, row
+            fine_steps[0] += substeps
+            continue
         status, element, row, v0, a0 = general_step(
             n, n_steps, save_every, t0, dt, half, sixth, t, v0, a0, row, y, stage, k1, k2, k3, k4,
             ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, slip_mode, ro, so,

@@ -151,6 +151,14 @@ def web_force_on_roller(i, t_in, t_out, rp):
     The incoming span pulls the roller back along its direction of travel, the
     outgoing span forward along its own: ``F = t_out d_out - t_in d_in``. For a
     symmetric wrap ``|F| = F_n = 2 t sin(theta / 2)``.
+
+    Deliberate deviation from the paper (docs/models.md, SFDR): F_n is the projection
+    ``F . b`` of the web force on the wrap bisector b, not {22}'s ``F_x / cos(delta)``
+    (delta the bisector's angle from the horizontal). The two agree only for equal
+    tensions, when F lies along b; with unequal tensions {22} also counts the part of
+    F across the bisector, and it divides by zero when the bisector is vertical (a
+    roller wrapped from below or above, the usual idler), where the projection is
+    well defined.
     """
     fx = t_out * rp[i, RP_COS_OUT] - t_in * rp[i, RP_COS_IN]
     fy = t_out * rp[i, RP_SIN_OUT] - t_in * rp[i, RP_SIN_IN]
