@@ -420,7 +420,8 @@ def _step_limit_line(stats) -> str:
     accuracy = f"accuracy limit {stats.accuracy_dt:.3g} s" if stats.accuracy_dt is not None else None
     if stats.step_limit == "accuracy":
         return (f"step limit: accuracy (Whitworth/SFDR, physics-notes 8): {stats.slip_steps} steps of "
-                f"{stats.slip_dt:.3g} s while their rollers slipped ({accuracy}; elsewhere the {stability})")
+                f"{stats.slip_dt:.3g} s ({stats.held_slip_dt:.3g} s while held at rest) while their rollers "
+                f"slipped ({accuracy}; elsewhere the {stability})")
     if stats.step_limit == "given":
         return "step: the scenario's dt (" + ", ".join(x for x in (stability, accuracy) if x) + ")"
     return "step limit: stability (" + ", ".join(x for x in (stability, accuracy) if x) + ")"
@@ -878,7 +879,8 @@ def parasitic_command(
     cloth_wrap: Optional[str] = typer.Option(None, "--cloth-wrap", help="Cloth wrap theta_c (default '180 deg', assumed)."),
     roughness: Optional[str] = typer.Option(None, "--roughness", help="Roller face Rq for air entrainment (default '1.39 um', calibrated; '0 um' turns air off)."),
     cof: Optional[float] = typer.Option(None, "--cof", help="Web-roller COF of the roller (default the line's; 0.12 for the cleaned EWL roller)."),
-    dt: Optional[str] = typer.Option(None, "--dt", help="Fixed step (default: the engine's, half the stability limit; the file's dt is not used)."),
+    dt: Optional[str] = typer.Option(None, "--dt", help="Fixed step for the whole run, to study the step (default: the engine's, half the stability limit "
+                                    "and, for whitworth/sfdr, the accuracy limit while idler 9 slips; the file's dt is not used)."),
     output: Optional[Path] = typer.Option(None, "-o", "--output", help="Folder for parasitic_<model>.png, parasitic_table.csv, parasitic_traces.csv."),
     as_json: bool = typer.Option(False, "--json", help="Print the table and thresholds as JSON (only JSON on stdout)."),
 ) -> None:

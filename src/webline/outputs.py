@@ -177,6 +177,7 @@ def summary(result: Result) -> dict[str, Any]:
             "step limit": stats.step_limit,
             "accuracy dt [s]": _finite_or_none(stats.accuracy_dt),
             "slip dt [s]": _finite_or_none(stats.slip_dt),
+            "held slip dt [s]": _finite_or_none(stats.held_slip_dt),
             "slip steps": int(stats.slip_steps),
             "wall time [s]": float(stats.wall_time),
             "simulated time [s]": float(frame["time [s]"].iloc[-1]),

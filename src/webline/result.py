@@ -25,9 +25,10 @@ class RunStatistics:
 
     ``step_limit`` says what set the step (:class:`webline.simulate.StepPlan`):
     "stability" (the RK4 stability limit ``max_stable_dt``), "accuracy" (that, and
-    while a Whitworth or SFDR roller slips the step ``slip_dt`` below their accuracy
-    limit ``accuracy_dt``, physics-notes 8; ``slip_steps`` of them were taken), or
-    "given" (the scenario's dt)."""
+    while a Whitworth or SFDR roller slips and turns the step ``slip_dt`` below their
+    accuracy limit ``accuracy_dt``, physics-notes 8, or ``held_slip_dt`` while those
+    slipping are all held at rest; ``slip_steps`` of them were taken), or "given"
+    (the scenario's dt)."""
 
     steps: int
     dt: float
@@ -39,6 +40,7 @@ class RunStatistics:
     step_limit: str = "stability"
     accuracy_dt: float | None = None
     slip_dt: float | None = None
+    held_slip_dt: float | None = None
     slip_steps: int = 0
 
 

@@ -49,7 +49,9 @@ class StepPlan:
         (:func:`webline.stability.estimate_accuracy_step`); None without such rollers.
     substeps : int
         Steps of ``dt / substeps`` taken for each step that starts with a Whitworth or
-        SFDR roller slipping (physics-notes 8); 1: ``dt`` throughout.
+        SFDR roller slipping and turning (physics-notes 8); 1: ``dt`` throughout.
+    substeps_held : int
+        The same while every such slipping roller is held at rest by stiction.
     limit : str
         What set the step: ``"stability"`` (the stability limit, for the whole run),
         ``"accuracy"`` (the stability limit, and the accuracy limit while a Whitworth
@@ -60,12 +62,18 @@ class StepPlan:
     max_stable_dt: float
     accuracy_dt: float | None = None
     substeps: int = 1
+    substeps_held: int = 1
     limit: str = "stability"
 
     @property
     def slip_dt(self) -> float:
-        """The step taken while a Whitworth or SFDR roller slips [s]."""
+        """The step taken while a Whitworth or SFDR roller slips and turns [s]."""
         return self.dt / self.substeps
+
+    @property
+    def held_slip_dt(self) -> float:
+        """The step taken while the slipping Whitworth or SFDR rollers are held at rest [s]."""
+        return self.dt / self.substeps_held
 
 
 def plan_step(compiled: CompiledLine) -> StepPlan:
@@ -84,7 +92,8 @@ def plan_step(compiled: CompiledLine) -> StepPlan:
         dt = estimate.default_dt
         if accuracy_dt is not None and accuracy_dt < dt:
             substeps = int(math.ceil(dt / accuracy_dt * (1.0 - 1e-12)))
-            return StepPlan(dt, estimate.max_dt, accuracy_dt, substeps, "accuracy")
+            held = int(math.ceil(dt / accuracy.held_dt * (1.0 - 1e-12)))
+            return StepPlan(dt, estimate.max_dt, accuracy_dt, substeps, held, "accuracy")
         return StepPlan(dt, estimate.max_dt, accuracy_dt)
     if dt > estimate.max_dt:
         raise LineDefinitionError(
@@ -102,7 +111,7 @@ def plan_step(compiled: CompiledLine) -> StepPlan:
             "so the result depends on dt; leave dt out for a converged run",
             StepAccuracyWarning, stacklevel=3,
         )
-    return StepPlan(dt, estimate.max_dt, accuracy_dt, 1, "given")
+    return StepPlan(dt, estimate.max_dt, accuracy_dt, 1, 1, "given")
 
 
 def _model_name(compiled: CompiledLine, index: int) -> str:
@@ -190,7 +199,7 @@ def simulate(line: Line, scenario: Scenario, *, check_stability: bool = True) ->
         dt, max_dt = scenario.dt, None
         if dt is None:
             raise LineDefinitionError("scenario", "dt", "must be given when check_stability=False")
-        plan = StepPlan(dt, math.nan, None, 1, "given")
+        plan = StepPlan(dt, math.nan, None, 1, 1, "given")
     n_steps, save_every = step_plan(scenario, dt)
     n_rows = n_steps // save_every + 2
     n_r, n_s, n_y = compiled.ri.shape[0], compiled.si.shape[0], compiled.y0.shape[0]
@@ -205,12 +214,12 @@ def simulate(line: Line, scenario: Scenario, *, check_stability: bool = True) ->
     fine_steps = np.zeros(1, dtype=np.int64)
     status, failed_step, element_index, rows = integrate_rk4(
         compiled.y0, 0.0, dt, n_steps, save_every, *compiled.kernel_args(),
-        out_t, out_y, out_roller, out_span, events, event_count, plan.substeps, fine_steps,
+        out_t, out_y, out_roller, out_span, events, event_count, plan.substeps, plan.substeps_held, fine_steps,
     )
     wall = wallclock.perf_counter() - start
     stats = RunStatistics(steps=int(failed_step), dt=dt, wall_time=wall, max_stable_dt=max_dt,
                           step_limit=plan.limit, accuracy_dt=plan.accuracy_dt, slip_dt=plan.slip_dt,
-                          slip_steps=int(fine_steps[0]))
+                          held_slip_dt=plan.held_slip_dt, slip_steps=int(fine_steps[0]))
     stats.slip_events = int(event_count[0])
     result = Result(
         compiled=compiled, time=out_t[:rows], states=out_y[:rows],

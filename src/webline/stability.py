@@ -130,11 +130,19 @@ class StepAccuracyWarning(UserWarning):
 
 
 #: Largest tension change one adhering step may make at a slipping Whitworth or SFDR
-#: roller, as a fraction of its spans' tension (physics-notes 8: "well below the
-#: tension (say below 1e-3 of it)"). Measured on the EWL's parasitic runs and on a
-#: braked idler (docs/integrators.md): the results at this step and at half of it agree
-#: within 1 %.
+#: roller that turns, as a fraction of its spans' tension (physics-notes 8: "well below
+#: the tension (say below 1e-3 of it)"). The roller integrates that error into its
+#: speed; measured on a braked idler in gross slip (benchmarks/convergence_projected.py,
+#: docs/integrators.md): the gap to the dt -> 0 limit is about 2.5 f of the speed lost,
+#: so 1e-3 puts it at 0.3 % and halving the step moves the result by 0.4 %.
 ACCURACY_TENSION_FRACTION = 1e-3
+
+#: The same while every slipping Whitworth or SFDR roller is held at rest by stiction
+#: (a braked idler that has stopped under a moving web). It does not move, so nothing
+#: integrates the error: its neighbours' tensions carry a bounded error of about half
+#: the fraction (docs/integrators.md: the EWL's spans 8 and 9 move by less than
+#: 0.1 % of their tension between this fraction and half of it).
+HELD_TENSION_FRACTION = 1e-2
 
 
 @dataclass(frozen=True)
@@ -147,6 +155,9 @@ class AccuracyEstimate:
         Largest step whose adhering tension change at the most sensitive slipping
         roller, ``EA |s|_max dt / L``, stays within ``ACCURACY_TENSION_FRACTION`` of
         its spans' tension [s].
+    held_dt : float
+        The same with ``HELD_TENSION_FRACTION``: the limit while every slipping roller
+        of these models is held at rest [s].
     roller : int
         Index of that roller.
     slip_speed : float
@@ -158,6 +169,7 @@ class AccuracyEstimate:
     """
 
     max_dt: float
+    held_dt: float
     roller: int
     slip_speed: float
     tension: float
@@ -190,5 +202,6 @@ def estimate_accuracy_step(compiled: CompiledLine) -> AccuracyEstimate | None:
             continue
         dt = ACCURACY_TENSION_FRACTION * tension / (stiffness * slip_speed)
         if best is None or dt < best.max_dt:
-            best = AccuracyEstimate(max_dt=dt, roller=i, slip_speed=slip_speed, tension=float(tension))
+            best = AccuracyEstimate(max_dt=dt, held_dt=dt * HELD_TENSION_FRACTION / ACCURACY_TENSION_FRACTION,
+                                    roller=i, slip_speed=slip_speed, tension=float(tension))
     return best

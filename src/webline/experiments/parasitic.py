@@ -9,8 +9,9 @@ with a quasi-steady speed below the line's, the idler stopping at 2.569 lbf and 
 Two ways to get the thresholds:
 
 * :func:`parasitic_sweep` runs the full start-up (compiled fixed-step RK4, the engine's
-  default step) for every weight and model and reads slip, stops and the quasi-steady
-  speed off the idler's trace.
+  default step: converged, with the accuracy-limited step of Whitworth and SFDR while
+  idler 9 slips, physics-notes 8) for every weight and model and reads slip, stops and
+  the quasi-steady speed off the idler's trace.
 * :func:`steady_thresholds` solves the steady capstan balance at the top speed (no
   simulation): the slip-onset weight, the stop weight and the quasi-steady speed of the
   ``stick_slip`` model with air entrainment. It is what the calibration iterates on;
@@ -566,8 +567,12 @@ def parasitic_sweep(line: Line, scenario: Scenario, *, weights: Iterable[float] 
     cof : float, optional
         The roller's web COF (default the line's: 0.24 on the EWL, the rusty roller).
     dt : float, optional
-        Fixed RK4 step [s]; default the engine's (half the estimated stability limit,
-        2 ms on the EWL: 60 000 steps, about 0.15 s a run), not the scenario's.
+        Fixed RK4 step [s] for the whole run (a study of the step: above the accuracy
+        limit Whitworth and SFDR warn and depend on it); default the engine's, not the
+        scenario's: half the estimated stability limit (2 ms on the EWL, 60 000 steps),
+        and for Whitworth and SFDR the accuracy-limited step while idler 9 slips
+        (physics-notes 8; :func:`webline.simulate.plan_step`), which makes their
+        converged runs with slip take 1e6 to 1e7 sub-steps.
     trace_interval : float
         Spacing of the kept speed traces [s].
     """
@@ -581,7 +586,7 @@ def parasitic_sweep(line: Line, scenario: Scenario, *, weights: Iterable[float] 
     roughness = default("roller roughness") if roughness is None else roughness
     runs, traces, steady = [], {}, {}
     line_speed = None
-    used_dt = None
+    used_dt = slip_dt = held_dt = None
     # The steady balance does not depend on the weight, and its slack-side tension (an
     # audit of the line) not on the model either: walk the line once for all models.
     braked = with_band_brake(line, roller, 0.0, cloth_cof=cloth_cof, cloth_wrap=cloth_wrap, cof=cof,
@@ -593,6 +598,8 @@ def parasitic_sweep(line: Line, scenario: Scenario, *, weights: Iterable[float] 
             result, summary, used = run_once(line, scenario, roller, model, weight, cloth_cof=cloth_cof,
                                              cloth_wrap=cloth_wrap, cof=cof, roughness=roughness, dt=dt)
             used_dt = result.statistics.dt
+            if result.statistics.step_limit == "accuracy":  # Whitworth, SFDR: the steps while slipping
+                slip_dt, held_dt = result.statistics.slip_dt, result.statistics.held_slip_dt
             every = max(1, int(round(trace_interval / max(result.time[1] - result.time[0], 1e-12))))
             traces[(model, weight)] = (result.time[::every].copy(), result.speed(roller)[::every].copy())
             if line_speed is None:
@@ -607,6 +614,7 @@ def parasitic_sweep(line: Line, scenario: Scenario, *, weights: Iterable[float] 
                                               air_viscosity=scenario.air_viscosity)
     settings = {"cloth cof": cloth_cof, "cloth wrap [rad]": cloth_wrap, "roller roughness [m]": roughness,
                 "roller cof": element.cof if cof is None else cof, "dt [s]": used_dt,
+                "slip dt [s]": slip_dt or None, "held slip dt [s]": held_dt or None,
                 "air entrainment": "stick_slip only" if roughness > 0 else "off"}
     return ParasiticSweep(runs=runs, traces=traces, line_speed=line_speed, steady=steady, roller=roller,
                           settings=settings)

@@ -410,7 +410,7 @@ SPECIALISE_FROM_STEPS = 100_000
 
 def integrate_rk4(
     y0, t0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,
-    out_t, out_y, out_roller, out_span, events, event_count, substeps=1, fine_steps=None,
+    out_t, out_y, out_roller, out_span, events, event_count, substeps=1, substeps_held=1, fine_steps=None,
 ):
     """Integrate ``n_steps`` RK4 steps: the kernel generated for this line's topology
     where there is one (:mod:`webline.kernel.specialise`: adhesion runs, and stick/slip
@@ -430,7 +430,8 @@ def integrate_rk4(
         if fine_steps is None:
             fine_steps = np.zeros(1, dtype=np.int64)
         return integrate_rk4_substepped(y0, t0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,
-                                        out_t, out_y, out_roller, out_span, events, event_count, substeps, fine_steps)
+                                        out_t, out_y, out_roller, out_span, events, event_count, substeps,
+                                        substeps_held, fine_steps)
     choice = os.environ.get("WEBLINE_KERNEL", "auto")
     kernel = None
     if choice == "specialised" or (choice != "general" and n_steps >= SPECIALISE_FROM_STEPS):
@@ -461,31 +462,39 @@ def integrate_rk4_general(
     """
     fine_steps = np.zeros(1, dtype=np.int64)
     return integrate_rk4_substepped(y0, t0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,
-                                    out_t, out_y, out_roller, out_span, events, event_count, 1, fine_steps)
+                                    out_t, out_y, out_roller, out_span, events, event_count, 1, 1, fine_steps)
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
-def projected_roller_slipping(ri, slip_mode):
-    """True while a Whitworth or SFDR roller slips (its last projection moved the tensions)."""
+def projected_slip_state(ri, slip_mode, stuck):
+    """0 while no Whitworth or SFDR roller slips (its last projection moved nothing),
+    1 while those that slip are all held at rest by stiction, 2 while one of them turns."""
+    state = 0
     for i in range(1, ri.shape[0] - 1):
         model = ri[i, RI_SLIP_MODEL]
         if (model == SLIP_WHITWORTH or model == SLIP_SFDR) and slip_mode[i] != 0:
-            return True
-    return False
+            if stuck[i] == 0:
+                return 2
+            state = 1
+    return state
 
 
 @numba.njit(cache=True, error_model="numpy")
 def integrate_rk4_substepped(
     y0, t0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,
-    out_t, out_y, out_roller, out_span, events, event_count, substeps, fine_steps,
+    out_t, out_y, out_roller, out_span, events, event_count, substeps, substeps_held, fine_steps,
 ):
     """:func:`integrate_rk4_general`, except that a step that starts with a Whitworth or
-    SFDR roller slipping is taken as ``substeps`` steps of ``dt / substeps``.
+    SFDR roller slipping is taken as ``substeps`` steps of ``dt / substeps``
+    (``substeps_held`` while every such roller is held at rest by stiction).
 
     Physics-notes 8: one adhering step at a roller slipping at speed s moves its span
     tensions by about EA |s| dt / L before the projection puts them back, an error of
     that order; the accuracy-limited step bounds it where it arises, while the rest of
     the run keeps the stability-limited ``dt`` (:func:`webline.simulate.plan_step`).
+    A turning roller integrates that error into its speed; one held at rest does not
+    move, and its neighbours' tensions carry a bounded error of the same order, so it
+    may take the coarser ``substeps_held``.
     The samples stay on the ``dt`` grid; ``fine_steps[0]`` counts the sub-steps taken.
     """
     n_y = y0.shape[0]
@@ -504,9 +513,6 @@ def integrate_rk4_substepped(
     slip_mode = np.zeros(n_r, dtype=np.int64)
     half = 0.5 * dt
     sixth = dt / 6.0
-    fine_dt = dt / substeps
-    fine_half = 0.5 * fine_dt
-    fine_sixth = fine_dt / 6.0
     row = 0
 
     rounding = gp[GP_ROUNDING]
@@ -519,22 +525,32 @@ def integrate_rk4_substepped(
 
     for n in range(n_steps + 1):
         t = t0 + n * dt
-        if substeps > 1 and n < n_steps and projected_roller_slipping(ri, slip_mode):
+        count = 1
+        if substeps > 1 and n < n_steps:
+            state = projected_slip_state(ri, slip_mode, stuck)
+            if state == 2:
+                count = substeps
+            elif state == 1:
+                count = substeps_held
+        if count > 1:
             # general_step on the fine grid t + j h: its step index is shifted by
             # ``offset`` (and its grid origin back by offset h) so that only the first
-            # sub-step saves, and only when step n is due (n' % (substeps + 1) == 0
-            # exactly for n' = substeps + 1); -1 as its last step: it never ends the run.
-            offset = substeps + 1 if n % save_every == 0 else 1
+            # sub-step saves, and only when step n is due (n' % (count + 1) == 0
+            # exactly for n' = count + 1); -1 as its last step: it never ends the run.
+            fine_dt = dt / count
+            fine_half = 0.5 * fine_dt
+            fine_sixth = fine_dt / 6.0
+            offset = count + 1 if n % save_every == 0 else 1
             fine_t0 = t - offset * fine_dt
-            for j in range(substeps):
+            for j in range(count):
                 status, element, row, v0, a0 = general_step(
-                    j + offset, -1, substeps + 1, fine_t0, fine_dt, fine_half, fine_sixth, t + j * fine_dt, v0, a0,
+                    j + offset, -1, count + 1, fine_t0, fine_dt, fine_half, fine_sixth, t + j * fine_dt, v0, a0,
                     row, y, stage, k1, k2, k3, k4,
                     ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, slip_mode, ro, so,
                     out_t, out_y, out_roller, out_span, events, event_count)
                 if status != STATUS_OK:
                     return status, n, element, row
-            fine_steps[0] += substeps
+            fine_steps[0] += count
             continue
         status, element, row, v0, a0 = general_step(
             n, n_steps, save_every, t0, dt, half, sixth, t, v0, a0, row, y, stage, k1, k2, k3, k4,
