@@ -1,9 +1,10 @@
 """The paper's parasitic-torque experiment on the EWL (physics-notes 6; paper Figures 9 to 15).
 
 One sweep of the paper's hanging weights (0, 1.745, 2.245, 2.569, 3.379 lbf) through the
-full 0 to 400 FPM start-up for the Whitworth, SFDR and stick/slip models is shared by
-the tests (15 runs at the engine's default 2 ms step, about 3 s), with the cloth and
-idler 9's roughness at their calibrated defaults.
+full 0 to 400 FPM start-up for the stick/slip model is shared by the tests (5 runs at
+the engine's default 2 ms step, about 1 s), with the cloth and idler 9's roughness at
+their calibrated defaults. Whitworth and SFDR runs that slip take the accuracy-limited
+step (physics-notes 8, about 1e7 sub-steps for the EWL's 120 s): their test is slow.
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ from webline.units import FPM, LBF
 
 @pytest.fixture(scope="module")
 def sweep():
-    return P.parasitic_sweep(ewl_line(), ewl_startup_scenario())
+    return P.parasitic_sweep(ewl_line(), ewl_startup_scenario(), models=("stick_slip",))
 
 
 def runs_of(sweep, model):
@@ -51,19 +52,37 @@ def test_stick_slip_no_slip_at_low_weights_quasi_steady_slip_then_stop(sweep):
         assert runs[weight].quasi_steady_speed == 0.0  # the cloth holds a stopped idler exactly
 
 
-def test_whitworth_loses_little_speed_where_sfdr_and_stick_slip_lose_much(sweep):
-    """Paper Figures 13 and 14: at the heaviest weight the Whitworth model's idler drops
-    less than the paper's 50 FPM, while SFDR slows it by more than 150 FPM and the
-    stick/slip model stops it (as the experiment did). Same ordering at 2.569 lbf."""
-    whitworth, sfdr, stick = (runs_of(sweep, m) for m in ("whitworth", "sfdr", "stick_slip"))
-    for weight in (2.569, 3.379):
-        assert whitworth[weight].slipped and sfdr[weight].slipped and stick[weight].slipped
-        loss = {name: 400 * FPM - runs[weight].quasi_steady_speed
-                for name, runs in (("whitworth", whitworth), ("sfdr", sfdr), ("stick", stick))}
-        assert loss["whitworth"] < loss["sfdr"] < loss["stick"]
-    assert 400 * FPM - whitworth[3.379].quasi_steady_speed < 50 * FPM
-    assert 400 * FPM - sfdr[3.379].quasi_steady_speed > 150 * FPM
-    assert stick[3.379].stopped and not whitworth[3.379].stopped and not sfdr[3.379].stopped
+@pytest.mark.slow
+@pytest.mark.parametrize("model", ["whitworth", "sfdr"])
+def test_whitworth_and_sfdr_converge_and_stop_idler_9_at_the_heaviest_weight(model, monkeypatch):
+    """At 3.379 lbf the cloth's drag exceeds the dry capacity R t_8 (e^{mu theta} - 1) (the
+    models' slip onset, :func:`steady_thresholds`, lies below it), and in slip neither
+    model's torque can exceed that capacity (Whitworth's dt -> 0 limit is the stick/slip
+    torque R (t_out - t_in) at mu_k = mu_s, physics-notes 8; SFDR's mu F_n R is smaller
+    still): converged, idler 9 must run down and stop, as the real one did.
+
+    Convergence (the issue's criterion): idler 9's final speed at the engine's step and at
+    half of it (the accuracy fractions halved) agree within 1 % of the line speed (both
+    are 0 here: the cloth holds the stopped idler exactly). At fixed steps of 2 and 1 ms
+    (the step the paper's kind of run takes) these runs ended at 371 and 342 FPM
+    (Whitworth) and 192 FPM (SFDR): the step artefact this test guards against."""
+    from webline import stability
+
+    line, scenario = ewl_line(), ewl_startup_scenario()
+    braked = P.with_band_brake(line, "idler 9", 0.0)
+    onset = P.steady_thresholds(braked, "idler 9", 400 * FPM, model=model, scenario=scenario).slip_weight
+    assert onset < 3.379 * LBF
+    finals = []
+    for halve in (False, True):
+        if halve:
+            monkeypatch.setattr(stability, "ACCURACY_TENSION_FRACTION", stability.ACCURACY_TENSION_FRACTION / 2)
+            monkeypatch.setattr(stability, "HELD_TENSION_FRACTION", stability.HELD_TENSION_FRACTION / 2)
+        result, run, _ = P.run_once(line, scenario, "idler 9", model, 3.379 * LBF)
+        assert result.statistics.step_limit == "accuracy"
+        assert run.slipped and run.stopped
+        finals.append(result.speed("idler 9")[-1])
+    assert abs(finals[0] - finals[1]) <= 0.01 * 400 * FPM
+    assert finals[0] <= P.STOPPED_SPEED
 
 
 def test_meter_reads_weight_times_cloth_capstan_while_turning(sweep):
@@ -116,10 +135,12 @@ def test_whitworth_onset_is_the_dry_capstan_limit():
 
 def test_experiment_parasitic_command_json_and_files(tmp_path):
     """`webline experiment parasitic FILE --json -o DIR` prints only JSON (runs and
-    thresholds) and writes one plot per model, the table and the traces."""
+    thresholds) and writes one plot per model, the table and the traces. A fixed
+    --dt keeps the slipping SFDR run short (its converged step is the slow test above);
+    it is above SFDR's accuracy limit, so the command warns, on stderr only."""
     result = CliRunner().invoke(app, ["experiment", "parasitic", "examples/ewl/startup.toml", "--weights",
                                       "0, 2.245, 2.569 lbf", "--models", "sfdr,stick_slip", "--json",
-                                      "-o", str(tmp_path)])
+                                      "--dt", "2 ms", "-o", str(tmp_path)])
     assert result.exit_code == 0, result.output
     document = json.loads(result.stdout)
     assert [r["weight [lbf]"] for r in document["runs"]] == pytest.approx([0, 2.245, 2.569] * 2)
