@@ -139,10 +139,11 @@ ACCURACY_TENSION_FRACTION = 1e-3
 
 #: The same while every slipping Whitworth or SFDR roller is held at rest by stiction
 #: (a braked idler that has stopped under a moving web). It does not move, so nothing
-#: integrates the error: its neighbours' tensions carry a bounded error of about half
-#: the fraction (docs/integrators.md: the EWL's spans 8 and 9 move by less than
-#: 0.1 % of their tension between this fraction and half of it).
-HELD_TENSION_FRACTION = 1e-2
+#: integrates the error: only its neighbours' tensions carry one, bounded and small.
+#: Measured on the EWL with idler 9 held for 118 s (benchmarks/convergence_parasitic.py,
+#: docs/validation.md): spans 8 and 9 move by 1.4e-5 of their tension between 1e-2 and
+#: 5e-3, so this fraction (10 times less work) keeps them within about 3e-4.
+HELD_TENSION_FRACTION = 1e-1
 
 
 @dataclass(frozen=True)
