@@ -4,7 +4,7 @@ One sweep of the paper's hanging weights (0, 1.745, 2.245, 2.569, 3.379 lbf) thr
 full 0 to 400 FPM start-up for the stick/slip model is shared by the tests (5 runs at
 the engine's default 2 ms step, about 1 s), with the cloth and idler 9's roughness at
 their calibrated defaults. Whitworth and SFDR runs that slip take the accuracy-limited
-step (physics-notes 8, about 1e7 sub-steps for the EWL's 120 s): their test is slow.
+step (physics-notes 8, about 1.3e6 sub-steps for the EWL's 120 s): their test is slow.
 """
 
 from __future__ import annotations
