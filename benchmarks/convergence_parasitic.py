@@ -53,9 +53,11 @@ def one_run(job: tuple) -> dict:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--scales", default="1,0.5", help="accuracy-fraction scales to run (1: the default step)")
     args = parser.parse_args()
+    scales = [float(x) for x in args.scales.split(",")]
     jobs = [(surface, cof, weight, model, scale) for surface, cof, weights in CASES for weight in weights
-            for model in MODELS for scale in (1.0, 0.5)]
+            for model in MODELS for scale in scales]
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
         rows = list(pool.map(one_run, jobs))
     header = ("surface", "model", "weight [lbf]", "scale", "first slip [s]", "stops at [s]", "final [FPM]",
@@ -64,6 +66,8 @@ def main() -> None:
     print(" | ".join(header))
     for row in rows:
         print(" | ".join(f"{row[k]:.5g}" if isinstance(row[k], float) else str(row[k]) for k in header))
+    if scales != [1.0, 0.5]:
+        return
     print("\nat dt and dt/2 (scale 1 and 0.5):")
     for i in range(0, len(rows), 2):
         a, b = rows[i], rows[i + 1]
