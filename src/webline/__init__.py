@@ -18,6 +18,7 @@ from .profile import SpeedProfile
 from .result import Result
 from .scenario import DwivedulaPagilla, Scenario, TorqueDisturbance
 from .simulate import simulate
+from .stability import StepAccuracyWarning
 from .adaptive import simulate_adaptive
 
 __version__ = "0.1.0"
@@ -25,6 +26,6 @@ __version__ = "0.1.0"
 __all__ = [
     "BandBrake", "Bearing", "Dancer", "DwivedulaPagilla", "DancerTrim", "DrivenRoller", "Idler", "IdealSpeed", "Line",
     "LineDefinitionError", "Motor", "Result", "Rewind", "Scenario", "SimulationError",
-    "Span", "SpeedLoop", "SpeedProfile", "TorqueControl", "TorqueDisturbance", "Unwind",
+    "Span", "SpeedLoop", "SpeedProfile", "StepAccuracyWarning", "TorqueControl", "TorqueDisturbance", "Unwind",
     "Web", "WeblineError", "simulate", "simulate_adaptive",
 ]
