@@ -131,7 +131,7 @@ def test_whitworth_at_its_default_step_is_the_stick_slip_model(runs):
     R (t_out - t_in) (and mu_k = mu_s). At the default step the idler speeds agree
     within 1 % of the speed lost and the slip velocities within 1 % of the largest
     (Whitworth's first-order error at the accuracy limit; at 2e-4 s, the old test's
-    largest step, the gap is about 40 % of the speed lost)."""
+    largest step, the gap is 32 % of the speed lost, benchmarks/convergence_projected.py)."""
     whitworth, stick = runs["whitworth"], runs["stick_slip"]
     lost = V - stick.speed("idler 1")[-1]
     assert lost > 0.3  # m/s: a real slide

@@ -133,8 +133,8 @@ class StepAccuracyWarning(UserWarning):
 #: roller that turns, as a fraction of its spans' tension (physics-notes 8: "well below
 #: the tension (say below 1e-3 of it)"). The roller integrates that error into its
 #: speed; measured on a braked idler in gross slip (benchmarks/convergence_projected.py,
-#: docs/integrators.md): the gap to the dt -> 0 limit is about 2.5 f of the speed lost,
-#: so 1e-3 puts it at 0.3 % and halving the step moves the result by 0.4 %.
+#: docs/integrators.md): the gap to the dt -> 0 limit is about 2.6 f of the speed lost,
+#: so 1e-3 puts it at 0.26 % and halving the step moves the result by 0.13 %.
 ACCURACY_TENSION_FRACTION = 1e-3
 
 #: The same while every slipping Whitworth or SFDR roller is held at rest by stiction
