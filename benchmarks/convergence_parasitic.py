@@ -9,8 +9,9 @@ tensions of spans 8 and 9 (N), the sub-steps taken and the wall time. Only the w
 at which these models slip are run (below their dry onset they adhere, and the step is
 the stability one, the same as before).
 
-Run: ``.venv/bin/python benchmarks/convergence_parasitic.py [--workers 2]``
-(about 1e7 sub-steps a run, several minutes each).
+Run: ``.venv/bin/python benchmarks/convergence_parasitic.py [--workers 2] [--scales 1,0.5]``
+(1.3e6 sub-steps a run at the default step, twice that at half of it; about 10 min
+with two workers on the shared test machine).
 """
 
 from __future__ import annotations
@@ -33,10 +34,13 @@ def one_run(job: tuple) -> dict:
     from webline.experiments import parasitic as P
     from webline.units import FPM, LBF
 
-    stability.ACCURACY_TENSION_FRACTION *= scale
-    stability.HELD_TENSION_FRACTION *= scale
+    base = stability.ACCURACY_TENSION_FRACTION, stability.HELD_TENSION_FRACTION
+    stability.ACCURACY_TENSION_FRACTION, stability.HELD_TENSION_FRACTION = base[0] * scale, base[1] * scale
     start = time.perf_counter()
-    result, run, _ = P.run_once(ewl_line(), ewl_startup_scenario(), "idler 9", model, weight * LBF, cof=cof)
+    try:  # a pool worker runs several jobs: put the fractions back for the next one
+        result, run, _ = P.run_once(ewl_line(), ewl_startup_scenario(), "idler 9", model, weight * LBF, cof=cof)
+    finally:
+        stability.ACCURACY_TENSION_FRACTION, stability.HELD_TENSION_FRACTION = base
     speed = result.speed("idler 9")
     after = result.time > (run.first_slip if run.first_slip is not None else np.inf)
     stopped_at = result.time[after][speed[after] <= P.STOPPED_SPEED]
