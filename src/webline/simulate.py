@@ -16,7 +16,8 @@ from .kernel.integrate import integrate_rk4
 from .line import Line
 from .result import Result, RunStatistics
 from .scenario import Scenario
-from .stability import ACCURACY_TENSION_FRACTION, StepAccuracyWarning, estimate_accuracy_step, estimate_stable_step
+from . import stability
+from .stability import StepAccuracyWarning, estimate_accuracy_step, estimate_stable_step
 
 #: Longest fixed-step run accepted (about an hour of compute at the engine's speed).
 MAX_STEPS = 5_000_000_000
@@ -107,7 +108,7 @@ def plan_step(compiled: CompiledLine) -> StepPlan:
         warnings.warn(
             f"scenario dt = {dt:.3g} s is above the accuracy limit {accuracy_dt:.3g} s of the "
             f"{_model_name(compiled, accuracy.roller)} model at '{roller}': while it slips, one step moves its "
-            f"spans' tension by up to {100 * ACCURACY_TENSION_FRACTION * dt / accuracy_dt:.3g} % (physics-notes 8), "
+            f"spans' tension by up to {100 * stability.ACCURACY_TENSION_FRACTION * dt / accuracy_dt:.3g} % (physics-notes 8), "
             "so the result depends on dt; leave dt out for a converged run",
             StepAccuracyWarning, stacklevel=3,
         )
