@@ -142,7 +142,7 @@ ACCURACY_TENSION_FRACTION = 1e-3
 #: integrates the error: only its neighbours' tensions carry one, bounded and small.
 #: Measured on the EWL with idler 9 held for 118 s (benchmarks/convergence_parasitic.py,
 #: docs/validation.md): spans 8 and 9 move by 1.4e-5 of their tension between 1e-2 and
-#: 5e-3, so this fraction (10 times less work) keeps them within about 3e-4.
+#: 5e-3, and by 1.3e-4 between this fraction (ten times less work) and half of it.
 HELD_TENSION_FRACTION = 1e-1
 
 
