@@ -20,6 +20,7 @@ from .profile import SpeedProfile
 from .result import Result
 from .scenario import DwivedulaPagilla, Scenario, TorqueDisturbance
 from .simulate import simulate
+from .stability import StepAccuracyWarning
 from .adaptive import simulate_adaptive
 
 __version__ = "0.1.0"
@@ -27,6 +28,6 @@ __version__ = "0.1.0"
 __all__ = [
     "BandBrake", "Bearing", "ConstantCurrent", "Dancer", "DwivedulaPagilla", "DancerTrim", "DrivenRoller", "FrictionBrake", "Idler", "IdealSpeed", "Line",
     "LineDefinitionError", "Motor", "Result", "Rewind", "Scenario", "ShaftTorque", "SimulationError",
-    "Span", "SpeedLoop", "SpeedProfile", "TorqueControl", "TorqueDisturbance", "Unwind",
+    "Span", "SpeedLoop", "SpeedProfile", "StepAccuracyWarning", "TorqueControl", "TorqueDisturbance", "Unwind",
     "Web", "WeblineError", "simulate", "simulate_adaptive",
 ]

@@ -23,6 +23,7 @@ import math
 import os
 import re
 import time
+import warnings
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, Optional
@@ -393,6 +394,7 @@ def run(
         from .files.load import LoadedScenario, explain
         from .outputs import write_outputs
         from .simulate import simulate
+        from .stability import StepAccuracyWarning
         from .units import to_si
 
         duration_si = to_si(duration, "time", "--duration") if duration is not None else None
@@ -412,7 +414,9 @@ def run(
         with console.status(f"simulating {escape(loaded.scenario.name)} ({loaded.scenario.duration:g} s; "
                             "the first run compiles the engine, about 30 s)", spinner="dots"):
             try:
-                result = simulate(loaded.line.line, loaded.scenario, max_memory=memory)
+                with warnings.catch_warnings():  # the accuracy warning is printed from the statistics
+                    warnings.simplefilter("ignore", StepAccuracyWarning)
+                    result = simulate(loaded.line.line, loaded.scenario, max_memory=memory)
             except LineDefinitionError as error:
                 raise explain(error, loaded) from None
             except SimulationError as error:
@@ -429,9 +433,23 @@ def run(
                       f"of engine time ({elapsed:.3g} s in all)")
         for warning in stats.warnings:
             console.print(f"[yellow]warning[/yellow]: {escape(warning)}")
+        console.print(_step_limit_line(stats))
         _print_slip(result)
         for name, path in written.items():
             console.print(f"  {name:18s} {escape(str(path))}")
+
+
+def _step_limit_line(stats) -> str:
+    """Which limit set the run's step, with both limits (summary.json "statistics")."""
+    stability = f"stability limit {stats.max_stable_dt:.3g} s"
+    accuracy = f"accuracy limit {stats.accuracy_dt:.3g} s" if stats.accuracy_dt is not None else None
+    if stats.step_limit == "accuracy":
+        return (f"step limit: accuracy (Whitworth/SFDR, physics-notes 8): {stats.slip_steps} steps of "
+                f"{stats.slip_dt:.3g} s ({stats.held_slip_dt:.3g} s while held at rest) while their rollers "
+                f"slipped ({accuracy}; elsewhere the {stability})")
+    if stats.step_limit == "given":
+        return "step: the scenario's dt (" + ", ".join(x for x in (stability, accuracy) if x) + ")"
+    return "step limit: stability (" + ", ".join(x for x in (stability, accuracy) if x) + ")"
 
 
 def _print_slip(result) -> None:
@@ -937,7 +955,8 @@ def parasitic_command(
     cloth_wrap: Optional[str] = typer.Option(None, "--cloth-wrap", help="Cloth wrap theta_c (default '180 deg', assumed)."),
     roughness: Optional[str] = typer.Option(None, "--roughness", help="Roller face Rq for air entrainment (default '1.39 um', calibrated; '0 um' turns air off)."),
     cof: Optional[float] = typer.Option(None, "--cof", help="Web-roller COF of the roller (default the line's; 0.12 for the cleaned EWL roller)."),
-    dt: Optional[str] = typer.Option(None, "--dt", help="Fixed step (default: the engine's, half the stability limit; the file's dt is not used)."),
+    dt: Optional[str] = typer.Option(None, "--dt", help="Fixed step for the whole run, to study the step (default: the engine's, half the stability limit "
+                                    "and, for whitworth/sfdr, the accuracy limit while idler 9 slips; the file's dt is not used)."),
     output: Optional[Path] = typer.Option(None, "-o", "--output", help="Folder for parasitic_<model>.png, parasitic_table.csv, parasitic_traces.csv."),
     as_json: bool = typer.Option(False, "--json", help="Print the table and thresholds as JSON (only JSON on stdout)."),
     overwrite: bool = typer.Option(False, "--overwrite", help="Replace the files of an earlier experiment in OUTPUT."),

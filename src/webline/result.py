@@ -21,8 +21,15 @@ _STATE_COLUMNS = {
 
 @dataclass
 class RunStatistics:
-    """How a run went: steps taken, step size, wall time, how it ended, and warnings
-    about what it did (:mod:`webline.run_warnings`)."""
+    """How a run went: steps taken, step size, wall time, and how it ended.
+
+    ``step_limit`` says what set the step (:class:`webline.simulate.StepPlan`):
+    "stability" (the RK4 stability limit ``max_stable_dt``), "accuracy" (that, and
+    while a Whitworth or SFDR roller slips and turns the step ``slip_dt`` below their
+    accuracy limit ``accuracy_dt``, physics-notes 8, or ``held_slip_dt`` while those
+    slipping are all held at rest; ``slip_steps`` of them were taken), or "given"
+    (the scenario's dt). ``warnings`` lists what the run did that its inputs may not
+    have meant (:mod:`webline.run_warnings`), and a given dt above the accuracy limit."""
 
     steps: int
     dt: float
@@ -32,6 +39,11 @@ class RunStatistics:
     max_stable_dt: float | None = None
     slip_events: int = 0
     warnings: list[str] = field(default_factory=list)  # run_warnings: e.g. a roller a disturbance drove backwards
+    step_limit: str = "stability"
+    accuracy_dt: float | None = None
+    slip_dt: float | None = None
+    held_slip_dt: float | None = None
+    slip_steps: int = 0
 
 
 @dataclass
