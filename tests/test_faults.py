@@ -145,20 +145,38 @@ def test_an_output_folder_that_cannot_be_created_is_told_so(tmp_path):
 
 # -- size guards -------------------------------------------------------------------------------
 
+#: Forks and execs a command from a bare interpreter and prints the child's exit code and
+#: peak resident memory (kB): Linux keeps a child's ru_maxrss across exec, so a child
+#: forked from the test process itself would report the test process's size.
+PEAK_RSS = """
+import os, sys
+pid = os.fork()
+if pid == 0:
+    os.execv(sys.argv[1], sys.argv[1:])
+_, status, usage = os.wait4(pid, 0)
+print(os.waitstatus_to_exitcode(status), usage.ru_maxrss)
+"""
+
+
+def run_with_peak_memory(args: list[str]) -> tuple[int, str, int]:
+    """(exit code, stderr, peak resident memory [kB]) of a command, measured by the kernel."""
+    done = subprocess.run([sys.executable, "-S", "-c", PEAK_RSS, *args], env=command_env(),
+                          capture_output=True, text=True)
+    code, peak = done.stdout.split()[-2:]
+    return int(code), " ".join(done.stderr.split()), int(peak)
+
+
 def test_a_run_saving_20_million_samples_is_refused_before_it_allocates(tmp_path):
-    """2,000 s saved every 1e-4 s: 20 million rows of 315 values (50 GB). The child's peak
+    """2,000 s saved every 1e-4 s: 20 million rows of over 300 values (50 GB). The child's peak
     resident memory is read from the kernel (wait4), and must stay below 300 MB."""
     scenario = copy_scenario(tmp_path, 'output_interval = "0.01 s"', 'output_interval = "1e-4 s"')
     text = scenario.read_text().replace('duration = "120 s"', 'duration = "2000 s"')
     scenario.write_text(text)
-    process = subprocess.Popen([str(WEBLINE), "run", str(scenario), "-o", str(tmp_path / "out")], env=command_env(),
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    _, status, usage = os.wait4(process.pid, 0)
-    stderr = " ".join(process.stderr.read().split())
-    assert os.waitstatus_to_exitcode(status) == 1, stderr
+    code, stderr, peak = run_with_peak_memory([str(WEBLINE), "run", str(scenario), "-o", str(tmp_path / "out")])
+    assert code == 1, stderr
     assert "output_interval: the run would save 20,000,002 samples (one every 0.0001 s over 2000 s)" in stderr
     assert "above the limit of 2 GB: raise output_interval to" in stderr and "--max-memory" in stderr
-    assert usage.ru_maxrss < 300 * 1024, f"{usage.ru_maxrss / 1024:.0f} MB resident"  # ru_maxrss is in kB on Linux
+    assert peak < 300 * 1024, f"{peak / 1024:.0f} MB resident"  # ru_maxrss is in kB on Linux
 
 
 def test_the_run_size_limit_is_a_python_keyword_too():
@@ -206,6 +224,20 @@ def test_an_audit_over_a_trillion_speeds_is_refused(tmp_path):
     assert "speed range': gives 999,999,999,002 speeds" in message and "--max-points" in message
     assert "above the limit of 3" in error_of("audit", EXAMPLES / "ewl" / "line.toml", "--speed-range",
                                               "100 fpm:400 fpm:50", "--max-points", "3")
+
+
+def test_oversized_sweep_and_audit_fail_in_little_memory(tmp_path):
+    """The sweep over a billion values and the audit over a trillion speeds are refused
+    before anything of that size is allocated: each command's peak resident memory, read
+    from the kernel, stays below 300 MB (the issue's bound; the interpreter with numba,
+    pandas and pint loaded is about 240 MB of it)."""
+    sweep = write_sweep(tmp_path, edit(SWEEP, 'values = [0.10, 0.30]',
+                                       'range = { start = 0.1, stop = 0.3, num = 1000000000 }'))
+    for args in ([str(WEBLINE), "sweep", str(sweep), "-o", str(tmp_path / "out")],
+                 [str(WEBLINE), "audit", str(EXAMPLES / "ewl" / "line.toml"), "--speed-range", "1 fpm:1e9 fpm:0.001 fpm"]):
+        code, stderr, peak = run_with_peak_memory(args)
+        assert code == 1 and "above the limit of" in stderr, stderr
+        assert peak < 300 * 1024, f"{args[1]}: {peak / 1024:.0f} MB resident"
 
 
 def test_running_out_of_memory_is_reported_as_such_not_as_a_bug(tmp_path, monkeypatch):
