@@ -90,6 +90,7 @@ def index_files(folder: Path) -> dict[Path, int]:
     return {p: p.stat().st_mtime_ns for p in folder.rglob("*.nbi")}
 
 
+@pytest.mark.slow  # compiles the engine from a cold cache in a subprocess: minutes
 def test_compiled_kernels_are_reused_between_commands(tmp_path):
     """`webline run` twice with a fresh HOME: the first compiles into ~/.cache/webline/numba,
     the second loads from there (no index file rewritten). The same folder given as

@@ -223,18 +223,20 @@ def test_sustained_overload_order_of_speed_loss_and_stick_slip_closed_form():
     - stick/slip: the idler obeys J dw/dt = R (t_out - t_in) - T_brake - B w exactly, the
       tensions held on the kinetic capstan ratio (checked to 1e-6 of the net torque:
       the central difference of 1 ms samples of an RK4 solution);
-    - SFDR drives the idler by mu F_n R = mu R 2 t sin(theta/2), less than the capstan
-      torque R t (e^{mu theta} - 1) for this wrap, so it loses the most speed;
-    - Whitworth's fixed-step model lets the adhesion tensions act within each step
-      before the projection, so it loses the least (the paper's "limiting characteristic").
+    - SFDR (at its converged default step: physics-notes 8) drives the idler by
+      mu F_n R = mu R 2 t sin(theta/2), less than the capstan torque R t (e^{mu theta} - 1)
+      for this wrap, so it loses more speed than stick/slip.
+
+    Whitworth is left out on purpose: at a fixed step it lost the least speed only as a
+    step artefact; converged it is the stick/slip model (tests/test_projected_slip.py).
     """
     line = braked_idler_line(0.24)
     brake = 1.7
     disturbances = [TorqueDisturbance(element="idler 1", torque=-brake, start=0.1)]
-    results = {m: run(line, m, disturbances, duration=1.0, output_interval=1e-3) for m in
-               ("whitworth", "sfdr", "stick_slip")}
+    results = {"sfdr": run(line, "sfdr", disturbances, duration=1.0, dt=None, output_interval=1e-3),
+               "stick_slip": run(line, "stick_slip", disturbances, duration=1.0, output_interval=1e-3)}
     final = {m: r.speed("idler 1")[-1] for m, r in results.items()}
-    assert final["sfdr"] < final["stick_slip"] < final["whitworth"] < V
+    assert final["sfdr"] < final["stick_slip"] < V
     r = results["stick_slip"]
     omega = r.speed("idler 1") / R
     inertia, viscous = 3.5e-3, 1e-5
