@@ -321,6 +321,51 @@ def test_an_interrupt_while_writing_keeps_the_previous_set_byte_for_byte(tmp_pat
     assert not list(out.glob(".*"))  # no staging folder left
 
 
+def test_the_engine_releases_the_gil_so_the_main_thread_runs_while_it_integrates(monkeypatch):
+    """A signal can act during a run only if the main thread gets to run while the engine
+    integrates (signals.interruptible). With the engine in a helper thread, the main thread
+    counts its wake-ups until the engine is done: a kernel holding the GIL would let it wake
+    at most once or twice (before the call starts and after it returns); 300,000 general
+    kernel steps (about a second) give dozens of wake-ups 10 ms apart."""
+    import threading
+
+    from conftest import idler_section, ideal_control
+    from webline import Scenario, SpeedProfile
+
+    monkeypatch.setenv("WEBLINE_KERNEL", "general")  # warm in the suite; no new topology to compile
+    line = idler_section()
+    scenario = Scenario(profile=SpeedProfile([(0.0, 2.0)]), duration=30.0, control=ideal_control(),
+                        initial_tension=90.0, dt=1e-4, output_interval=1.0)
+    simulate(line, dataclasses.replace(scenario, duration=0.01, output_interval=0.01))  # compiled before the count
+    engine = threading.Thread(target=simulate, args=(line, scenario))
+    engine.start()
+    wakes = 0
+    while engine.is_alive():
+        wakes += 1
+        time.sleep(0.01)
+    engine.join()
+    assert wakes >= 20, f"the main thread woke {wakes} times while the engine ran"
+
+
+@pytest.mark.slow
+def test_ctrl_c_during_a_long_run_stops_it_at_once_with_nothing_written(tmp_path):
+    """SIGINT to `webline run` of a 2,000 s run (millions of steps in one engine call): the
+    command stops within 10 s of the signal (the engine alone takes far longer) with exit
+    status 130, says that nothing was written, and leaves no output folder behind."""
+    scenario = copy_scenario(tmp_path)
+    out = tmp_path / "out"
+    process = subprocess.Popen([str(WEBLINE), "run", str(scenario), "-o", str(out), "--duration", "2000 s",
+                                "--no-plots"], env=command_env(), stdout=subprocess.DEVNULL,
+                               stderr=subprocess.PIPE, text=True)
+    time.sleep(8.0)  # past the start-up: compiling or loading the engine, or integrating
+    assert process.poll() is None, process.stderr.read()
+    process.send_signal(signal.SIGINT)
+    status = process.wait(timeout=10)
+    stderr = " ".join(process.stderr.read().split())
+    assert status == 130 and "interrupted by SIGINT" in stderr and "nothing written" in stderr, stderr
+    assert not out.exists() or not any(out.iterdir())
+
+
 @pytest.mark.slow
 def test_sigterm_at_random_moments_of_a_run_leaves_a_whole_set_old_or_new(tmp_path):
     """Real subprocesses, SIGTERM as soon as the staging folder appears and later: each time the

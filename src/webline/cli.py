@@ -416,7 +416,7 @@ def run(
             try:
                 with warnings.catch_warnings():  # the accuracy warning is printed from the statistics
                     warnings.simplefilter("ignore", StepAccuracyWarning)
-                    result = simulate(loaded.line.line, loaded.scenario, max_memory=memory)
+                    result = signals.interruptible(simulate, loaded.line.line, loaded.scenario, max_memory=memory)
             except LineDefinitionError as error:
                 raise explain(error, loaded) from None
             except SimulationError as error:

@@ -12,10 +12,13 @@ process ended by that signal.
 The few renames that put a finished output set in place run under :func:`deferred`:
 a signal arriving then is acted on once the set is whole, so it never splits one.
 
-Python handles signals between bytecodes: while the compiled engine runs one call (a
-single run's integration, a sweep chunk inside a worker) the interrupt takes effect
-when that call returns. A sweep's main process only waits, so it reacts at once and
-stops its workers itself.
+Python handles signals between bytecodes, in the main thread. The compiled engine's
+run is one call that can last minutes, so :func:`interruptible` makes it in a helper
+thread (the kernels release the GIL: ``nogil``) while the main thread waits in short
+joins: a signal then acts at once, and since a run writes nothing until it has
+returned, the command can stop with "nothing written" while the abandoned engine
+thread ends with the process. A sweep chunk inside a worker is stopped by its parent,
+which only waits, so it reacts at once and stops its workers itself.
 """
 
 from __future__ import annotations
@@ -112,9 +115,37 @@ def deferred() -> Iterator[None]:
             raise Interrupted(pending)
 
 
+#: How often the waiting main thread wakes to let a pending signal act [s].
+WAIT_SLICE = 0.1
+
+
+def interruptible(function, *args, **kwargs):
+    """``function(*args, **kwargs)``, made in a daemon thread so that SIGINT and SIGTERM
+    act while it runs (in the main thread, inside :func:`interrupts`; elsewhere it is
+    a plain call). Its result or exception is passed on; on an interrupt the thread is
+    abandoned, which is safe only for work that writes nothing (a run's integration)."""
+    if threading.current_thread() is not threading.main_thread() or _state["started"] is None:
+        return function(*args, **kwargs)
+    outcome: dict = {}
+
+    def work() -> None:
+        try:
+            outcome["value"] = function(*args, **kwargs)
+        except BaseException as error:  # passed on to the caller's thread
+            outcome["error"] = error
+
+    thread = threading.Thread(target=work, name="webline engine", daemon=True)
+    thread.start()
+    while thread.is_alive():
+        thread.join(WAIT_SLICE)
+    if "error" in outcome:
+        raise outcome["error"]
+    return outcome["value"]
+
+
 def message(error: Interrupted) -> str:
     """The one line an interrupted command prints."""
     return f"interrupted by {error.name} after {elapsed():.1f} s: {kept()}"
 
 
-__all__ = ["HANDLED", "Interrupted", "deferred", "elapsed", "interrupts", "kept", "message", "note"]
+__all__ = ["HANDLED", "Interrupted", "deferred", "elapsed", "interrupts", "interruptible", "kept", "message", "note"]

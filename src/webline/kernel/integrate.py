@@ -494,7 +494,9 @@ def integrate_rk4(
                   out_t, out_y, out_roller, out_span, events, event_count)
 
 
-@numba.njit(cache=True, error_model="numpy")
+# nogil: a run's one long call releases the GIL, so that the command's main thread can
+# act on Ctrl-C or SIGTERM while it runs (webline.signals.interruptible).
+@numba.njit(cache=True, error_model="numpy", nogil=True)
 def integrate_rk4_general(
     y0, t0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,
     out_t, out_y, out_roller, out_span, events, event_count,
@@ -531,7 +533,7 @@ def projected_slip_state(ri, slip_mode, stuck):
     return state
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", nogil=True)  # nogil: as integrate_rk4_general
 def integrate_rk4_substepped(
     y0, t0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,
     out_t, out_y, out_roller, out_span, events, event_count, substeps, substeps_held, fine_steps,

@@ -50,7 +50,7 @@ import numpy as np
 from . import layout as K
 
 #: Bump when the generator's output changes in a way the source hash would not show.
-GENERATOR_VERSION = 6
+GENERATOR_VERSION = 7
 
 _loaded: dict[str, object] = {}
 
@@ -509,7 +509,7 @@ def generate_source(ri, si, gp, di, n_y) -> str:
              "from webline.kernel.integrate import check_outputs, general_step, refresh_outputs",
              "from webline.kernel.profile import profile_speed_accel",
              "", f"STATUS_OK = {K.STATUS_OK}", "", "",
-             '@numba.njit(cache=True, error_model="numpy")',
+             '@numba.njit(cache=True, error_model="numpy", nogil=True)  # nogil: as integrate_rk4_general',
              "def integrate_rk4_specialised(",
              "    y0, t0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,",
              "    out_t, out_y, out_roller, out_span, events, event_count,",
