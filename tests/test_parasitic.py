@@ -147,6 +147,9 @@ def test_experiment_parasitic_command_json_and_files(tmp_path):
     assert document["thresholds"]["stick_slip"]["stop between [lbf]"] == pytest.approx([2.245, 2.569])
     for name in ("parasitic_sfdr.png", "parasitic_stick_slip.png", "parasitic_table.csv", "parasitic_traces.csv"):
         assert (tmp_path / name).stat().st_size > 0
+    # one readable line per distinct warning, not Python's "file:line: StepAccuracyWarning:" form
+    warned = [line for line in result.stderr.splitlines() if line.startswith("warning: scenario dt = 0.002 s")]
+    assert len(warned) == 1 and "StepAccuracyWarning" not in result.stderr, result.stderr
 
 
 def test_experiment_parasitic_command_rejects_bad_input():

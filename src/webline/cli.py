@@ -104,7 +104,7 @@ def _is_the_webline_command() -> bool:
 if _is_the_webline_command():  # the console script, not an import (tests, notebooks)
     use_numba_cache()
 
-from .errors import LineDefinitionError, SimulationError, WeblineError  # noqa: E402
+from .errors import LineDefinitionError, SimulationError, WeblineError, WeblineWarning  # noqa: E402
 
 app = typer.Typer(
     name="webline",
@@ -127,6 +127,11 @@ def fail(message: str) -> None:
     raise _Failed(message)
 
 
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """A warning as one yellow line on stderr (not Python's file:line: Category form)."""
+    errors.print(f"[yellow]warning[/yellow]: {escape(str(message))}")
+
+
 @contextmanager
 def reported_errors():
     """Turn every expected failure into one red line on stderr and exit status 1."""
@@ -138,7 +143,9 @@ def reported_errors():
     from . import signals
 
     try:
-        with signals.interrupts():
+        with signals.interrupts(), warnings.catch_warnings():
+            warnings.showwarning = _show_warning
+            warnings.simplefilter("once", WeblineWarning)
             yield
     except typer.Exit:
         raise

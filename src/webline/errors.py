@@ -7,6 +7,11 @@ class WeblineError(Exception):
     """Base class of every error webline raises on purpose."""
 
 
+class WeblineWarning(UserWarning):
+    """Base class of the warnings webline gives: the run went, but a result may not mean
+    what its inputs seem to ask (the command line prints each once, as one line)."""
+
+
 class LineDefinitionError(WeblineError, ValueError):
     """A line or scenario parameter is missing, out of range or inconsistent.
 

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .compile import CompiledLine
+from .errors import WeblineWarning
 from .kernel import layout as K
 from .kernel.rhs import line_rhs
 
@@ -128,7 +129,7 @@ def estimate_stable_step(compiled: CompiledLine) -> StabilityEstimate:
 
 # -- the accuracy limit of the projected slip models (Whitworth, SFDR) --------------------------
 
-class StepAccuracyWarning(UserWarning):
+class StepAccuracyWarning(WeblineWarning):
     """A given dt is above the accuracy limit of the Whitworth or SFDR model: the run is
     stable, but its slip results depend on the step (physics-notes 8)."""
 
