@@ -7,7 +7,10 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 export MPLBACKEND := Agg
 export MPLCONFIGDIR := $(CURDIR)/.cache/matplotlib
-export NUMBA_CACHE_DIR := $(CURDIR)/.cache/numba
+# numba's compiled kernels: the one per-user cache of the package and the command
+# (webline.cache.numba_cache_dir, ~/.cache/webline/numba), or NUMBA_CACHE_DIR if set;
+# only the tests keep a cache of their own in this checkout (docs/development.md).
+test test-quick: export NUMBA_CACHE_DIR ?= $(CURDIR)/.cache/numba
 
 .PHONY: demo test test-quick bench install clean
 
@@ -15,7 +18,7 @@ $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e '.[test]'
-	mkdir -p .cache/matplotlib .cache/numba
+	mkdir -p .cache/matplotlib
 	touch $(STAMP)
 
 install: $(STAMP)

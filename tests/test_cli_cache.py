@@ -115,3 +115,46 @@ def test_compiled_kernels_are_reused_between_commands(tmp_path):
     assert third.returncode == 0, third.stderr
     assert index_files(cache) == written
     assert not (other / ".cache" / "webline").exists()
+
+
+#: The Python API with no command: import webline (after numba, for ``numba_first``), then compile
+#: the smallest cached kernel (the speed profile's) and report where numba's config points.
+API_PROBE = """
+import sys
+if sys.argv[1] == "numba_first":
+    import numba  # a notebook that imported numba before webline
+import numpy as np
+import webline
+from numba.core import config
+from webline.kernel.profile import profile_speed_accel
+profile_speed_accel(0.5, np.array([0.0, 1.0]), np.array([0.0, 2.0]), 0.0)
+print(config.CACHE_DIR)
+"""
+
+
+@pytest.mark.parametrize("order", ["webline_first", "numba_first"])
+def test_the_python_api_uses_the_per_user_cache(tmp_path, order):
+    """``import webline`` with NUMBA_CACHE_DIR unset: kernels compiled from Python are cached in
+    ~/.cache/webline/numba, the folder of the command and of make (not the package's
+    __pycache__), also when numba was imported first."""
+    done = subprocess.run([sys.executable, "-c", API_PROBE, order], env=user_env(tmp_path), capture_output=True,
+                          text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    expected = tmp_path / ".cache" / "webline" / "numba"
+    assert done.stdout.split() == [str(expected)]
+    assert [p.name for p in index_files(expected)] and all("profile_shape" in p.name for p in index_files(expected))
+
+
+@pytest.mark.slow  # compiles the engine from a cold cache in a subprocess: minutes
+def test_a_simulate_call_compiles_into_the_per_user_cache(tmp_path):
+    """``simulate`` from Python, fresh HOME, NUMBA_CACHE_DIR unset: the engine's kernels land
+    in ~/.cache/webline/numba, where the next ``webline run`` loads them."""
+    script = ("from conftest import idler_section, ideal_control\n"
+              "from webline import Scenario, SpeedProfile, simulate\n"
+              "simulate(idler_section(), Scenario(profile=SpeedProfile([(0.0, 1.0)]), "
+              "control=ideal_control(), duration=0.01, dt=1e-4, initial_tension=50.0))\n")
+    done = subprocess.run([sys.executable, "-c", script], env=user_env(tmp_path, PYTHONPATH=str(Path(__file__).parent)),
+                          capture_output=True, text=True, timeout=900)
+    assert done.returncode == 0, done.stderr
+    written = {p.name.split(".")[0] for p in index_files(tmp_path / ".cache" / "webline" / "numba")}
+    assert {"integrate", "rhs"} <= written, written

@@ -34,76 +34,7 @@ from rich.markup import escape
 from rich.table import Table as RichTable
 
 
-def numba_cache_dir() -> Path:
-    """The per-user folder for numba's compiled kernels (platformdirs' user cache layout).
-
-    ``$XDG_CACHE_HOME/webline/numba`` or ``~/.cache/webline/numba`` (Linux),
-    ``~/Library/Caches/webline/numba`` (macOS), ``%LOCALAPPDATA%/webline/Cache/numba``
-    (Windows); a folder in the temporary directory when that one cannot be written.
-    """
-    import sys
-    import tempfile
-
-    if sys.platform == "win32" and os.environ.get("LOCALAPPDATA"):
-        base = Path(os.environ["LOCALAPPDATA"]) / "webline" / "Cache"
-    elif sys.platform == "darwin":
-        base = Path.home() / "Library" / "Caches" / "webline"
-    else:
-        xdg = os.environ.get("XDG_CACHE_HOME", "")
-        base = (Path(xdg) if os.path.isabs(xdg) else Path.home() / ".cache") / "webline"
-    folder = base / "numba"
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-        if os.access(folder, os.W_OK | os.X_OK):
-            return folder
-    except OSError:
-        pass
-    user = getattr(os, "getuid", lambda: os.environ.get("USERNAME", "user"))()
-    folder = Path(tempfile.gettempdir()) / f"webline-{user}" / "numba"
-    folder.mkdir(parents=True, exist_ok=True)
-    return folder
-
-
-def use_numba_cache() -> str:
-    """Keep the ``webline`` command's compiled kernels between commands.
-
-    When ``NUMBA_CACHE_DIR`` is unset it is set to :func:`numba_cache_dir`, so every command
-    (and the worker processes of a sweep, which inherit it) loads the kernels compiled by
-    the last one instead of compiling them again; a value the user set is kept. The
-    ``webline`` package, imported before this module as its parent, has already decorated
-    its kernels with numba's default cache location: numba's configuration is reloaded and
-    each cached kernel not yet compiled is pointed at the folder. Returns the folder used.
-    """
-    import sys
-
-    if os.environ.get("NUMBA_CACHE_DIR"):
-        return os.environ["NUMBA_CACHE_DIR"]
-    folder = str(numba_cache_dir())
-    os.environ["NUMBA_CACHE_DIR"] = folder
-    if "numba" in sys.modules:
-        from numba.core import config
-        from numba.core.caching import FunctionCache
-        from numba.core.dispatcher import Dispatcher
-
-        config.reload_config()
-        for name, module in list(sys.modules.items()):
-            if module is None or not (name == "webline" or name.startswith("webline.")):
-                continue
-            for value in list(vars(module).values()):
-                if isinstance(value, Dispatcher) and isinstance(value._cache, FunctionCache) and not value.overloads:
-                    value.enable_caching()
-    return folder
-
-
-def _is_the_webline_command() -> bool:
-    import sys
-
-    return bool(sys.argv) and Path(sys.argv[0]).name.removesuffix(".exe") == "webline"
-
-
-if _is_the_webline_command():  # the console script, not an import (tests, notebooks)
-    use_numba_cache()
-
+from .cache import numba_cache_dir, use_numba_cache  # noqa: E402  the one cache (webline.cache)
 from .errors import LineDefinitionError, SimulationError, WeblineError  # noqa: E402
 
 app = typer.Typer(
@@ -1120,7 +1051,6 @@ def calibrate_command(
 
 def main() -> None:  # pragma: no cover - console entry point alias
     """Run the command line (same as ``webline``)."""
-    use_numba_cache()
     app()
 
 

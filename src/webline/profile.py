@@ -9,7 +9,7 @@ from typing import Sequence
 import numpy as np
 
 from .errors import LineDefinitionError
-from .kernel.profile import profile_speed_accel
+from .kernel.profile_shape import profile_speed_accel  # the engine's formula in plain Python: no numba to load
 
 
 @dataclass(frozen=True)

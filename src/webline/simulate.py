@@ -13,7 +13,6 @@ from .compile import CompiledLine, compile_line
 from .errors import LineDefinitionError, SimulationError
 from .guards import check_run_size, run_memory
 from .kernel import layout as K
-from .kernel.integrate import integrate_rk4
 from .line import Line
 from .result import Result, RunStatistics
 from .run_warnings import reversal_warnings
@@ -218,6 +217,8 @@ def simulate(line: Line, scenario: Scenario, *, check_stability: bool = True,
     n_rows = n_steps // save_every + 2
     n_r, n_s, n_y = compiled.ri.shape[0], compiled.si.shape[0], compiled.y0.shape[0]
     check_run_size(scenario, n_steps, save_every, dt, per_row, max_memory=max_memory)
+    from .kernel.integrate import integrate_rk4  # numba: imported after the size guards' quick refusals
+
     out_t = np.zeros(n_rows)
     out_y = np.zeros((n_rows, n_y))
     out_roller = np.zeros((n_rows, n_r, K.N_RO))

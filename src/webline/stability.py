@@ -20,7 +20,6 @@ import numpy as np
 
 from .compile import CompiledLine
 from .kernel import layout as K
-from .kernel.rhs import line_rhs
 
 #: Fraction of the stability limit used as the default step: leaves room for the
 #: changes of stiffness along a run (span lengths, roll radius, slip modes).
@@ -44,8 +43,10 @@ def operating_state(compiled: CompiledLine, speed: float) -> np.ndarray:
     return y
 
 
-def jacobian(compiled: CompiledLine, y: np.ndarray, t: float = 0.0) -> np.ndarray:
-    """Central finite-difference Jacobian of the line's right-hand side at (t, y)."""
+def rhs_arguments(compiled: CompiledLine, y: np.ndarray, t: float = 0.0) -> tuple:
+    """The arguments of :func:`webline.kernel.rhs.line_rhs` at (t, y) in adhesion, as
+    :func:`jacobian` passes them (:func:`webline.simulate.simulate` compiles it for these
+    types before timing the estimate)."""
     n = y.shape[0]
     n_r, n_s = compiled.ri.shape[0], compiled.si.shape[0]
     stuck = np.zeros(n_r, dtype=np.int64)
@@ -53,16 +54,24 @@ def jacobian(compiled: CompiledLine, y: np.ndarray, t: float = 0.0) -> np.ndarra
     direction = np.sign(y[compiled.ri[:, K.RI_OMEGA]]).astype(np.float64)
     ro = np.zeros((n_r, K.N_RO))
     so = np.zeros((n_s, K.N_SO))
+    return (t, y, np.empty(n), *compiled.kernel_args(), stuck, direction, slip_mode, ro, so)
+
+
+def jacobian(compiled: CompiledLine, y: np.ndarray, t: float = 0.0) -> np.ndarray:
+    """Central finite-difference Jacobian of the line's right-hand side at (t, y)."""
+    from .kernel.rhs import line_rhs  # numba: imported when a line's step is estimated
+
+    n = y.shape[0]
+    _, _, _, *args = rhs_arguments(compiled, y, t)
     f_plus, f_minus = np.empty(n), np.empty(n)
     jac = np.empty((n, n))
-    args = compiled.kernel_args()
     for j in range(n):
         step = 1e-6 * max(1.0, abs(y[j]))
         y_plus, y_minus = y.copy(), y.copy()
         y_plus[j] += step
         y_minus[j] -= step
-        line_rhs(t, y_plus, f_plus, *args, stuck, direction, slip_mode, ro, so)
-        line_rhs(t, y_minus, f_minus, *args, stuck, direction, slip_mode, ro, so)
+        line_rhs(t, y_plus, f_plus, *args)
+        line_rhs(t, y_minus, f_minus, *args)
         jac[:, j] = (f_plus - f_minus) / (2 * step)
     return jac
 

@@ -1,0 +1,70 @@
+"""Where numba keeps webline's compiled kernels: one per-user folder for every way in.
+
+The Python API (``import webline``), the ``webline`` command, ``make`` and a sweep's
+worker processes (which inherit the environment) all use :func:`numba_cache_dir`, unless
+``NUMBA_CACHE_DIR`` is set, which wins; so the kernels one of them compiled are loaded by
+the next (docs/development.md, "The numba cache"). This module imports nothing heavy:
+``webline/__init__.py`` calls :func:`use_numba_cache` before anything imports numba,
+which reads the variable once, at its own import.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import tempfile
+from pathlib import Path
+
+
+def numba_cache_dir() -> Path:
+    """The per-user folder for numba's compiled kernels (platformdirs' user cache layout).
+
+    ``$XDG_CACHE_HOME/webline/numba`` or ``~/.cache/webline/numba`` (Linux),
+    ``~/Library/Caches/webline/numba`` (macOS), ``%LOCALAPPDATA%/webline/Cache/numba``
+    (Windows); a folder in the temporary directory when that one cannot be written.
+    """
+    if sys.platform == "win32" and os.environ.get("LOCALAPPDATA"):
+        base = Path(os.environ["LOCALAPPDATA"]) / "webline" / "Cache"
+    elif sys.platform == "darwin":
+        base = Path.home() / "Library" / "Caches" / "webline"
+    else:
+        xdg = os.environ.get("XDG_CACHE_HOME", "")
+        base = (Path(xdg) if os.path.isabs(xdg) else Path.home() / ".cache") / "webline"
+    folder = base / "numba"
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        if os.access(folder, os.W_OK | os.X_OK):
+            return folder
+    except OSError:
+        pass
+    user = getattr(os, "getuid", lambda: os.environ.get("USERNAME", "user"))()
+    folder = Path(tempfile.gettempdir()) / f"webline-{user}" / "numba"
+    folder.mkdir(parents=True, exist_ok=True)
+    return folder
+
+
+def use_numba_cache() -> str:
+    """Set ``NUMBA_CACHE_DIR`` to :func:`numba_cache_dir` when it is unset; a value the user
+    set is kept. Returns the folder used.
+
+    When numba was imported before webline (a notebook that imported it first), its
+    configuration is reloaded, and each webline kernel already decorated but not yet
+    compiled is pointed at the folder.
+    """
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        return os.environ["NUMBA_CACHE_DIR"]
+    folder = str(numba_cache_dir())
+    os.environ["NUMBA_CACHE_DIR"] = folder
+    if "numba" in sys.modules:
+        from numba.core import config
+        from numba.core.caching import FunctionCache
+        from numba.core.dispatcher import Dispatcher
+
+        config.reload_config()
+        for name, module in list(sys.modules.items()):
+            if module is None or not (name == "webline" or name.startswith("webline.")):
+                continue
+            for value in list(vars(module).values()):
+                if isinstance(value, Dispatcher) and isinstance(value._cache, FunctionCache) and not value.overloads:
+                    value.enable_caching()
+    return folder
