@@ -369,7 +369,8 @@ def test_the_same_run_twice_gives_bit_identical_files(tmp_path):
         assert a[name] == b[name], name
     summaries = [json.loads((tmp_path / n / "summary.json").read_text()) for n in ("a", "b")]
     for summary in summaries:
-        summary["statistics"].pop("wall time [s]")  # the one entry that is a measurement of the machine
+        for timing in ("wall time [s]", "compile time [s]", "load time [s]"):  # measurements of the machine
+            summary["statistics"].pop(timing)
     assert summaries[0] == summaries[1]
 
 

@@ -341,13 +341,21 @@ def run(
         check_target(output, overwrite=overwrite)  # refuse now, not after the run
         signals.note("nothing written" + (f"; {output} keeps its previous results" if read_manifest(output) else ""))
         started = time.perf_counter()
-        # The engine is one compiled call: there is no progress to report, only that it runs.
-        with console.status(f"simulating {escape(loaded.scenario.name)} ({loaded.scenario.duration:g} s; "
-                            "the first run compiles the engine, about 30 s)", spinner="dots"):
+        # The engine is one compiled call: there is no progress to report, only what it does
+        # (compiling only when numba has no compiled version for this line in memory or on disk).
+        running = f"simulating {escape(loaded.scenario.name)} ({loaded.scenario.duration:g} s)"
+        stages = {
+            "compiling": f"{running}: compiling the engine for this line (once; a minute or two, then cached)",
+            "loading": f"{running}: loading the compiled engine",
+            "compiling or loading": f"{running}: compiling or loading the engine",
+            "running": running,
+        }
+        with console.status(running, spinner="dots") as status:
             try:
                 with warnings.catch_warnings():  # the accuracy warning is printed from the statistics
                     warnings.simplefilter("ignore", StepAccuracyWarning)
-                    result = simulate(loaded.line.line, loaded.scenario, max_memory=memory)
+                    result = simulate(loaded.line.line, loaded.scenario, max_memory=memory,
+                                      on_stage=lambda stage: status.update(stages[stage]))
             except LineDefinitionError as error:
                 raise explain(error, loaded) from None
             except SimulationError as error:
@@ -360,6 +368,8 @@ def run(
         elapsed = time.perf_counter() - started
         written = write_outputs(result, output, csv=csv, plots=plots, overwrite=overwrite)
         stats = result.statistics
+        if stats.compile_time > 0:
+            console.print(f"compiled the engine in {stats.compile_time:.3g} s (cached for the next runs)")
         console.print(f"[green]done[/green]: {stats.steps} steps of {stats.dt:.3g} s in {stats.wall_time:.3g} s "
                       f"of engine time ({elapsed:.3g} s in all)")
         for warning in stats.warnings:

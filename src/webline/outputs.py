@@ -180,6 +180,8 @@ def summary(result: Result) -> dict[str, Any]:
             "held slip dt [s]": _finite_or_none(stats.held_slip_dt),
             "slip steps": int(stats.slip_steps),
             "wall time [s]": float(stats.wall_time),
+            "compile time [s]": float(stats.compile_time),
+            "load time [s]": float(stats.load_time),
             "simulated time [s]": float(frame["time [s]"].iloc[-1]),
             "samples": int(len(frame)),
             "slip events": int(stats.slip_events),

@@ -29,11 +29,18 @@ class RunStatistics:
     accuracy limit ``accuracy_dt``, physics-notes 8, or ``held_slip_dt`` while those
     slipping are all held at rest; ``slip_steps`` of them were taken), or "given"
     (the scenario's dt). ``warnings`` lists what the run did that its inputs may not
-    have meant (:mod:`webline.run_warnings`), and a given dt above the accuracy limit."""
+    have meant (:mod:`webline.run_warnings`), and a given dt above the accuracy limit.
+
+    ``wall_time`` is the engine's own time [s]: the compiled RK4 call alone.
+    ``compile_time`` [s] is what numba spent compiling kernels for this run before it
+    (0 unless a kernel was neither in memory nor in the disk cache: the first run of a
+    line topology), ``load_time`` [s] what loading them from the disk cache took."""
 
     steps: int
     dt: float
     wall_time: float
+    compile_time: float = 0.0
+    load_time: float = 0.0
     status: str = "finished"
     message: str = ""
     max_stable_dt: float | None = None

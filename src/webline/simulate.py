@@ -6,6 +6,7 @@ import math
 import time as wallclock
 import warnings
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 
@@ -172,8 +173,33 @@ def failure_message(compiled: CompiledLine, status: int, step: int, element_inde
     return f"simulation stopped at t = {t_fail:.6g} s at '{element}': {_FAILURES[status]}; {hint}"
 
 
+class _Preparation:
+    """The compiled kernels a run needs, made ready before the timed call
+    (:mod:`webline.kernel.loading`), and the seconds it took: compiling, or loading from
+    numba's disk cache."""
+
+    def __init__(self, on_stage: Callable[[str], None] | None):
+        self.on_stage = on_stage
+        self.compile_time = 0.0
+        self.load_time = 0.0
+
+    def make_ready(self, dispatcher, arguments: tuple, generating: float = 0.0) -> None:
+        from .kernel import loading
+
+        state = loading.readiness(dispatcher, arguments)
+        if state == "in memory":  # compiled earlier in this process: nothing to do, nothing to count
+            return
+        if self.on_stage is not None:
+            self.on_stage({"to compile": "compiling", "cached": "loading"}.get(state, "compiling or loading"))
+        seconds, compiled = loading.make_ready(dispatcher, arguments)
+        if compiled:
+            self.compile_time += seconds + generating  # generating a topology's source is part of its compile
+        else:
+            self.load_time += seconds + generating
+
+
 def simulate(line: Line, scenario: Scenario, *, check_stability: bool = True,
-             max_memory: float | None = None) -> Result:
+             max_memory: float | None = None, on_stage: Callable[[str], None] | None = None) -> Result:
     """Simulate ``scenario`` on ``line`` with the compiled fixed-step RK4 engine.
 
     Parameters
@@ -186,6 +212,15 @@ def simulate(line: Line, scenario: Scenario, *, check_stability: bool = True,
     max_memory : float, optional
         Largest memory the saved samples may take [bytes] (default
         :data:`webline.guards.MAX_RUN_MEMORY`); a larger run is refused before it allocates.
+    on_stage : callable, optional
+        Told what the run does next: ``"compiling"`` (numba compiles a kernel this line
+        needs: once, then it is cached on disk), ``"loading"`` (from that cache),
+        ``"compiling or loading"`` (the cache could not be inspected), ``"running"``
+        (the timed engine call). The ``webline`` command's spinner says it.
+
+    The statistics' ``wall_time`` is the engine's call alone; ``compile_time`` and
+    ``load_time`` the seconds spent before it compiling the kernels (the stability
+    estimate's right-hand side and the engine) or loading them from numba's cache.
 
     Returns
     -------
@@ -205,7 +240,13 @@ def simulate(line: Line, scenario: Scenario, *, check_stability: bool = True,
     per_row = run_memory(1, compiled.y0.shape[0], compiled.ri.shape[0], compiled.si.shape[0], K.N_RO, K.N_SO)
     if scenario.dt is not None:  # the size is known already: refuse before the stability estimate loads the engine
         check_run_size(scenario, *step_plan(scenario, scenario.dt), scenario.dt, per_row, max_memory=max_memory)
+    from .kernel.integrate import rk4_engine  # numba: imported after the size guards' quick refusals
+
+    preparation = _Preparation(on_stage)
     if check_stability:
+        from .kernel.rhs import line_rhs
+
+        preparation.make_ready(line_rhs, stability.rhs_arguments(compiled, compiled.y0))
         plan = plan_step(compiled)
         dt, max_dt = plan.dt, plan.max_stable_dt
     else:
@@ -217,8 +258,6 @@ def simulate(line: Line, scenario: Scenario, *, check_stability: bool = True,
     n_rows = n_steps // save_every + 2
     n_r, n_s, n_y = compiled.ri.shape[0], compiled.si.shape[0], compiled.y0.shape[0]
     check_run_size(scenario, n_steps, save_every, dt, per_row, max_memory=max_memory)
-    from .kernel.integrate import integrate_rk4  # numba: imported after the size guards' quick refusals
-
     out_t = np.zeros(n_rows)
     out_y = np.zeros((n_rows, n_y))
     out_roller = np.zeros((n_rows, n_r, K.N_RO))
@@ -226,14 +265,20 @@ def simulate(line: Line, scenario: Scenario, *, check_stability: bool = True,
 
     events = np.zeros((MAX_SLIP_EVENTS, 4))
     event_count = np.zeros(1, dtype=np.int64)
-    start = wallclock.perf_counter()
     fine_steps = np.zeros(1, dtype=np.int64)
-    status, failed_step, element_index, rows = integrate_rk4(
+    started = wallclock.perf_counter()
+    kernel, arguments = rk4_engine(  # the call integrate_rk4 makes, generating the topology's kernel if it has one
         compiled.y0, 0.0, dt, n_steps, save_every, *compiled.kernel_args(),
         out_t, out_y, out_roller, out_span, events, event_count, plan.substeps, plan.substeps_held, fine_steps,
     )
+    preparation.make_ready(kernel, arguments, wallclock.perf_counter() - started)
+    if on_stage is not None:
+        on_stage("running")
+    start = wallclock.perf_counter()
+    status, failed_step, element_index, rows = kernel(*arguments)
     wall = wallclock.perf_counter() - start
-    stats = RunStatistics(steps=int(failed_step), dt=dt, wall_time=wall, max_stable_dt=max_dt,
+    stats = RunStatistics(steps=int(failed_step), dt=dt, wall_time=wall, compile_time=preparation.compile_time,
+                          load_time=preparation.load_time, max_stable_dt=max_dt,
                           step_limit=plan.limit, accuracy_dt=plan.accuracy_dt, slip_dt=plan.slip_dt,
                           held_slip_dt=plan.held_slip_dt, slip_steps=int(fine_steps[0]))
     stats.slip_events = int(event_count[0])

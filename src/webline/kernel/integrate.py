@@ -478,20 +478,34 @@ def integrate_rk4(
     ``substeps > 1`` (lines with Whitworth or SFDR rollers, which the generated kernels
     do not cover): :func:`integrate_rk4_substepped`, ``fine_steps[0]`` receiving the
     number of sub-steps taken."""
+    kernel, args = rk4_engine(y0, t0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,
+                              out_t, out_y, out_roller, out_span, events, event_count, substeps, substeps_held,
+                              fine_steps)
+    return kernel(*args)
+
+
+def rk4_engine(
+    y0, t0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,
+    out_t, out_y, out_roller, out_span, events, event_count, substeps=1, substeps_held=1, fine_steps=None,
+):
+    """The compiled function :func:`integrate_rk4` calls for these arguments, and its
+    arguments: ``kernel(*args)`` is the run (:mod:`webline.kernel.loading` compiles or
+    loads ``kernel`` for them before a timed run). Generates the topology's kernel
+    source where one is used."""
     if substeps > 1:
         if fine_steps is None:
             fine_steps = np.zeros(1, dtype=np.int64)
-        return integrate_rk4_substepped(y0, t0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,
-                                        out_t, out_y, out_roller, out_span, events, event_count, substeps,
-                                        substeps_held, fine_steps)
+        return integrate_rk4_substepped, (y0, t0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di,
+                                          df, out_t, out_y, out_roller, out_span, events, event_count, substeps,
+                                          substeps_held, fine_steps)
     choice = os.environ.get("WEBLINE_KERNEL", "auto")
     kernel = None
     if choice == "specialised" or (choice != "general" and n_steps >= SPECIALISE_FROM_STEPS):
         kernel = specialised_kernel(ri, si, gp, di, y0.shape[0])
     if kernel is None:
         kernel = integrate_rk4_general
-    return kernel(y0, t0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,
-                  out_t, out_y, out_roller, out_span, events, event_count)
+    return kernel, (y0, t0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,
+                    out_t, out_y, out_roller, out_span, events, event_count)
 
 
 @numba.njit(cache=True, error_model="numpy")

@@ -1,0 +1,53 @@
+"""Getting a compiled kernel ready before a run is timed: in memory, from numba's disk
+cache, or compiled now.
+
+numba compiles a dispatcher for the argument types of its first call (or loads that
+version from its cache, ``cache=True``); a timed first call would count the compile as
+engine time. :func:`make_ready` does it beforehand for the exact types of the run's
+call (``Dispatcher.typeof_pyval``, as numba's own dispatch types them) and says how long
+it took and whether it compiled; :func:`readiness` says, without compiling, which of
+the three it will be.
+"""
+
+from __future__ import annotations
+
+import time
+
+
+def _signature(dispatcher, args) -> tuple | None:
+    typeof = getattr(dispatcher, "typeof_pyval", None)
+    if typeof is None:  # NUMBA_DISABLE_JIT=1: a plain function, nothing to compile
+        return None
+    return tuple(typeof(a) for a in args)
+
+
+def readiness(dispatcher, args) -> str:
+    """``"in memory"``, ``"cached"`` (on disk: it will be loaded), ``"to compile"``, or
+    ``"unknown"`` (numba's cache index could not be read)."""
+    signature = _signature(dispatcher, args)
+    if signature is None or signature in dispatcher.overloads:
+        return "in memory"
+    try:  # numba's own lookup (Cache.load_overload), without loading the code: its index
+        cache = dispatcher._cache
+        key = cache._index_key(signature, dispatcher.targetctx.codegen())
+        return "cached" if key in cache._cache_file._load_index() else "to compile"
+    except AttributeError:  # no disk cache (NullCache), or another numba's internals
+        return "to compile" if type(dispatcher._cache).__name__ == "NullCache" else "unknown"
+    except Exception:  # an unreadable index: numba will compile
+        return "unknown"
+
+
+def make_ready(dispatcher, args) -> tuple[float, bool]:
+    """Compile ``dispatcher`` for ``args``' types, or load it from the cache.
+
+    Returns ``(seconds, compiled)``: the time it took (0 when it was in memory already)
+    and whether numba compiled (a cache miss) rather than loaded it.
+    """
+    signature = _signature(dispatcher, args)
+    if signature is None or signature in dispatcher.overloads:
+        return 0.0, False
+    misses = sum(dispatcher.stats.cache_misses.values())
+    start = time.perf_counter()
+    dispatcher.compile(signature)
+    seconds = time.perf_counter() - start
+    return seconds, sum(dispatcher.stats.cache_misses.values()) > misses
