@@ -40,3 +40,19 @@ def test_the_public_names_resolve_to_their_objects():
     exec("from webline import *", namespace)
     assert set(webline.__all__) <= set(namespace)
     assert all(getattr(webline, name) is namespace[name] for name in webline.__all__)
+
+
+def test_the_profile_without_numba_is_the_engines_bit_for_bit():
+    """SpeedProfile evaluates the profile formula in plain Python (no compiler at start-up);
+    the engine runs numba's compile of the same function. Same IEEE operations in the same
+    order (no fastmath), so the values must be identical, also in the rounded corners."""
+    import numpy as np
+
+    from webline import SpeedProfile
+    from webline.kernel.profile import profile_speed_accel
+
+    profile = SpeedProfile([(1, 0), (21, 2.032), (101, 2.032), (119, 0)], rounding=2.0)
+    times = np.linspace(0.0, 120.0, 4801)  # every 25 ms: 80 samples in each 2 s corner
+    speed, accel = profile.speed_and_acceleration(times)
+    compiled = np.array([profile_speed_accel(t, profile.knot_times, profile.knot_speeds, 2.0) for t in times])
+    assert np.array_equal(speed, compiled[:, 0]) and np.array_equal(accel, compiled[:, 1])
