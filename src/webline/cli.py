@@ -34,76 +34,7 @@ from rich.markup import escape
 from rich.table import Table as RichTable
 
 
-def numba_cache_dir() -> Path:
-    """The per-user folder for numba's compiled kernels (platformdirs' user cache layout).
-
-    ``$XDG_CACHE_HOME/webline/numba`` or ``~/.cache/webline/numba`` (Linux),
-    ``~/Library/Caches/webline/numba`` (macOS), ``%LOCALAPPDATA%/webline/Cache/numba``
-    (Windows); a folder in the temporary directory when that one cannot be written.
-    """
-    import sys
-    import tempfile
-
-    if sys.platform == "win32" and os.environ.get("LOCALAPPDATA"):
-        base = Path(os.environ["LOCALAPPDATA"]) / "webline" / "Cache"
-    elif sys.platform == "darwin":
-        base = Path.home() / "Library" / "Caches" / "webline"
-    else:
-        xdg = os.environ.get("XDG_CACHE_HOME", "")
-        base = (Path(xdg) if os.path.isabs(xdg) else Path.home() / ".cache") / "webline"
-    folder = base / "numba"
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-        if os.access(folder, os.W_OK | os.X_OK):
-            return folder
-    except OSError:
-        pass
-    user = getattr(os, "getuid", lambda: os.environ.get("USERNAME", "user"))()
-    folder = Path(tempfile.gettempdir()) / f"webline-{user}" / "numba"
-    folder.mkdir(parents=True, exist_ok=True)
-    return folder
-
-
-def use_numba_cache() -> str:
-    """Keep the ``webline`` command's compiled kernels between commands.
-
-    When ``NUMBA_CACHE_DIR`` is unset it is set to :func:`numba_cache_dir`, so every command
-    (and the worker processes of a sweep, which inherit it) loads the kernels compiled by
-    the last one instead of compiling them again; a value the user set is kept. The
-    ``webline`` package, imported before this module as its parent, has already decorated
-    its kernels with numba's default cache location: numba's configuration is reloaded and
-    each cached kernel not yet compiled is pointed at the folder. Returns the folder used.
-    """
-    import sys
-
-    if os.environ.get("NUMBA_CACHE_DIR"):
-        return os.environ["NUMBA_CACHE_DIR"]
-    folder = str(numba_cache_dir())
-    os.environ["NUMBA_CACHE_DIR"] = folder
-    if "numba" in sys.modules:
-        from numba.core import config
-        from numba.core.caching import FunctionCache
-        from numba.core.dispatcher import Dispatcher
-
-        config.reload_config()
-        for name, module in list(sys.modules.items()):
-            if module is None or not (name == "webline" or name.startswith("webline.")):
-                continue
-            for value in list(vars(module).values()):
-                if isinstance(value, Dispatcher) and isinstance(value._cache, FunctionCache) and not value.overloads:
-                    value.enable_caching()
-    return folder
-
-
-def _is_the_webline_command() -> bool:
-    import sys
-
-    return bool(sys.argv) and Path(sys.argv[0]).name.removesuffix(".exe") == "webline"
-
-
-if _is_the_webline_command():  # the console script, not an import (tests, notebooks)
-    use_numba_cache()
-
+from .cache import numba_cache_dir, use_numba_cache  # noqa: E402  the one cache (webline.cache)
 from .errors import LineDefinitionError, SimulationError, WeblineError, WeblineWarning  # noqa: E402
 
 app = typer.Typer(
@@ -417,13 +348,21 @@ def run(
         check_target(output, overwrite=overwrite)  # refuse now, not after the run
         signals.note("nothing written" + (f"; {output} keeps its previous results" if read_manifest(output) else ""))
         started = time.perf_counter()
-        # The engine is one compiled call: there is no progress to report, only that it runs.
-        with console.status(f"simulating {escape(loaded.scenario.name)} ({loaded.scenario.duration:g} s; "
-                            "the first run compiles the engine, about 30 s)", spinner="dots"):
+        # The engine is one compiled call: there is no progress to report, only what it does
+        # (compiling only when numba has no compiled version for this line in memory or on disk).
+        running = f"simulating {escape(loaded.scenario.name)} ({loaded.scenario.duration:g} s)"
+        stages = {
+            "compiling": f"{running}: compiling the engine for this line (once; a minute or two, then cached)",
+            "loading": f"{running}: loading the compiled engine",
+            "compiling or loading": f"{running}: compiling or loading the engine",
+            "running": running,
+        }
+        with console.status(running, spinner="dots") as status:
             try:
                 with warnings.catch_warnings():  # the accuracy warning is printed from the statistics
                     warnings.simplefilter("ignore", StepAccuracyWarning)
-                    result = signals.interruptible(simulate, loaded.line.line, loaded.scenario, max_memory=memory)
+                    result = signals.interruptible(simulate, loaded.line.line, loaded.scenario, max_memory=memory,
+                                                   on_stage=lambda stage: status.update(stages[stage]))
             except LineDefinitionError as error:
                 raise explain(error, loaded) from None
             except SimulationError as error:
@@ -436,6 +375,8 @@ def run(
         elapsed = time.perf_counter() - started
         written = write_outputs(result, output, csv=csv, plots=plots, overwrite=overwrite)
         stats = result.statistics
+        if stats.compile_time > 0:
+            console.print(f"compiled the engine in {stats.compile_time:.3g} s (cached for the next runs)")
         console.print(f"[green]done[/green]: {stats.steps} steps of {stats.dt:.3g} s in {stats.wall_time:.3g} s "
                       f"of engine time ({elapsed:.3g} s in all)")
         for warning in stats.warnings:
@@ -1127,7 +1068,6 @@ def calibrate_command(
 
 def main() -> None:  # pragma: no cover - console entry point alias
     """Run the command line (same as ``webline``)."""
-    use_numba_cache()
     app()
 
 
