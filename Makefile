@@ -24,7 +24,7 @@ $(STAMP): pyproject.toml
 install: $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/webline run examples/ewl/startup.toml -o out/ewl-startup
+	$(BIN)/webline run examples/ewl/startup.toml -o out/ewl-startup --overwrite  # a demo replaces its last results
 
 test: $(STAMP)
 	$(BIN)/python -m pytest
