@@ -50,7 +50,7 @@ import numpy as np
 from . import layout as K
 
 #: Bump when the generator's output changes in a way the source hash would not show.
-GENERATOR_VERSION = 7
+GENERATOR_VERSION = 8
 
 _loaded: dict[str, object] = {}
 
@@ -373,7 +373,12 @@ def generate_source(ri, si, gp, di, n_y) -> str:
             omega = y(ri[i, K.RI_OMEGA])
             body.emit(ind, "new_stuck = 0")
             body.emit(ind, "new_direction = 0.0")
-            body.emit(ind, f"if dry_friction_from(np.int64({i}), BT{i}, BW{i}, ri, rp):")
+            if ri[i, K.RI_FRICTION_BRAKE] == 0 and ri[i, K.RI_BAND_BRAKE] == 0:
+                # friction.dry_friction_from without brakes: the bearing's breakaway torque
+                # alone, a parameter read before the loop (no array access in the step loop)
+                body.emit(ind, f"if {body.rp(i, K.RP_STATIC)} > 0.0:")
+            else:
+                body.emit(ind, f"if dry_friction_from(np.int64({i}), BT{i}, BW{i}, ri, rp):")
             body.emit(ind, f"    if {omega} > 0.0:")
             body.emit(ind, "        new_direction = 1.0")
             body.emit(ind, f"    elif {omega} < 0.0:")
