@@ -118,7 +118,7 @@ def slip_window(result: Result) -> tuple[float, float] | None:
     by half its length and at least 2 % of the run on each side, so the approach and
     the re-stick show.
     """
-    from .outputs import slipping_rollers
+    from .slips import slipping_rollers
 
     frame = result.to_pandas()
     time = frame["time [s]"].to_numpy()
@@ -161,7 +161,7 @@ def _slip_plot_inputs(result: Result):
 
     None when no roller slipped (the slip plots are then not drawn).
     """
-    from .outputs import slipping_rollers
+    from .slips import slipping_rollers
 
     names = slipping_rollers(result)
     if not names:
@@ -203,7 +203,7 @@ def plot_slip_velocity(result: Result, path: str | Path) -> Path | None:
 
 def plot_slip_modes(result: Result, path: str | Path) -> Path | None:
     """Slip mode of each slipping roller against time, one panel each; None if nothing slipped."""
-    from .outputs import SLIP_MODE_NAMES
+    from .slips import SLIP_MODE_NAMES
 
     inputs = _slip_plot_inputs(result)
     if inputs is None:

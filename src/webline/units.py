@@ -39,7 +39,7 @@ from fractions import Fraction
 from functools import lru_cache
 from typing import Any
 
-from .errors import WeblineError
+from .errors import LineDefinitionError, WeblineError
 
 # Exact conversion constants (SI definitions of the units; NIST SP 811, appendix B).
 INCH = 0.0254  # m, exact
@@ -352,7 +352,106 @@ def si_unit(dimension: str) -> str:
     return DIMENSIONS[dimension].si_unit
 
 
+# -- several quantities in one string (command-line options) ------------------------------------
+
+_LEADING_NUMBER = re.compile(r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?")
+
+
+def to_si_list(text: str, dimension: str, where: str) -> list[float]:
+    """``"0, 1.745, 2.245 lbf"`` -> SI floats: bare numbers take the unit of the items that
+    have one (SI if none); the items that have one must agree. UnitError otherwise."""
+    items = [item.strip() for item in text.split(",") if item.strip()]
+    if not items:
+        raise UnitError(where, "give a comma-separated list, e.g. '0, 1.745, 2.245 lbf'")
+    units = {m.group(1).strip() for item in items if (m := re.match(r"^[-+0-9.eE]+\s*(.*)$", item)) and m.group(1).strip()}
+    if len(units) > 1:
+        raise UnitError(where, f"give every item in one unit, or the unit on each item ({', '.join(sorted(units))})")
+    unit = units.pop() if units else ""
+    return [to_si(item if not re.fullmatch(r"[-+0-9.eE]+", item) or not unit else f"{item} {unit}", dimension, where)
+            for item in items]
+
+
+def to_si_range(text: str, dimension: str, where: str, example: str) -> tuple[float, float, float]:
+    """``"100 fpm:1500 fpm:50"`` -> (start, stop, step) SI; a bare part takes the others' unit."""
+    parts = [part.strip() for part in text.split(":")]
+    if len(parts) != 3 or not all(parts):
+        raise UnitError(where, f"{text!r} must be START:STOP:STEP, e.g. {example!r}")
+    units = [part[match.end():].strip() for part in parts if (match := _LEADING_NUMBER.match(part))]
+    unit = next((u for u in units if u), "")
+    values = []
+    for name, part in zip(("start", "stop", "step"), parts):
+        match = _LEADING_NUMBER.match(part)
+        if match is not None and not part[match.end():].strip() and unit:
+            part = f"{part} {unit}"
+        values.append(to_si(part, dimension, f"{where} {name}"))
+    return values[0], values[1], values[2]
+
+
+# -- units of measured data ------------------------------------------------------------------
+# Experiment files (spin-down runs, capstan readings) name their units in a column's name
+# or an option, from a short closed list: a typo is caught with a suggestion, and a unit
+# that needs a radius (a surface speed of a roller) is told apart from an angular one.
+
+#: Time units of measured data, as seconds per unit.
+TIME_UNITS: dict[str, float] = {"s": 1.0, "ms": 1e-3, "min": 60.0}
+
+#: Angular speed units, as rad/s per unit.
+ANGULAR_SPEED_UNITS: dict[str, float] = {
+    "rad/s": 1.0,
+    "rpm": 2.0 * math.pi / 60.0,
+    "rev/min": 2.0 * math.pi / 60.0,
+    "rev/s": 2.0 * math.pi,
+    "rps": 2.0 * math.pi,
+}
+
+#: Surface (tangential) speed units, as m/s per unit; they need the roller radius.
+SURFACE_SPEED_UNITS: dict[str, float] = {
+    "m/s": 1.0,
+    "m/min": 1.0 / 60.0,
+    "fpm": FOOT / 60.0,  # = 0.00508 m/s exactly
+    "ft/min": FOOT / 60.0,
+    "ft/s": FOOT,
+}
+
+#: Length units of measured data (a roller radius), as metres per unit.
+LENGTH_UNITS: dict[str, float] = {"m": 1.0, "mm": 1e-3, "in": INCH, "ft": FOOT}
+
+#: Angle units of measured data (a wrap), as radians per unit.
+ANGLE_UNITS: dict[str, float] = {"rad": 1.0, "deg": DEG}
+
+_UNIT_IN_NAME = re.compile(r"\[([^\]]+)\]\s*$")
+
+
+def unit_in_name(column: str) -> str | None:
+    """The unit a column's name ends with, ``"speed [FPM]"`` -> ``"FPM"``; None without one."""
+    match = _UNIT_IN_NAME.search(str(column))
+    return match.group(1).strip() if match else None
+
+
+def name_without_unit(column: str) -> str:
+    """A column's name without its unit, ``"speed [FPM]"`` -> ``"speed"`` (the name if nothing is left)."""
+    return _UNIT_IN_NAME.sub("", str(column)).strip() or str(column)
+
+
+def unit_factor(unit: str, table: dict[str, float], what: str, element: str) -> float:
+    """SI per ``unit`` from one of the tables above (case-insensitive).
+
+    Raises :class:`~webline.errors.LineDefinitionError` naming ``element`` and ``what``
+    (``"time unit"``) with the accepted units and the closest ones.
+    """
+    import difflib
+
+    key = str(unit).strip().lower()
+    if key in table:
+        return table[key]
+    close = difflib.get_close_matches(key, list(table), n=3, cutoff=0.5)
+    hint = f" (did you mean {', '.join(repr(c) for c in close)}?)" if close else ""
+    raise LineDefinitionError(element, what, f"one of {', '.join(table)}{hint}", unit)
+
+
 __all__ = [
-    "DEG", "DIMENSIONS", "Dimension", "EXACT_SI_FACTORS", "FOOT", "FPM", "INCH", "LBF", "MIL",
-    "PLI", "UnitError", "describe", "parse_quantity", "registry", "si_unit", "to_si",
+    "ANGLE_UNITS", "ANGULAR_SPEED_UNITS", "DEG", "DIMENSIONS", "Dimension", "EXACT_SI_FACTORS", "FOOT", "FPM", "INCH",
+    "LBF", "LENGTH_UNITS", "MIL", "PLI", "SURFACE_SPEED_UNITS", "TIME_UNITS", "UnitError", "describe",
+    "name_without_unit", "parse_quantity", "registry", "si_unit", "to_si", "to_si_list", "to_si_range",
+    "unit_factor", "unit_in_name",
 ]

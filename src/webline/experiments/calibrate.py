@@ -35,7 +35,6 @@ bisection on full simulations (``method="simulate"``, seconds per threshold).
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import Mapping, Sequence
@@ -44,64 +43,14 @@ import numpy as np
 
 from ..errors import LineDefinitionError
 from ..line import Line
+from ..paths import apply, get_parameter, set_parameter
 from ..scenario import Scenario
 from ..units import LBF
+from .feasible import OPEN_END_MARGIN, feasible_brackets  # noqa: F401  OPEN_END_MARGIN re-exported
 from . import parasitic as P
 
 
-# -- parameter paths ------------------------------------------------------------------------------
-
-def _replace_path(obj, attrs: list[str], value, path: str):
-    name = attrs[0]
-    if not dataclasses.is_dataclass(obj) or name not in {f.name for f in dataclasses.fields(obj)}:
-        fields = sorted(f.name for f in dataclasses.fields(obj)) if dataclasses.is_dataclass(obj) else []
-        import difflib
-
-        close = difflib.get_close_matches(name, fields, n=1)
-        hint = f" (did you mean '{close[0]}'?)" if close else ""
-        raise LineDefinitionError(path, name, f"is not a field of {type(obj).__name__}{hint}; fields: {fields}")
-    if len(attrs) == 1:
-        return dataclasses.replace(obj, **{name: value})
-    child = getattr(obj, name)
-    if child is None:
-        raise LineDefinitionError(path, name, f"is not set on this element: add it first (e.g. a {name})")
-    return dataclasses.replace(obj, **{name: _replace_path(child, attrs[1:], value, path)})
-
-
-def get_parameter(line: Line, path: str) -> float:
-    """The value at ``path`` (``"idler 9.band_brake.cof"``) in ``line``."""
-    head, *attrs = path.split(".")
-    obj = line.web if head == "web" else line.element(head)
-    if not attrs:
-        raise LineDefinitionError(path, "path", "must name a field after the element: 'idler 9.wrap'")
-    for name in attrs:
-        obj = getattr(obj, name, None)
-        if obj is None:
-            raise LineDefinitionError(path, name, "is not set on this element")
-    return float(obj)
-
-
-def set_parameter(line: Line, path: str, value: float) -> Line:
-    """A copy of ``line`` with the field at ``path`` set to ``value`` (SI).
-
-    ``path`` is an element name (or ``web``) and field names joined by dots:
-    ``"idler 9.wrap"``, ``"idler 9.band_brake.cof"``, ``"idler 2.bearing.coulomb"``.
-    """
-    head, *attrs = path.split(".")
-    if not attrs:
-        raise LineDefinitionError(path, "path", "must name a field after the element: 'idler 9.wrap'")
-    if head == "web":
-        return Line(web=_replace_path(line.web, attrs, value, path), elements=line.elements, name=line.name)
-    element = line.element(head)
-    new = _replace_path(element, attrs, value, path)
-    return Line(web=line.web, elements=[new if e is element else e for e in line.elements], name=line.name)
-
-
-def apply(line: Line, values: Mapping[str, float]) -> Line:
-    """``line`` with every ``path -> value`` of ``values`` set."""
-    for path, value in values.items():
-        line = set_parameter(line, path, value)
-    return line
+# parameter paths: webline.paths (get_parameter, set_parameter, apply; re-exported here)
 
 
 # -- what is fitted, and to what --------------------------------------------------------------------
@@ -437,92 +386,10 @@ def calibrate(line: Line, scenario: Scenario, parameters: Sequence[FitParameter]
         covariance=covariance, success=bool(fit.success), message=str(fit.message),
     )
     if brackets and all(isinstance(o, ThresholdObservation) for o in observations):
-        result.brackets, result.feasible_points = _feasible_brackets(
+        result.brackets, result.feasible_points = feasible_brackets(
             line, parameters, observations, predictor, values, bracket_points)
     result.evaluations = calls[0]
     return result
-
-
-#: A threshold interval is open at its "no event" end: a prediction must exceed ``below``
-#: by this fraction of the interval's width to count as inside it (at ``below`` the event
-#: was seen not to happen).
-OPEN_END_MARGIN = 1e-3
-
-
-def _violations(line, observations, predictor, values) -> np.ndarray:
-    fitted = apply(line, values)
-    out = []
-    for obs in observations:
-        pred = predictor.threshold(fitted, obs.event, obs.roller, obs.variable)
-        floor = obs.below + OPEN_END_MARGIN * (obs.above - obs.below)
-        out.append(max(0.0, floor - pred) / obs.scale + max(0.0, pred - obs.above) / obs.scale)
-    return np.array(out)
-
-
-def _feasible_brackets(line, parameters, observations, predictor, best, points):
-    """For each parameter: the lowest and highest value at which the others (re-fitted on
-    the hinge violations) can put every prediction inside its interval. Walks out from
-    the best fit in growing steps (the first of ``1 / points`` of the bound range) until
-    infeasible or at a bound, then bisects the edge."""
-    from scipy.optimize import least_squares
-
-    tolerance = 1e-9
-    feasible_points = []
-
-    def feasible(j, value, start):
-        others = [p for k, p in enumerate(parameters) if k != j]
-        fixed = {parameters[j].path: value}
-        if not others:
-            return bool(np.all(_violations(line, observations, predictor, fixed) <= tolerance)), fixed
-        lo = np.array([p.lower for p in others])
-        sp = np.array([p.upper - p.lower for p in others])
-        u0 = np.clip((np.array([start[p.path] for p in others]) - lo) / sp, 0, 1)
-
-        def vals(u):
-            return {**fixed, **{p.path: float(a + s * x) for p, a, s, x in zip(others, lo, sp, u)}}
-
-        if np.all(_violations(line, observations, predictor, vals(u0)) <= tolerance):
-            return True, vals(u0)
-        fit = least_squares(lambda u: _violations(line, observations, predictor, vals(u)), u0,
-                            bounds=(0.0, 1.0), diff_step=1e-7, xtol=1e-14, ftol=1e-15, gtol=1e-15)
-        return bool(np.all(fit.fun <= tolerance)), vals(fit.x)
-
-    brackets = {}
-    for j, p in enumerate(parameters):
-        centre = best[p.path]
-        ok, found = feasible(j, centre, best)
-        if not ok:
-            brackets[p.path] = None
-            continue
-        feasible_points.append(found)
-        edges = []
-        for sense, bound in ((-1.0, p.lower), (1.0, p.upper)):
-            inside, start = centre, found
-            step = (p.upper - p.lower) / max(points, 2)
-            outside = None
-            while True:
-                trial = min(max(inside + sense * step, p.lower), p.upper)
-                ok, new = feasible(j, trial, start)
-                if not ok:
-                    outside = trial
-                    break
-                inside, start = trial, new
-                feasible_points.append(new)
-                if trial == bound:
-                    break
-                step *= 2.0
-            if outside is not None:
-                for _ in range(14):
-                    middle = 0.5 * (inside + outside)
-                    ok, new = feasible(j, middle, start)
-                    if ok:
-                        inside, start = middle, new
-                        feasible_points.append(new)
-                    else:
-                        outside = middle
-            edges.append(inside)
-        brackets[p.path] = (float(edges[0]), float(edges[1]))
-    return brackets, feasible_points
 
 
 # -- the EWL application ------------------------------------------------------------------------------

@@ -26,19 +26,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from webline.errors import LineDefinitionError
-
-#: Wrap-angle units, as radians per unit.
-ANGLE_UNITS: dict[str, float] = {"rad": 1.0, "deg": math.pi / 180.0}
+from ..errors import LineDefinitionError
+from ..units import ANGLE_UNITS, unit_factor
 
 
 def _angle_factor(unit: str, element: str) -> float:
-    key = str(unit).strip().lower()
-    if key in ANGLE_UNITS:
-        return ANGLE_UNITS[key]
-    close = difflib.get_close_matches(key, list(ANGLE_UNITS), n=2, cutoff=0.4)
-    hint = f" (did you mean {', '.join(repr(c) for c in close)}?)" if close else ""
-    raise LineDefinitionError(element, "wrap unit", f"'rad' or 'deg'{hint}", unit)
+    """Radians per ``unit`` (rad or deg; webline.units.ANGLE_UNITS)."""
+    return unit_factor(unit, ANGLE_UNITS, "wrap unit", element)
 
 
 def _json_number(value: float | None) -> float | None:

@@ -21,10 +21,8 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
-import itertools
 import math
 import re
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -40,26 +38,13 @@ from ..files.schema import (
 )
 from ..guards import MAX_SWEEP_SCENARIOS, SWEEP_BYTES_PER_VALUE, SizeLimitError, check_count
 from ..line import Line
-from ..profile import SpeedProfile
+from ..paths import path_owner
 from ..scenario import SLIP_MODELS, STICK_SLIP_TORQUES, Scenario, TorqueDisturbance
-from ..units import UnitError, describe, si_unit, to_si
+from ..units import UnitError, describe, to_si
+from .plan import (  # noqa: F401  re-exported: a plan is what this module reads
+    FIGURES, ROLLER_FIGURES, SPAN_FIGURES, Axis, Keep, SweepPlan, Target, apply_values, sample_table,
+)
 
-#: Key figures a sweep can keep (docs/sweeps.md), per roller or per span.
-ROLLER_FIGURES = {
-    "slip_onset": [("slip onset time", "s"), ("slip onset mode", "-")],
-    "slip_events": [("slip events", "-")],
-    "min_speed": [("min speed", "m/s")],
-    "max_slip_velocity": [("max slip velocity", "m/s")],
-    "sliding_distance": [("sliding distance", "m")],
-    "friction_energy": [("friction energy", "J")],
-    "min_margin": [("min traction margin", "N m")],
-}
-SPAN_FIGURES = {
-    "min_tension": [("min tension", "N")],
-    "max_tension": [("max tension", "N")],
-    "final_tension": [("final tension", "N")],
-}
-FIGURES = {**ROLLER_FIGURES, **SPAN_FIGURES}
 
 #: Scenario fields a sweep may set, with their dimensions (``None``: a text value).
 SCENARIO_FIELDS = {
@@ -77,102 +62,6 @@ _FALLBACK_DIMENSIONS = {
 }
 _TOP_KEYS = ("name", "description", "scenario", "set", "parameter", "combine", "samples", "sampling",
              "seed", "keep", "chunk_size", "disturbance")
-
-
-@dataclass(frozen=True)
-class Target:
-    """Where a parameter goes: ``kind`` is element, profile, scenario, disturbance or web."""
-
-    address: str
-    kind: str
-    owner: str | None  # element name or disturbance index
-    path: tuple[str, ...]  # field path inside the owner
-    dimension: str | None  # None: text (slip_model) or a plain number
-
-    @property
-    def column(self) -> str:
-        unit = si_unit(self.dimension) if self.dimension else "-"
-        return f"{self.address} [{unit}]"
-
-
-@dataclass(frozen=True)
-class Axis:
-    """One ``[[parameter]]`` entry."""
-
-    target: Target
-    entry: str  # "parameter[2] 'idler 9.cof'"
-    form: str  # values | range | uniform | normal
-    values: tuple = ()
-    low: float = 0.0
-    high: float = 0.0
-
-    @property
-    def random(self) -> bool:
-        return self.form in ("uniform", "normal")
-
-
-@dataclass(frozen=True)
-class Keep:
-    """What a sweep keeps of each run."""
-
-    figures: tuple[str, ...]
-    rollers: tuple[str, ...]
-    spans: tuple[str, ...]
-    traces: tuple[int, ...] = ()
-
-
-@dataclass
-class SweepPlan:
-    """A sweep: the base, the scenarios' parameter values and what to keep.
-
-    Attributes
-    ----------
-    name : str
-    file : str
-        The sweep file.
-    line, scenario : Line, Scenario
-        The base (with the file's ``[set]`` values applied).
-    profile_fields : dict or None
-        The base profile's ramp-hold-stop arguments, when it has that form.
-    axes : list of Axis
-    table : dict of column to list
-        One entry per scenario: ``"scenario"`` and one column per parameter (SI).
-    keep : Keep
-    chunk_size : int
-    fingerprint : str
-        Hash of everything that decides the results (resume refuses a changed sweep).
-    """
-
-    name: str
-    file: str
-    line: Line
-    scenario: Scenario
-    profile_fields: dict[str, float] | None
-    axes: list[Axis]
-    table: dict[str, list]
-    keep: Keep
-    chunk_size: int = 16
-    fingerprint: str = ""
-    sources: dict[str, str] = field(default_factory=dict)
-
-    @property
-    def size(self) -> int:
-        return len(self.table["scenario"])
-
-    @property
-    def parameter_columns(self) -> list[str]:
-        return [axis.target.column for axis in self.axes]
-
-    def values(self, index: int) -> dict[Target, Any]:
-        return {axis.target: self.table[axis.target.column][index] for axis in self.axes}
-
-    def build(self, index: int) -> tuple[Line, Scenario]:
-        """Line and scenario of scenario ``index`` (raises LineDefinitionError for a bad value)."""
-        return apply_values(self.line, self.scenario, self.profile_fields, self.values(index))
-
-    def chunks(self) -> list[list[int]]:
-        n = self.size
-        return [list(range(start, min(start + self.chunk_size, n))) for start in range(0, n, self.chunk_size)]
 
 
 # -- addresses --------------------------------------------------------------------
@@ -199,7 +88,7 @@ def resolve(address: str, line: Line, scenario: Scenario, profile_fields, file: 
     if not isinstance(address, str) or not address.strip():
         bad("needs name = \"<element>.<field>\", e.g. \"idler 9.cof\" or \"profile.top_speed\"")
     names = [e.name for e in line.elements]
-    owner = next((n for n in sorted(names, key=len, reverse=True) if address.startswith(n + ".")), None)
+    owner = path_owner(address, names)
     if owner is not None:
         element = line.element(owner)
         path = tuple(address[len(owner) + 1:].split("."))
@@ -286,46 +175,12 @@ def convert(value: Any, target: Target, width: float, where: str, file: str):
         raise FileFormatError(file, [(where, error.reason)]) from None
 
 
-def apply_values(line: Line, scenario: Scenario, profile_fields, values: dict[Target, Any]) -> tuple[Line, Scenario]:
-    """Line and scenario with ``values`` set (dataclasses.replace: each object checks itself).
-
-    A NaN value leaves its field at the base file's value.
-    """
-    elements = {e.name: e for e in line.elements}
-    web = line.web
-    settings: dict[str, Any] = {}
-    profile = dict(profile_fields) if profile_fields is not None else None
-    control = dict(scenario.control)
-    disturbances = list(scenario.disturbances)
-    for target, value in values.items():
-        if isinstance(value, float) and math.isnan(value):
-            continue
-        if target.kind == "element":
-            elements[target.owner] = _replace_path(elements[target.owner], target.path, value)
-        elif target.kind == "control":
-            control[target.owner] = dataclasses.replace(control[target.owner], **{target.path[0]: value})
-        elif target.kind == "profile":
-            profile[target.path[0]] = value
-        elif target.kind == "scenario":
-            settings[target.path[0]] = value
-        elif target.kind == "web":
-            web = dataclasses.replace(web, **{target.path[0]: value})
-        elif target.kind == "disturbance":
-            k = int(target.owner) - 1
-            disturbances[k] = dataclasses.replace(disturbances[k], **{target.path[0]: value})
-    new_line = Line(web=web, elements=[elements[e.name] for e in line.elements], name=line.name)
-    if profile is not None and profile != profile_fields:
-        settings["profile"] = SpeedProfile.ramp_hold_stop(**profile)
-    settings.update(control=control, disturbances=disturbances)
-    return new_line, dataclasses.replace(scenario, **settings)
-
-
 def _add_part(line: Line, address: str, raw: dict, file: str, where: str) -> Line:
     """``[set] "idler 9.band_brake" = { weight = ..., ... }``: give an element a part it lacks."""
     import typing
 
     names = [e.name for e in line.elements]
-    owner = next((n for n in sorted(names, key=len, reverse=True) if address.startswith(n + ".")), None)
+    owner = path_owner(address, names)
     part = address[len(owner) + 1:] if owner else ""
     if owner is None or "." in part:
         raise FileFormatError(file, [(where, "a table value sets a part of an element, e.g. "
@@ -354,12 +209,6 @@ def _add_part(line: Line, address: str, raw: dict, file: str, where: str) -> Lin
     except (LineDefinitionError, TypeError) as error:
         raise FileFormatError(file, [(where, str(error))]) from None
     return Line(web=line.web, elements=elements, name=line.name)
-
-
-def _replace_path(obj, path: tuple[str, ...], value):
-    if len(path) == 1:
-        return dataclasses.replace(obj, **{path[0]: value})
-    return dataclasses.replace(obj, **{path[0]: _replace_path(getattr(obj, path[0]), path[1:], value)})
 
 
 # -- reading the file ---------------------------------------------------------------
@@ -504,44 +353,6 @@ def _base_profile(scenario_file: Path) -> dict[str, float] | None:
     return {k: v for k, v in fields.items() if v is not None}
 
 
-def sample_table(axes: list[Axis], combine: str, samples: int, sampling: str, seed: int | None) -> dict[str, list]:
-    """One row per scenario: the grid (or zip) of listed values, times the random draws."""
-    grid_axes = [a for a in axes if not a.random]
-    random_axes = [a for a in axes if a.random]
-    if combine == "zip":
-        rows = list(zip(*[a.values for a in grid_axes]))
-    else:
-        rows = list(itertools.product(*[a.values for a in grid_axes]))
-    draws: list[tuple] = [()]
-    if random_axes:
-        rng = np.random.default_rng(seed)
-        columns = []
-        for axis in random_axes:
-            if sampling == "latin_hypercube":
-                u = (rng.permutation(samples) + rng.random(samples)) / samples
-            else:
-                u = rng.random(samples)
-            if axis.form == "uniform":
-                columns.append(axis.low + u * (axis.high - axis.low))
-            else:
-                from scipy.special import ndtri
-
-                columns.append(axis.low + axis.high * ndtri(u))
-        draws = [tuple(float(c[k]) for c in columns) for k in range(samples)]
-    table: dict[str, list] = {"scenario": []}
-    for axis in grid_axes + random_axes:
-        table[axis.target.column] = []
-    n = 0
-    for row in rows:
-        for draw in draws:
-            table["scenario"].append(n)
-            for axis, value in zip(grid_axes + random_axes, tuple(row) + draw):
-                table[axis.target.column].append(value)
-            n += 1
-    # columns in the file's order
-    return {"scenario": table["scenario"], **{a.target.column: table[a.target.column] for a in axes}}
-
-
 def read_sweep(path: str | Path, *, max_scenarios: int = MAX_SWEEP_SCENARIOS) -> SweepPlan:
     """Read a sweep file (docs/sweeps.md) into a :class:`SweepPlan`.
 
@@ -684,7 +495,5 @@ def read_sweep(path: str | Path, *, max_scenarios: int = MAX_SWEEP_SCENARIOS) ->
     )
 
 
-__all__ = [
-    "Axis", "FIGURES", "Keep", "ROLLER_FIGURES", "SPAN_FIGURES", "SweepPlan", "Target", "apply_values",
-    "read_sweep", "resolve", "sample_table",
-]
+__all__ = ["Axis", "FIGURES", "Keep", "ROLLER_FIGURES", "SPAN_FIGURES", "SweepPlan", "Target", "apply_values",
+           "read_sweep", "resolve", "sample_table"]

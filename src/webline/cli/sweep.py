@@ -1,4 +1,4 @@
-"""``webline sweep`` and ``webline sweep-plot`` (registered on the main command by :func:`register`)."""
+"""``webline sweep`` and ``webline sweep-plot``: run a sweep file, draw its key figures (docs/sweeps.md)."""
 
 from __future__ import annotations
 
@@ -9,13 +9,10 @@ from typing import Optional
 import typer
 from rich.markup import escape
 
-
-def register(app: typer.Typer) -> None:
-    """Add the sweep commands to the ``webline`` command line."""
-    app.command("sweep")(sweep_command)
-    app.command("sweep-plot")(sweep_plot_command)
+from .console import app, console, fail, reported_errors
 
 
+@app.command("sweep")
 def sweep_command(
     file: Path = typer.Argument(..., help="A sweep file (TOML, docs/sweeps.md)."),
     output: Path = typer.Option(..., "-o", "--output", help="Sweep folder (manifest, chunk files, traces)."),
@@ -29,12 +26,10 @@ def sweep_command(
     max_scenarios: Optional[int] = typer.Option(None, "--max-scenarios", help="Allow a sweep of more scenarios (default 1,000,000)."),
 ) -> None:
     """Run every scenario of a sweep file; key figures per chunk into OUTPUT (docs/sweeps.md)."""
-    from ..cli import console, fail, reported_errors
-
     with reported_errors():
         from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
-        from .spec import read_sweep
+        from ..sweep.spec import read_sweep
 
         if dask is not None and dask_local is not None:
             fail("give --dask ADDRESS or --dask-local N, not both")
@@ -48,8 +43,8 @@ def sweep_command(
                 fail(f"--chunk-size must be >= 1; got {chunk_size}")
             plan.chunk_size = chunk_size
         # imported after the size guards, which then fail before pandas and the engine are loaded
-        from .runner import DaskExecutor, InlineExecutor, ProcessExecutor, run_sweep
-        from .store import SweepStore
+        from ..sweep.runner import DaskExecutor, InlineExecutor, ProcessExecutor, run_sweep
+        from ..sweep.store import SweepStore
 
         if resume:
             manifest = SweepStore(output).manifest()
@@ -101,6 +96,7 @@ def sweep_command(
         console.print(f"  results in {escape(str(output))} (webline sweep-plot {escape(str(output))})")
 
 
+@app.command("sweep-plot")
 def sweep_plot_command(
     folder: Path = typer.Argument(..., help="A sweep folder written by 'webline sweep'."),
     figure: Optional[str] = typer.Option(None, "--figure", help="Key figure column (a unique prefix will do)."),
@@ -110,11 +106,9 @@ def sweep_plot_command(
     reduce: str = typer.Option("max", "--reduce", help="Combine several runs at one point: max, min or mean."),
 ) -> None:
     """Draw a key figure of a sweep against one parameter, or a heat map over two (a slip map)."""
-    from ..cli import console, reported_errors
-
     with reported_errors():
-        from .plots import sweep_plot
-        from .store import SweepStore, SweepStoreError, load_results
+        from ..sweep.plots import sweep_plot
+        from ..sweep.store import SweepStore, SweepStoreError, load_results
 
         manifest = SweepStore(folder).manifest()
         frame = load_results(folder)
@@ -128,4 +122,4 @@ def sweep_plot_command(
         console.print(f"wrote {escape(str(path))} ({len(frame)} of {manifest['scenarios']} scenarios)")
 
 
-__all__ = ["register", "sweep_command", "sweep_plot_command"]
+__all__ = ["sweep_command", "sweep_plot_command"]
