@@ -357,6 +357,13 @@ def si_unit(dimension: str) -> str:
 _LEADING_NUMBER = re.compile(r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?")
 
 
+def unit_text(text: str) -> str | None:
+    """The unit part of a quantity string as written, ``"1.5 in"`` -> ``"in"`` (``""`` for a
+    bare number); None for text that does not start with a number. Reads no units (no pint)."""
+    match = _LEADING_NUMBER.match(text)
+    return None if match is None else text[match.end():].strip()
+
+
 def to_si_list(text: str, dimension: str, where: str) -> list[float]:
     """``"0, 1.745, 2.245 lbf"`` -> SI floats: bare numbers take the unit of the items that
     have one (SI if none); the items that have one must agree. UnitError otherwise."""
@@ -453,5 +460,5 @@ __all__ = [
     "ANGLE_UNITS", "ANGULAR_SPEED_UNITS", "DEG", "DIMENSIONS", "Dimension", "EXACT_SI_FACTORS", "FOOT", "FPM", "INCH",
     "LBF", "LENGTH_UNITS", "MIL", "PLI", "SURFACE_SPEED_UNITS", "TIME_UNITS", "UnitError", "describe",
     "name_without_unit", "parse_quantity", "registry", "si_unit", "to_si", "to_si_list", "to_si_range",
-    "unit_factor", "unit_in_name",
+    "unit_factor", "unit_in_name", "unit_text",
 ]

@@ -74,7 +74,9 @@ class _LineArrays:
         """Viscous, Coulomb, inertia and applied torques [N m] of every audited roller."""
         audited = self.audited
         viscous = np.where(audited, self.viscous * speed / self.radius, 0.0)  # B omega
-        # Running Coulomb torque in motion; the breakaway torque opposes the start at rest.
+        # Running Coulomb torque in motion; the breakaway torque opposes the start at rest. No
+        # Stribeck curve (webline.steady.bearing_torque has it): the drag stays affine in v, so
+        # the critical speed from bearing drag is exact (see the module docstring).
         coulomb = np.where(audited, self.coulomb if speed > 0 else self.breakaway, 0.0)
         inertia = np.where(audited, self.inertia * acceleration / self.radius, 0.0)  # J a / R
         applied = np.where(audited, applied, 0.0)

@@ -42,15 +42,14 @@ _ROLES = {
     "width": ("length", ("width",)),
     "thickness": ("length", ("thickness",)),
 }
-_QUANTITY = re.compile(r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*(?P<unit>.*?)\s*$")
-
-
 def _unit_of(text: str) -> tuple[str, str] | None:
     """``"1.5 in"`` -> ("length", "in"); None for text that is no quantity in a shown unit."""
-    match = _QUANTITY.match(text)
-    if match is None:
+    from ..units import unit_text
+
+    written = unit_text(text)
+    if not written:
         return None
-    unit = re.sub(r"\s+", " ", match.group("unit").lower())
+    unit = re.sub(r"\s+", " ", written.lower())
     for dimension, table in _SHOWN.items():
         if unit in table:
             return dimension, table[unit]
