@@ -1,49 +1,31 @@
-"""Plots of a run, and drawings of a line's web path (PNG, matplotlib's Agg renderer).
+"""Plots of a run (PNG, matplotlib's Agg renderer); the drawing of a line is in
+:mod:`webline.drawing`.
 
 Plots are drawn in the units of the shop floor (speeds in FPM, tensions in lbf,
-dancer angles in degrees) with SI on the right-hand axis. Figures are made with
-:class:`matplotlib.figure.Figure` directly, never pyplot: no global state, no GUI
-backend, safe in tests, threads and servers.
+dancer angles in degrees) with SI on the right-hand axis, legends outside the data.
+What an engineer looks for comes first: the speeds as their deviation from the line
+speed with the slipping rollers highlighted, each drive's current on its own axes.
+Figures are made with :class:`matplotlib.figure.Figure` directly, never pyplot
+(:mod:`webline.plot_style`).
 """
 
 from __future__ import annotations
 
-import math
-import os
-import tempfile
 from pathlib import Path
 
+from .drawing import draw_line
 from .elements import Dancer, DrivenRoller, WoundRoll
+from .plot_style import figure as _figure_with_canvas
+from .plot_style import legend_outside, with_fonts
 from .result import Result
 from .units import DEG, FPM, LBF
 
-
-def _matplotlib_config_dir() -> None:
-    """Give matplotlib a writable config/cache folder before it is imported.
-
-    matplotlib writes a font cache under ``MPLCONFIGDIR`` (default ``~/.config``); on a
-    read-only home (CI, containers) it warns and falls back slowly. A user's own
-    setting is kept.
-    """
-    if "MPLCONFIGDIR" in os.environ:
-        return
-    home = Path.home() / ".config" / "matplotlib"
-    try:
-        home.mkdir(parents=True, exist_ok=True)
-        if os.access(home, os.W_OK):
-            return
-    except OSError:
-        pass
-    folder = Path(tempfile.gettempdir()) / f"webline-matplotlib-{os.getuid() if hasattr(os, 'getuid') else 'user'}"
-    folder.mkdir(parents=True, exist_ok=True)
-    os.environ["MPLCONFIGDIR"] = str(folder)
+#: Rollers drawn in colour in the speeds plot when none slipped: the largest deviations.
+HIGHLIGHTED_WHEN_NO_SLIP = 3
 
 
 def _figure(width: float = 9.0, height: float = 5.0):
-    _matplotlib_config_dir()
-    from matplotlib.figure import Figure
-
-    return Figure(figsize=(width, height), dpi=110, layout="constrained")
+    return _figure_with_canvas(width, height)
 
 
 def _time_series(result: Result, columns: list[tuple[str, str]], scale: float, quantity: str, unit: str,
@@ -59,22 +41,74 @@ def _time_series(result: Result, columns: list[tuple[str, str]], scale: float, q
     ax.set_ylabel(f"{quantity} [{unit}]")
     ax.set_title(f"{title}: {result.compiled.scenario.name}")
     ax.grid(True, alpha=0.3)
-    if scale != 1.0:
-        secondary = ax.secondary_yaxis("right", functions=(lambda x: x * scale, lambda x: x / scale))
-        secondary.set_ylabel(f"{quantity} [{si_unit}]")
-    ncol = 1 if len(columns) <= 6 else 2
-    ax.legend(fontsize="small", ncol=ncol, loc="best")
+    _si_axis(ax, scale, quantity, si_unit)
+    legend_outside(ax, ncol=1 if len(columns) <= 12 else 2)
     fig.savefig(path)
     return path
 
 
+def _si_axis(ax, scale: float, quantity: str, si_unit: str) -> None:
+    """The same values in SI on the right-hand axis (nothing if the unit is SI already)."""
+    if scale != 1.0:
+        secondary = ax.secondary_yaxis("right", functions=(lambda x: x * scale, lambda x: x / scale))
+        secondary.set_ylabel(f"{quantity} [{si_unit}]")
+
+
+def speeds_figure(result: Result):
+    """The figure of :func:`plot_speeds` (not saved)."""
+    import numpy as np
+
+    from .outputs import slipping_rollers
+
+    frame = result.to_pandas()
+    time = frame["time [s]"].to_numpy()
+    rollers = [r.name for r in result.compiled.line.rollers]
+    line_speed = np.asarray(result.compiled.scenario.profile(time), dtype=float)
+    deviation = {name: frame[f"speed {name} [m/s]"].to_numpy() - line_speed for name in rollers}
+    slipping = slipping_rollers(result)
+    if slipping:
+        highlighted, why = slipping, "slipping rollers in colour"
+    else:
+        largest = sorted(rollers, key=lambda n: -float(np.max(np.abs(deviation[n]))))
+        highlighted = largest[:HIGHLIGHTED_WHEN_NO_SLIP]
+        why = f"no roller slipped; the {len(highlighted)} largest deviations in colour"
+    fig = _figure(9.0, 6.5)
+    top, bottom = fig.subplots(2, 1, sharex=True, height_ratios=(1, 2))
+    top.plot(time, line_speed / FPM, color="black", linewidth=1.4, label="line speed (profile)")
+    top.set_ylabel("line speed [FPM]")
+    top.grid(True, alpha=0.3)
+    _si_axis(top, FPM, "line speed", "m/s")
+    legend_outside(top)
+    others = [n for n in rollers if n not in highlighted]
+    for k, name in enumerate(others):
+        bottom.plot(time, deviation[name] / FPM, color="0.65", linewidth=0.8,
+                    label=f"other rollers ({len(others)})" if k == 0 else None)
+    for name in highlighted:
+        bottom.plot(time, deviation[name] / FPM, linewidth=2.0, label=name)
+    bottom.axhline(0.0, color="black", linewidth=0.6)
+    bottom.set_ylabel("roller surface speed minus line speed [FPM]")
+    bottom.set_xlabel("time [s]")
+    bottom.grid(True, alpha=0.3)
+    _si_axis(bottom, FPM, "speed deviation", "m/s")
+    legend_outside(bottom)
+    top.set_title(f"Surface speed of the rollers against the line speed ({why})\n"
+                  f"{result.compiled.scenario.name}", fontsize=10)
+    return fig
+
+
+@with_fonts
 def plot_speeds(result: Result, path: str | Path) -> Path:
-    """Roller surface speeds [FPM] (SI on the right axis) against time."""
-    rollers = result.compiled.line.rollers
-    columns = [(f"speed {r.name} [m/s]", r.name) for r in rollers]
-    return _time_series(result, columns, FPM, "speed", "FPM", "m/s", "Surface speed of the rollers", Path(path))
+    """The line speed [FPM], and each roller's surface speed minus it [FPM] (SI on the right).
+
+    The slipping rollers are drawn in colour, the others thin and grey; when none
+    slipped, the :data:`HIGHLIGHTED_WHEN_NO_SLIP` largest deviations are in colour.
+    """
+    path = Path(path)
+    speeds_figure(result).savefig(path)
+    return path
 
 
+@with_fonts
 def plot_tensions(result: Result, path: str | Path) -> Path:
     """Span tensions [lbf] (SI on the right axis) against time."""
     spans = result.compiled.line.spans
@@ -82,6 +116,7 @@ def plot_tensions(result: Result, path: str | Path) -> Path:
     return _time_series(result, columns, LBF, "tension", "lbf", "N", "Tension of the spans", Path(path))
 
 
+@with_fonts
 def plot_dancers(result: Result, path: str | Path) -> Path | None:
     """Dancer arm angles [deg] (rad on the right axis); None if the line has no dancer."""
     dancers = [r for r in result.compiled.line.rollers if isinstance(r, Dancer)]
@@ -91,14 +126,36 @@ def plot_dancers(result: Result, path: str | Path) -> Path | None:
     return _time_series(result, columns, DEG, "angle", "deg", "rad", "Angle of the dancer arm", Path(path))
 
 
-def plot_currents(result: Result, path: str | Path) -> Path | None:
-    """Motor currents [A]; None if no roller has a motor current."""
+def currents_figure(result: Result):
+    """The figure of :func:`plot_currents` (not saved), or None if no roller has a motor current."""
     frame = result.to_pandas()
-    rollers = [r for r in result.compiled.line.rollers if isinstance(r, (WoundRoll, DrivenRoller))]
-    columns = [(f"current {r.name} [A]", r.name) for r in rollers if f"current {r.name} [A]" in frame]
-    if not columns:
+    drives = [r.name for r in result.compiled.line.rollers
+              if isinstance(r, (WoundRoll, DrivenRoller)) and f"current {r.name} [A]" in frame]
+    if not drives:
         return None
-    return _time_series(result, columns, 1.0, "current", "A", "A", "Current of the motors", Path(path))
+    time = frame["time [s]"].to_numpy()
+    fig = _figure(9.0, min(12.0, 1.2 + 1.5 * len(drives)))
+    panels = fig.subplots(len(drives), 1, sharex=True, squeeze=False)[:, 0]
+    for ax, name in zip(panels, drives):
+        ax.plot(time, frame[f"current {name} [A]"].to_numpy(), linewidth=1.2)
+        ax.set_ylabel(f"{name}\n[A]", rotation=0, ha="right", va="center")
+        ax.grid(True, alpha=0.3)
+    panels[-1].set_xlabel("time [s]")
+    panels[0].set_title(f"Motor current of each drive, own scale each [A]: {result.compiled.scenario.name}",
+                        fontsize=10)
+    return fig
+
+
+@with_fonts
+def plot_currents(result: Result, path: str | Path) -> Path | None:
+    """Motor current [A] of each drive on its own axes (a 0.1 A idle drive beside a 5 A one
+    stays readable); None if no roller has a motor current."""
+    fig = currents_figure(result)
+    if fig is None:
+        return None
+    path = Path(path)
+    fig.savefig(path)
+    return path
 
 
 # -- slip ------------------------------------------------------------------------------
@@ -170,6 +227,7 @@ def _slip_plot_inputs(result: Result):
     return names, frame, frame["time [s]"].to_numpy(), slip_window(result)
 
 
+@with_fonts
 def plot_slip_velocity(result: Result, path: str | Path) -> Path | None:
     """Slip velocity (web minus roller surface speed) of each slipping roller [FPM], m/s on the right.
 
@@ -195,12 +253,13 @@ def plot_slip_velocity(result: Result, path: str | Path) -> Path | None:
             ax.set_title(f"zoom{_window_note(window)}", fontsize=10)
     panels[0].set_title("Slip velocity, web minus roller surface (> 0: web faster, slip+)\n"
                         f"{result.compiled.scenario.name}", fontsize=10)
-    panels[0].legend(fontsize="small", ncol=1 if len(names) <= 6 else 2, loc="best")
+    legend_outside(panels[0], ncol=1 if len(names) <= 12 else 2)
     path = Path(path)
     fig.savefig(path)
     return path
 
 
+@with_fonts
 def plot_slip_modes(result: Result, path: str | Path) -> Path | None:
     """Slip mode of each slipping roller against time, one panel each; None if nothing slipped."""
     from .outputs import SLIP_MODE_NAMES
@@ -225,6 +284,7 @@ def plot_slip_modes(result: Result, path: str | Path) -> Path | None:
                         "time [s]  (red: located mode changes)", result, path)
 
 
+@with_fonts
 def plot_tension_ratio(result: Result, path: str | Path) -> Path | None:
     """Tension ratio t_out / t_in of each slipping roller against its capstan limits.
 
@@ -258,7 +318,7 @@ def plot_tension_ratio(result: Result, path: str | Path) -> Path | None:
                         label="kinetic limits e^(+/- mu_k theta)" if sign == 1 else None)
         ax.set_ylabel(f"{name}\nt_out / t_in [-]")
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize="x-small", loc="best")
+        legend_outside(ax, fontsize="x-small")
     return _save_panels(fig, panels, window, "Tension ratio across the slipping rollers and the capstan limits",
                         "time [s]", result, path)
 
@@ -284,93 +344,8 @@ def plot_result(result: Result, folder: str | Path) -> dict[str, Path]:
     return {name: path for name, path in written.items() if path is not None}
 
 
-def draw_line(loaded, path: str | Path) -> tuple[Path, bool]:
-    """Draw a line's web path to scale: rollers, wraps, spans, dancer arms, names.
-
-    Parameters
-    ----------
-    loaded : webline.files.LoadedLine
-        A line read from a file. With roller positions the drawing is to scale; with
-        span lengths only, it is a schematic: rollers in a row, spans to length.
-    path : str or Path
-        PNG file to write.
-
-    Returns
-    -------
-    (Path, bool)
-        The file, and whether the drawing is to scale (False: schematic).
-    """
-    from matplotlib.patches import Circle as CirclePatch
-
-    from .geometry import straight_layout
-
-    line = loaded.line
-    layout = loaded.layout
-    to_scale = layout is not None
-    if layout is None:
-        layout = straight_layout([r.name for r in line.rollers], [r.radius for r in line.rollers],
-                                 [s.length for s in line.spans])
-    xs = [c.centre[0] for c in layout.circles]
-    ys = [c.centre[1] for c in layout.circles]
-    extent = max(max(xs) - min(xs), max(ys) - min(ys), 1e-3)
-    aspect = (max(ys) - min(ys) + 0.3 * extent) / (max(xs) - min(xs) + 0.3 * extent) if to_scale else 0.35
-    fig = _figure(11.0, max(3.0, min(9.0, 11.0 * aspect)))
-    ax = fig.add_subplot()
-    ax.set_aspect("equal")
-    web_style = dict(color="tab:blue", linewidth=2.0, solid_capstyle="round")
-
-    for span, element in zip(layout.spans, line.spans):
-        ax.plot([span.start[0], span.end[0]], [span.start[1], span.end[1]], **web_style)
-        mid = (0.5 * (span.start[0] + span.end[0]), 0.5 * (span.start[1] + span.end[1]))
-        ax.annotate(f"{element.name}\n{element.length:.3g} m", mid, fontsize=7, color="tab:blue",
-                    ha="center", va="center", xytext=(0, 9), textcoords="offset points")
-
-    for i, (circle, roller) in enumerate(zip(layout.circles, line.rollers)):
-        filled = isinstance(roller, (WoundRoll, DrivenRoller))
-        ax.add_patch(CirclePatch(circle.centre, circle.radius, facecolor="0.85" if filled else "white",
-                                 edgecolor="black", linewidth=1.0))
-        ax.plot(*circle.centre, marker="+", color="black", markersize=4)
-        if to_scale and 0 < i < len(layout.circles) - 1:
-            # the web on the roller: from where the incoming span arrives to where the next leaves
-            arrive = layout.spans[i - 1].end
-            start = math.atan2(arrive[1] - circle.centre[1], arrive[0] - circle.centre[0])
-            wrap = layout.wraps[i]
-            steps = max(8, int(wrap / 0.05))
-            angles = [start + circle.sense * wrap * k / steps for k in range(steps + 1)]
-            ax.plot([circle.centre[0] + circle.radius * math.cos(a) for a in angles],
-                    [circle.centre[1] + circle.radius * math.sin(a) for a in angles], **web_style)
-        label = roller.name
-        if roller.wrap is not None:
-            label += f"\n{math.degrees(roller.wrap):.0f} deg"
-        ax.annotate(label, circle.centre, fontsize=8, ha="center", va="top",
-                    xytext=(0, -8), textcoords="offset points")
-        if isinstance(roller, Dancer) and to_scale and i in layout.arms:
-            pivot = layout.arms[i].pivot
-            ax.plot([pivot[0], circle.centre[0]], [pivot[1], circle.centre[1]], color="tab:red", linewidth=3.0)
-            ax.plot(*pivot, marker="o", color="tab:red", markersize=6)
-            ax.annotate("pivot", pivot, fontsize=7, color="tab:red", xytext=(4, 4), textcoords="offset points")
-
-    margin = 0.08 * extent
-    biggest = max(c.radius for c in layout.circles)
-    ax.set_xlim(min(xs) - margin - biggest, max(xs) + margin + biggest)
-    if to_scale:
-        ax.set_ylim(min(ys) - biggest - margin, max(ys) + biggest + margin)
-    else:  # a row of rollers: leave room for the labels above and below
-        ax.set_ylim(-0.12 * extent, 0.12 * extent)
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.grid(True, alpha=0.2)
-    if to_scale:
-        ax.set_title(f"{line.name}: web path to scale")
-    else:
-        ax.set_title(f"{line.name}: schematic (the file gives span lengths, not roller positions;\n"
-                     "rollers drawn in a row, spans to length, wraps not shown)", fontsize=10)
-    path = Path(path)
-    fig.savefig(path)
-    return path, to_scale
-
-
 __all__ = [
     "draw_line", "plot_currents", "plot_dancers", "plot_result", "plot_slip_modes", "plot_slip_velocity",
-    "plot_speeds", "plot_tension_ratio", "plot_tensions", "SLIP_PLOTS", "slip_window",
+    "plot_speeds", "plot_tension_ratio", "plot_tensions", "SLIP_PLOTS", "slip_window", "currents_figure",
+    "speeds_figure", "HIGHLIGHTED_WHEN_NO_SLIP",
 ]
