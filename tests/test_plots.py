@@ -75,6 +75,10 @@ def test_speeds_are_the_deviation_from_line_speed_with_the_slipping_idler_highli
     assert len(grey) == 2  # the two pulls, not highlighted
     assert "slipping rollers in colour" in top.get_title()
     assert _legend_outside_axes(fig, bottom) and _legend_outside_axes(fig, top)
+    renderer = _rendered(fig)
+    for ax in (top, bottom):  # nor over the SI axis on the right, its ticks and its label
+        second = ax.child_axes[0].get_tightbbox(renderer)
+        assert not ax.get_legend().get_window_extent(renderer).overlaps(second)
 
 
 def test_currents_have_one_axes_per_drive(slipping_result):

@@ -99,9 +99,17 @@ def figure(width: float = 9.0, height: float = 5.0, dpi: int = 110):
     return fig
 
 
+#: Gap between the axes and a legend right of it [legend font sizes]: beyond the tick
+#: labels and label of an SI axis on the right, where the axes has one.
+_LEGEND_GAP = 0.6
+_LEGEND_GAP_PAST_SECOND_AXIS = 6.5
+
+
 def legend_outside(ax, **options):
-    """The legend right of the axes, outside the data (constrained layout makes room for it)."""
-    options = {"fontsize": "small", "loc": "upper left", "bbox_to_anchor": (1.02, 1.0), "borderaxespad": 0.0,
+    """The legend right of the axes, outside the data and past a right-hand SI axis
+    (constrained layout makes room for it)."""
+    gap = _LEGEND_GAP_PAST_SECOND_AXIS if ax.child_axes else _LEGEND_GAP
+    options = {"fontsize": "small", "loc": "upper left", "bbox_to_anchor": (1.0, 1.0), "borderaxespad": gap,
                **options}
     return ax.legend(**options)
 
