@@ -11,9 +11,10 @@ a ``--json`` command must print JSON only. Commands that cannot run in a test ar
 listed in :data:`NOT_RUN` with the reason; a new command in the docs that is neither
 run nor listed fails :func:`test_every_docs_command_is_run_or_listed`.
 
-The commands that run the engine (``run``, ``experiment``) are marked slow: with a warm
-numba cache they take seconds to a minute or two each, with a cold one the first
-compiles for minutes.
+The commands that run the engine (``run``, ``experiment``, ``sweep``) are marked slow:
+with a warm numba cache they take seconds to a minute or two each, with a cold one the
+first compiles for minutes. They share one folder, so ``sweep-plot`` draws what ``sweep``
+wrote and ``--resume`` finds the finished sweep.
 """
 
 from __future__ import annotations
@@ -43,12 +44,6 @@ NOT_RUN = {
     ".venv/bin/python -m pytest tests/test_audit_simulation.py -q": "a part of this test suite",
     'webline run examples/ewl/startup.toml -o out/ewl-startup [--csv] [--duration "2 s"] [--no-plots] [--overwrite]':
         "a synopsis: the options in brackets are optional (the plain command runs from README.md)",
-    ".venv/bin/webline sweep examples/ewl/slip-map.toml -o out/slip-map": "225 start-ups: half an hour or more "
-        "on 2 cores (docs/sweeps.md); the sweep machinery runs on small sweeps in tests/test_sweep_*.py",
-    ".venv/bin/webline sweep examples/ewl/slip-map.toml -o out/slip-map --resume": "resumes the sweep above",
-    '.venv/bin/webline sweep-plot out/slip-map --figure "sliding distance idler 9" --x "idler 9.cof" '
-    '--y "idler 9.band_brake.weight" -o docs/slip-map.png': "needs the sweep above; the plot is tested on a "
-        "small sweep's table in tests/test_plots.py and tests/test_sweep_files.py",
     "webline experiment parasitic examples/ewl/startup.toml -o out/parasitic": "15 start-ups, Whitworth and SFDR "
         "at their accuracy-limited step: several minutes (docs/experiments.md); the --json form below runs",
     "webline experiment parasitic examples/ewl/startup.toml -o docs/figures/parasitic-rusty":
@@ -66,8 +61,10 @@ NOT_RUN[_CALIBRATE] = ("--validate bisects the fitted thresholds on full runs: m
 #: Commands the docs show failing, with the exit status and a fragment of the message they document.
 DOCUMENTED_ERRORS: dict[str, tuple[int, str]] = {}
 
-#: Subcommands that run the engine (minutes with a cold numba cache): marked slow.
-_ENGINE = {"run", "experiment", "calibrate", "sweep"}
+#: Subcommands that run the engine (minutes with a cold numba cache): marked slow, run
+#: after the others in the docs' order (``sweep-plot`` reads the folder ``sweep`` wrote:
+#: the slip map's 225 runs take about 30 s with a warm cache).
+_ENGINE = {"run", "experiment", "calibrate", "sweep", "sweep-plot"}
 
 
 def doc_commands() -> list[tuple[str, int, str]]:
@@ -111,7 +108,7 @@ def _without_comment(text: str) -> str:
 
 
 COMMANDS = doc_commands()
-RUN = sorted({command for _, _, command in COMMANDS if command not in NOT_RUN})
+RUN = list(dict.fromkeys(command for _, _, command in COMMANDS if command not in NOT_RUN))  # the docs' order
 
 
 def test_the_docs_have_commands_and_every_listed_one_exists():
