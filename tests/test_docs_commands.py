@@ -170,3 +170,32 @@ def test_docs_command_without_the_engine(command, folder):
 @pytest.mark.parametrize("command", _params(engine=True))
 def test_docs_command_with_the_engine(command, folder):
     _run(command, folder)
+
+
+def test_the_example_data_are_what_their_script_writes(tmp_path):
+    """examples/data/*.csv are make_data.py's output byte for byte (seeded): the files the docs
+    use come from the models the script states, not from an edit by hand."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("make_data", ROOT / "examples" / "data" / "make_data.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    written = module.main(tmp_path)
+    assert {p.name for p in written} == {p.name for p in (ROOT / "examples" / "data").glob("*.csv")}
+    for path in written:
+        assert path.read_bytes() == (ROOT / "examples" / "data" / path.name).read_bytes(), path.name
+
+
+def test_the_spin_down_files_hold_the_stated_model():
+    """cold.csv's first run is the stated spin-down: straight-line (Coulomb-dominated) decay at
+    M_c/J = 0.013 / 3.49e-3 = 3.72 rad/s^2 less the small viscous part, within the noise."""
+    import numpy as np
+    import pandas as pd
+
+    frame = pd.read_csv(ROOT / "examples" / "data" / "cold.csv")
+    run = frame[["time [s]", "run 1 [rad/s]"]].dropna()
+    moving = run[run["run 1 [rad/s]"] > 2.0]
+    slope = np.polyfit(moving["time [s]"], moving["run 1 [rad/s]"], 1)[0]
+    # d omega/dt = -(M_c + B omega)/J: between -(0.013 + 1e-5 * 27)/J and -0.013/J
+    inertia = 0.0034917599869369823
+    assert -(0.013 + 1e-5 * 27) / inertia - 0.05 < slope < -0.013 / inertia + 0.05  # 0.05: noise on the fit

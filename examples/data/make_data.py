@@ -68,11 +68,11 @@ def _runs(coulomb: float, rng: np.random.Generator) -> list[tuple[np.ndarray, np
     return runs
 
 
-def write_cold(rng: np.random.Generator) -> Path:
+def write_cold(rng: np.random.Generator, folder: Path = HERE) -> Path:
     """cold.csv, the wide layout: ``time [s]``, one ``run N [rad/s]`` column per run (blank after its end)."""
     runs = _runs(COLD_COULOMB, rng)
     longest = max(runs, key=lambda r: r[0].size)[0]
-    path = HERE / "cold.csv"
+    path = folder / "cold.csv"
     with path.open("w", newline="") as file:
         writer = csv.writer(file)
         writer.writerow(["time [s]"] + [f"run {k} [rad/s]" for k in range(1, len(runs) + 1)])
@@ -84,9 +84,9 @@ def write_cold(rng: np.random.Generator) -> Path:
     return path
 
 
-def write_warm(rng: np.random.Generator) -> Path:
+def write_warm(rng: np.random.Generator, folder: Path = HERE) -> Path:
     """warm.csv, the long layout: ``t [s]``, ``speed`` (surface speed in FPM), ``run``."""
-    path = HERE / "warm.csv"
+    path = folder / "warm.csv"
     with path.open("w", newline="") as file:
         writer = csv.writer(file)
         writer.writerow(["t [s]", "speed", "run"])
@@ -96,11 +96,11 @@ def write_warm(rng: np.random.Generator) -> Path:
     return path
 
 
-def write_one_run(rng: np.random.Generator) -> Path:
+def write_one_run(rng: np.random.Generator, folder: Path = HERE) -> Path:
     """spindown.csv, two columns with units in the names (``time [s]``, ``speed [rpm]``): one warm run."""
     time, speed = _runs(WARM_COULOMB, rng)[0]
     rpm = speed * FPM / RADIUS * 60.0 / (2.0 * math.pi)
-    path = HERE / "spindown.csv"
+    path = folder / "spindown.csv"
     with path.open("w", newline="") as file:
         writer = csv.writer(file)
         writer.writerow(["time [s]", "speed [rpm]"])
@@ -117,9 +117,9 @@ CLEANED_SLACK_LBF = (0.5, 1.0, 1.5, 2.0, 2.5)   # lbf; assumed: five weights at 
 TENSION_NOISE = 0.02                  # relative rms; assumed: a spring scale read to 2 %
 
 
-def write_rusty(rng: np.random.Generator) -> Path:
+def write_rusty(rng: np.random.Generator, folder: Path = HERE) -> Path:
     """rusty.csv: ``T2 [lbf]``, ``T1 [lbf]``, ``wrap [deg]``, one reading per row."""
-    path = HERE / "rusty.csv"
+    path = folder / "rusty.csv"
     with path.open("w", newline="") as file:
         writer = csv.writer(file)
         writer.writerow(["T2 [lbf]", "T1 [lbf]", "wrap [deg]"])
@@ -129,9 +129,9 @@ def write_rusty(rng: np.random.Generator) -> Path:
     return path
 
 
-def write_cleaned(rng: np.random.Generator) -> Path:
+def write_cleaned(rng: np.random.Generator, folder: Path = HERE) -> Path:
     """cleaned.csv: two tension columns ``T2``, ``T1`` [lbf], all at a 180 deg wrap (given on the command line)."""
-    path = HERE / "cleaned.csv"
+    path = folder / "cleaned.csv"
     with path.open("w", newline="") as file:
         writer = csv.writer(file)
         writer.writerow(["T2", "T1"])
@@ -141,9 +141,10 @@ def write_cleaned(rng: np.random.Generator) -> Path:
     return path
 
 
-def main() -> list[Path]:
+def main(folder: Path = HERE) -> list[Path]:
+    """Write every file into ``folder`` (default: beside this script); returns their paths."""
     rng = np.random.default_rng(SEED)
-    return [write(rng) for write in (write_cold, write_warm, write_one_run, write_rusty, write_cleaned)]
+    return [write(rng, folder) for write in (write_cold, write_warm, write_one_run, write_rusty, write_cleaned)]
 
 
 if __name__ == "__main__":

@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..plot_style import legend_outside, with_fonts
 from .spindown import SpinDownResult
 
 # The paper's Figure 12 draws the viscous fit blue dot-dashed; the others follow on.
@@ -21,6 +22,7 @@ _FIT_STYLES = {
 }
 
 
+@with_fonts
 def plot_spindown(results: SpinDownResult | Mapping[str, SpinDownResult], path: str | Path | None = None,
                   *, dpi: int = 120):
     """Spin-down data against the three fitted models, as in the paper's Figure 12.
@@ -44,7 +46,7 @@ def plot_spindown(results: SpinDownResult | Mapping[str, SpinDownResult], path: 
     from matplotlib.figure import Figure
 
     panels = {"": results} if isinstance(results, SpinDownResult) else dict(results)
-    figure = Figure(figsize=(5.5 * len(panels), 4.2), layout="constrained")
+    figure = Figure(figsize=(7.5 * len(panels), 4.2), layout="constrained")
     FigureCanvasAgg(figure)
     axes = figure.subplots(1, len(panels), squeeze=False)[0]
     for ax, (title, result) in zip(axes, panels.items()):
@@ -65,7 +67,7 @@ def plot_spindown(results: SpinDownResult | Mapping[str, SpinDownResult], path: 
         ax.set_ylabel(f"roller speed [{unit}]")
         ax.set_title(title or f"spin-down: best fit {result.best_model}")
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize="small")
+        legend_outside(ax, fontsize="x-small")  # each panel names its own best model
     if path is not None:
         figure.savefig(path, dpi=dpi)
     return figure
