@@ -140,7 +140,7 @@ def test_slip_map_is_in_the_units_of_the_sweep_file_with_readable_labels(tmp_pat
     assert ax.get_xlabel() == "idler 9: band brake weight [lbf]"
     assert ax.get_ylabel() == "sliding distance idler 9 [in]"
     assert "largest over top speed (2 values)" in ax.get_title()
-    assert [l.get_label() for l in ax.get_lines()] == ["idler 9: COF = 0.1 -", "idler 9: COF = 0.3 -"]
+    assert [l.get_label() for l in ax.get_lines()] == ["idler 9: COF = 0.1", "idler 9: COF = 0.3"]
     top = frame["profile.top_speed [m/s]"].max()
     expected = (0.01 * frame["idler 9.band_brake.weight [N]"].max() + top) / 0.0254
     assert ax.get_lines()[0].get_ydata()[-1] == pytest.approx(expected, rel=1e-12)  # max over the speeds

@@ -119,7 +119,8 @@ def _axes(manifest: dict, figures: list[str]) -> dict[str, _Axis]:
 
 
 def _value(axis: _Axis, value: float) -> str:
-    return f"{axis.label.rsplit(' [', 1)[0]} = {value / axis.factor:.4g} {axis.unit}"
+    unit = "" if axis.unit == "-" else f" {axis.unit}"
+    return f"{axis.label.rsplit(' [', 1)[0]} = {value / axis.factor:.4g}{unit}"
 
 
 def _reduced_note(reduce: str, reduced: list[str], data: pd.DataFrame, axes: dict[str, _Axis]) -> str:
