@@ -12,7 +12,7 @@ export MPLCONFIGDIR := $(CURDIR)/.cache/matplotlib
 # only the tests keep a cache of their own in this checkout (docs/development.md).
 test test-quick: export NUMBA_CACHE_DIR ?= $(CURDIR)/.cache/numba
 
-.PHONY: demo test test-quick bench install clean
+.PHONY: demo test test-quick bench install clean browser
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -32,6 +32,12 @@ test: $(STAMP)
 # the quick tier: everything but the tests marked slow
 test-quick: $(STAMP)
 	$(BIN)/python -m pytest -m 'not slow'
+
+# the headless browser of the report test (tests/test_report_browser.py): Debian's chromium,
+# driven by playwright without a browser download of its own; as root, or through sudo
+browser:
+	@command -v chromium >/dev/null 2>&1 || { command -v apt-get >/dev/null 2>&1 && \
+	  $$( [ "$$(id -u)" = 0 ] || echo sudo -n ) env DEBIAN_FRONTEND=noninteractive sh -c 'apt-get update -qq && apt-get install -y -qq chromium'; }
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_engine.py

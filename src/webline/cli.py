@@ -326,6 +326,7 @@ def run(
     plots: bool = typer.Option(True, "--plots/--no-plots", help="Write the PNG plots."),
     overwrite: bool = typer.Option(False, "--overwrite", help="Replace the results of an earlier run in OUTPUT."),
     max_memory: Optional[str] = typer.Option(None, "--max-memory", help="Allow the saved samples this much memory, e.g. '8 GB' (default 2 GB)."),
+    report: bool = typer.Option(False, "--report", help="Also write report.html: interactive traces, slip, audit, statistics and inputs (opens off-line)."),
 ) -> None:
     """Simulate a scenario; write result.parquet, summary.json and plots to OUTPUT (one set, docs/outputs.md)."""
     with reported_errors():
@@ -345,6 +346,11 @@ def run(
         from .outputset import check_target, read_manifest
 
         memory = parse_size(max_memory, "--max-memory") if max_memory is not None else None
+        extra = None
+        if report:
+            from .report.commands import run_report_files  # webline.report
+
+            extra = run_report_files(loaded)
         check_target(output, overwrite=overwrite)  # refuse now, not after the run
         signals.note("nothing written" + (f"; {output} keeps its previous results" if read_manifest(output) else ""))
         started = time.perf_counter()
@@ -369,11 +375,11 @@ def run(
                 if error.partial is not None:
                     for warning in error.partial.statistics.warnings:
                         console.print(f"[yellow]warning[/yellow]: {escape(warning)}")
-                    written = write_outputs(error.partial, output, csv=csv, plots=plots, overwrite=overwrite)
+                    written = write_outputs(error.partial, output, csv=csv, plots=plots, overwrite=overwrite, extra=extra)
                     fail(f"{file}: {error} (results up to the failure written to {written['table'].parent})")
                 raise
         elapsed = time.perf_counter() - started
-        written = write_outputs(result, output, csv=csv, plots=plots, overwrite=overwrite)
+        written = write_outputs(result, output, csv=csv, plots=plots, overwrite=overwrite, extra=extra)
         stats = result.statistics
         if stats.compile_time > 0:
             console.print(f"compiled the engine in {stats.compile_time:.3g} s (cached for the next runs)")
@@ -652,6 +658,7 @@ def audit_command(
     plot: Optional[Path] = typer.Option(None, "--plot", help="Folder for the PNG plots (created if needed)."),
     overwrite: bool = typer.Option(False, "--overwrite", help="Replace the plots of an earlier audit in the --plot folder."),
     max_points: Optional[int] = typer.Option(None, "--max-points", help="Allow a --speed-range of more speeds (default 100,000)."),
+    report: Optional[Path] = typer.Option(None, "--report", help="Write an HTML report (tables with coloured safety factors, plots, inputs) to this file, e.g. audit.html."),
 ) -> None:
     """Slip audit: traction capacity, drag, safety factor and critical speeds of every idler (docs/audit.md)."""
     with reported_errors():
@@ -719,6 +726,10 @@ def audit_command(
                 against = staged.staging / "safety_against_speed.png"
                 plot_safety_against_speed(sweep, against)
             say.print(f"wrote {escape(str(staged.final(along)))} and {escape(str(staged.final(against)))}")
+        if report is not None:
+            from .report.commands import audit_report_file
+
+            say.print(f"wrote {escape(str(audit_report_file(result, loaded, report)))}")
 
 
 # -- experiments -------------------------------------------------------------------------

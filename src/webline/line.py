@@ -114,3 +114,14 @@ class Line:
         if not isinstance(element, Roller):
             raise LineDefinitionError(name, "kind", "must name a roller, not a span")
         return self.rollers.index(element)
+
+    # -- display: a summary line and a notebook table, not the dataclass repr (webline.report.notebook)
+    def __repr__(self) -> str:
+        from .report.notebook import line_repr
+
+        return line_repr(self)
+
+    def _repr_html_(self) -> str:
+        from .report.notebook import line_html
+
+        return line_html(self)

@@ -194,7 +194,7 @@ def summary(result: Result) -> dict[str, Any]:
 
 
 def write_outputs(result: Result, folder: str | Path, *, csv: bool = False, plots: bool = True,
-                  overwrite: bool = False) -> dict[str, Path]:
+                  overwrite: bool = False, extra=None) -> dict[str, Path]:
     """Write a run's results to ``folder`` (created if needed) as one output set.
 
     The files are written under temporary names and put in place together with a
@@ -212,6 +212,9 @@ def write_outputs(result: Result, folder: str | Path, *, csv: bool = False, plot
         Write the PNG plots.
     overwrite : bool
         Replace the set of an earlier run in ``folder`` (else refused).
+    extra : callable, optional
+        ``extra(result, staging_folder) -> {short name: path}`` writes more files of the
+        set (the HTML report, :func:`webline.report.commands.run_report_files`).
 
     Returns
     -------
@@ -235,6 +238,8 @@ def write_outputs(result: Result, folder: str | Path, *, csv: bool = False, plot
             from .plots import plot_result
 
             staged_paths.update(plot_result(result, stage))
+        if extra is not None:
+            staged_paths.update(extra(result, stage))
     return {key: staged.files[path.name] for key, path in staged_paths.items() if path.name in staged.files}
 
 

@@ -237,3 +237,14 @@ class Result:
         if self._frame is None:
             self._frame = pd.DataFrame(self.columns())
         return self._frame
+
+    # -- display: a summary line and a notebook table, not the dataclass repr (webline.report.notebook)
+    def __repr__(self) -> str:
+        from .report.notebook import result_repr
+
+        return result_repr(self)
+
+    def _repr_html_(self) -> str:
+        from .report.notebook import result_html
+
+        return result_html(self)

@@ -199,3 +199,14 @@ class Scenario:
                 "scenario", "stick_slip_torque", "must be 'tension' or 'sfdr'", self.stick_slip_torque
             )
         check_scenario(self)  # plausibility bounds, output_interval <= duration (webline.guards)
+
+    # -- display: a summary line and a notebook table, not the dataclass repr (webline.report.notebook)
+    def __repr__(self) -> str:
+        from .report.notebook import scenario_repr
+
+        return scenario_repr(self)
+
+    def _repr_html_(self) -> str:
+        from .report.notebook import scenario_html
+
+        return scenario_html(self)

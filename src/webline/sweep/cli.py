@@ -108,6 +108,7 @@ def sweep_plot_command(
     y: Optional[str] = typer.Option(None, "--y", help="Second parameter: draw a heat map over x and y."),
     output: Optional[Path] = typer.Option(None, "-o", "--output", help="PNG file (default: FOLDER/sweep-plot.png)."),
     reduce: str = typer.Option("max", "--reduce", help="Combine several runs at one point: max, min or mean."),
+    report: bool = typer.Option(False, "--report", help="Also write FOLDER/report.html (interactive, opens off-line)."),
 ) -> None:
     """Draw a key figure of a sweep against one parameter, or a heat map over two (a slip map)."""
     from ..cli import console, reported_errors
@@ -126,6 +127,10 @@ def sweep_plot_command(
         with atomic_file(path) as staged:
             sweep_plot(frame, manifest, staged, figure=figure, x=x, y=y, reduce=reduce)
         console.print(f"wrote {escape(str(path))} ({len(frame)} of {manifest['scenarios']} scenarios)")
+        if report:
+            from ..report.commands import sweep_report_file
+
+            console.print(f"wrote {escape(str(sweep_report_file(folder, frame, manifest, figure=figure, x=x, y=y, reduce=reduce)))}")
 
 
 __all__ = ["register", "sweep_command", "sweep_plot_command"]

@@ -1,0 +1,211 @@
+"""The HTML report (webline.report): one short slipping run with `webline run --report`,
+shared by every test here; the page is checked as a file and in headless Chromium.
+
+The browser tests drive Debian's chromium (/usr/bin/chromium, installed by `make browser`,
+which .ci/run calls) through playwright, without a browser download of its own; they skip,
+saying why, where either is missing. The screenshot is kept as a test artefact in
+out/test-artefacts/report.png (WEBLINE_TEST_ARTEFACTS names another folder).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from typer.testing import CliRunner
+
+from file_cases import LINE, edit, write_case
+from test_cli_slip import OVERLOAD, SLIP_LINE, STICK_SLIP
+from webline.cli import app
+from webline.report.display import units_of_files
+from webline.report.figures import MAX_POINTS, thin
+from webline.units import FPM, LBF
+
+CHROMIUM = os.environ.get("WEBLINE_CHROMIUM", "/usr/bin/chromium")
+#: Flags of a headless chromium in a closed network: without the background-networking ones
+#: it tries to reach its update and sync services, and the sandbox needs privileges CI lacks.
+CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                 "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+ARTEFACTS = Path(os.environ.get("WEBLINE_TEST_ARTEFACTS", Path(__file__).resolve().parents[1] / "out" / "test-artefacts"))
+
+
+@pytest.fixture(scope="module")
+def report_run(tmp_path_factory):
+    """`webline run run.toml -o out --report` on the slipping idler case of test_cli_slip
+    (2 N m for 50 ms on idler 2: stick -> slip+ -> stick); (out folder, report text)."""
+    folder = tmp_path_factory.mktemp("report")
+    _, path = write_case(folder, SLIP_LINE, STICK_SLIP + OVERLOAD)
+    out = folder / "out"
+    result = CliRunner().invoke(app, ["run", str(path), "-o", str(out), "--report"], catch_exceptions=False)
+    assert result.exit_code == 0, result.output
+    return out, (out / "report.html").read_text()
+
+
+def test_report_is_part_of_the_run_set(report_run):
+    """report.html is one of the run's files in manifest.json, so `--overwrite` replaces or removes it
+    with the rest of the set (never a report of an older run beside new results)."""
+    out, _ = report_run
+    assert "report.html" in json.loads((out / "manifest.json").read_text())["files"]
+
+
+def test_report_needs_no_network(report_run):
+    """Self-contained: plotly's JavaScript is inline and nothing is loaded from elsewhere (no script or
+    link with a src/href to another address)."""
+    _, html = report_run
+    assert "Plotly" in html and len(html) > 1_000_000  # plotly.js alone is several MB
+    assert not re.search(r"<script[^>]+src=", html)
+    assert not re.search(r"<link[^>]+href=", html)
+
+
+def test_units_follow_the_input_files(tmp_path):
+    """The test files give speeds in fpm and tensions in lbf: the report's axes are FPM and lbf; the
+    same line written in SI gets m/s and N."""
+    us = units_of_files(write_case(tmp_path, SLIP_LINE, STICK_SLIP + OVERLOAD))
+    assert (us.speed.name, us.tension.name) == ("FPM", "lbf")
+    assert us.speed.factor == FPM and us.tension.factor == LBF
+    si_line = LINE.replace(' in"', ' cm"')  # lengths in SI; the units only, not the values, matter here
+    si_scenario = (STICK_SLIP.replace('"20 lbf"', '"89 N"').replace('"100 fpm"', '"0.508 m/s"'))
+    si_folder = tmp_path / "si"
+    si_folder.mkdir()
+    si = units_of_files(write_case(si_folder, si_line, si_scenario))
+    assert (si.speed.name, si.tension.name) == ("m/s", "N")
+
+
+def test_thinning_keeps_every_extreme():
+    """A long trace is thinned to at most MAX_POINTS points keeping each bucket's minimum and maximum:
+    the thinned trace has the series' global extremes, an isolated one-sample spike, and its order."""
+    rng = np.random.default_rng(1)
+    values = rng.normal(size=100_000)
+    values[54_321] = 40.0  # a one-sample spike (a slip onset) must survive
+    index = thin(values)
+    assert len(index) <= MAX_POINTS + 2
+    assert np.all(np.diff(index) > 0)
+    assert values[index].max() == values.max() == 40.0 and values[index].min() == values.min()
+    assert np.array_equal(thin(values[:100]), np.arange(100))  # a short trace is kept whole
+
+
+def test_audit_table_colours_the_safety_factors(report_run):
+    """The audit cell of idler 2 carries the band of its safety factor (red < 1, amber < 2, green),
+    the value being the audit's own at the run's top speed and 20 lbf."""
+    from webline.audit import audit
+    from webline.files import load_scenario
+    from webline.report.audit_section import safety_css
+
+    out, html = report_run
+    line, scenario = load_scenario(out.parent / "run.toml")
+    factor = audit(line, [scenario.profile.top_speed], tension=scenario.initial_tension).points[0].rollers[1].safety_factor
+    cells = re.findall(r'<td class="(sf-[a-z]+)">([^<]+)</td>', html)
+    assert (safety_css(factor), f"{factor:.4g}") in cells
+
+
+# -- in the browser ----------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def page(report_run):
+    """The report open in headless chromium; the console's errors and the page's exceptions collected."""
+    if not Path(CHROMIUM).is_file():
+        pytest.skip(f"no chromium at {CHROMIUM}: install it with `make browser` (apt-get install chromium), "
+                    "as .ci/run does")
+    playwright_api = pytest.importorskip("playwright.sync_api", reason="playwright is not installed (pip install '.[test]')")
+    out, _ = report_run
+    with playwright_api.sync_playwright() as driver:
+        browser = driver.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+        tab = browser.new_page(viewport={"width": 1300, "height": 900})
+        problems: list[str] = []
+        tab.on("console", lambda message: problems.append(message.text) if message.type == "error" else None)
+        tab.on("pageerror", lambda error: problems.append(str(error)))
+        tab.on("requestfailed", lambda request: problems.append(f"request failed: {request.url}"))
+        tab.goto((out / "report.html").as_uri(), wait_until="load")
+        tab.wait_for_function("document.querySelectorAll('.js-plotly-plot').length === "
+                              "document.querySelectorAll('[data-figure]').length")
+        yield tab, problems
+        browser.close()
+
+
+def test_page_loads_without_errors(page):
+    """No console error, no uncaught exception, no failed request while the page loads and draws."""
+    _, problems = page
+    assert problems == []
+
+
+def test_every_figure_renders(page):
+    """Each figure is drawn: an SVG with at least one trace whose path has points. Expected: the line,
+    speeds, tensions, the drives' currents, slip velocity, slip modes, and the audit's safety factor
+    along the line (the test line has no dancer, so no dancer figure)."""
+    tab, _ = page
+    drawn = tab.evaluate("""() => [...document.querySelectorAll('[data-figure]')].map(box => {
+        const paths = [...box.querySelectorAll('.main-svg .trace path, .main-svg .trace .point path')];
+        return [box.dataset.figure, paths.filter(p => (p.getAttribute('d') || '').length > 10).length];
+    })""")
+    names = [name for name, _ in drawn]
+    assert names == ["line", "speeds", "tensions", "currents", "slip-velocity", "slip-modes", "audit-along-line"]
+    assert all(count > 0 for _, count in drawn), drawn
+
+
+def test_tension_trace_is_the_run_in_lbf(page, report_run):
+    """The tension figure's first trace is span 1's tension from result.parquet divided by the lbf
+    (4.4482216152605 N exactly), at the kept samples; float32 in the page (7 digits: 1e-6 relative)."""
+    tab, _ = page
+    out, _ = report_run
+    frame = pd.read_parquet(out / "result.parquet")
+    x, y, name, title = tab.evaluate("""() => { const f = document.getElementById('fig-tensions');
+        return [Array.from(f.data[0].x), Array.from(f.data[0].y), f.data[0].name, f.layout.yaxis.title.text]; }""")
+    assert name == "span 1" and title == "tension [lbf]"
+    index = np.searchsorted(frame["time [s]"].to_numpy(), x)
+    expected = frame["tension span 1 [N]"].to_numpy()[index] / LBF
+    np.testing.assert_allclose(y, expected, rtol=1e-6)
+
+
+def test_slip_events_are_marked(page, report_run):
+    """The slip-mode figure marks each located mode change of summary.json (here idler 2's stick ->
+    slip+ and back) at its time and its new mode."""
+    tab, _ = page
+    out, _ = report_run
+    events = json.loads((out / "summary.json").read_text())["slip"]["events"]
+    marks = tab.evaluate("""() => { const t = document.getElementById('fig-slip-modes').data
+        .find(d => d.name === 'slip events'); return [Array.from(t.x), Array.from(t.y)]; }""")
+    assert marks[0] == pytest.approx([e["time [s]"] for e in events], rel=1e-12)
+    assert marks[1] == [e["to"] for e in events] == [1, 0]
+
+
+def test_legend_toggle_hides_a_trace_and_screenshot(page):
+    """Clicking a legend entry of the speed figure hides its trace (plotly marks it 'legendonly' and
+    draws one line fewer); then the whole page is kept as a screenshot."""
+    tab, _ = page
+    figure = tab.locator("#fig-speeds")
+    count = "() => document.querySelectorAll('#fig-speeds .scatterlayer .trace').length"
+    before = tab.evaluate(count)
+    figure.locator(".legend .traces .legendtoggle").first.click(force=True)
+    tab.wait_for_function("document.getElementById('fig-speeds').data[0].visible === 'legendonly'", timeout=5000)
+    assert tab.evaluate(count) == before - 1
+    ARTEFACTS.mkdir(parents=True, exist_ok=True)
+    shot = ARTEFACTS / "report.png"
+    tab.screenshot(path=str(shot), full_page=True)
+    assert shot.stat().st_size > 10_000 and shot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    shutil.copy(shot, ARTEFACTS / "report-legend-toggled.png")
+
+
+def test_inputs_give_each_value_its_source(tmp_path):
+    """A value's source is its `sources` table entry or its trailing comment (docs/file-formats.md,
+    "Provenance"); a '#' inside a quoted value is not a comment; [element.motor] belongs to its element."""
+    from webline.files import read_line
+    from webline.report.inputs import file_entries
+
+    text = edit(edit(LINE, 'thickness = "2 mil"\n', 'thickness = "2 mil"  # assumed: a common film\n'
+                     'sources = { modulus = "datasheet: PET" }\n'),
+                'name = "test line"\n', 'name = "test # line"  # paper: the name\n')
+    text = edit(text, 'inertia = "0.0035 kg m^2"\n', 'inertia = "0.0035 kg m^2"\n'
+                'sources = { inertia = "computed: a steel shell" }\n')
+    path, _ = write_case(tmp_path, text, None)
+    entries = {(e.table, e.key): e for e in file_entries(path, read_line(path).sources)}
+    assert entries[("(top level)", "name")].value == '"test # line"'
+    assert entries[("(top level)", "name")].source == "paper: the name"
+    assert entries[("web", "thickness")].source == "assumed: a common film"
+    assert entries[("web", "modulus")].source == "datasheet: PET"
+    assert entries[("element[3] 'idler 2'", "inertia")].source == "computed: a steel shell"
