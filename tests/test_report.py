@@ -12,7 +12,6 @@ from __future__ import annotations
 import json
 import os
 import re
-import shutil
 from pathlib import Path
 
 import numpy as np
@@ -176,7 +175,8 @@ def test_slip_events_are_marked(page, report_run):
 
 def test_legend_toggle_hides_a_trace_and_screenshot(page):
     """Clicking a legend entry of the speed figure hides its trace (plotly marks it 'legendonly' and
-    draws one line fewer); then the whole page is kept as a screenshot."""
+    draws one line fewer); then the whole page is kept as a screenshot (out/test-artefacts/report.png:
+    the tension and slip figures, the speed figure with its first trace hidden)."""
     tab, _ = page
     figure = tab.locator("#fig-speeds")
     count = "() => document.querySelectorAll('#fig-speeds .scatterlayer .trace').length"
@@ -188,7 +188,6 @@ def test_legend_toggle_hides_a_trace_and_screenshot(page):
     shot = ARTEFACTS / "report.png"
     tab.screenshot(path=str(shot), full_page=True)
     assert shot.stat().st_size > 10_000 and shot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    shutil.copy(shot, ARTEFACTS / "report-legend-toggled.png")
 
 
 def test_inputs_give_each_value_its_source(tmp_path):
@@ -209,3 +208,48 @@ def test_inputs_give_each_value_its_source(tmp_path):
     assert entries[("web", "thickness")].source == "assumed: a common film"
     assert entries[("web", "modulus")].source == "datasheet: PET"
     assert entries[("element[3] 'idler 2'", "inertia")].source == "computed: a steel shell"
+
+
+def test_sweep_report_draws_the_key_figure_over_two_parameters():
+    """`sweep-plot --report --y ...`: a heat map whose cell (x, y) is the key figure of the scenario run
+    at x and y (the larger of two runs at one point with reduce='max'); a failed run is a blank cell."""
+    from webline.report import sweep_report
+
+    rows = []
+    for k, (speed, weight) in enumerate([(s, w) for s in (100.0, 200.0, 300.0) for w in (1.0, 2.0)]):
+        rows.append({"scenario": k, "status": "finished", "message": "", "speed [FPM]": speed, "weight [lbf]": weight,
+                     "max slip velocity idler 9 [m/s]": speed / 100 + 10 * weight})
+    rows.append({**rows[0], "scenario": 6, "max slip velocity idler 9 [m/s]": 99.0})  # a second run at (100, 1)
+    rows[5]["status"] = "failed"  # (300, 2)
+    frame = pd.DataFrame(rows)
+    manifest = {"name": "test sweep", "scenarios": 7, "parameters": [
+        {"name": "profile.top_speed", "column": "speed [FPM]", "form": "grid"},
+        {"name": "idler 9.band_brake.weight", "column": "weight [lbf]", "form": "grid"}]}
+    page = sweep_report(frame, manifest, y="weight")
+    heat = page.figures["sweep"].data[0]
+    assert list(heat.x) == [100.0, 200.0, 300.0] and list(heat.y) == [1.0, 2.0]
+    z = np.asarray(heat.z, dtype=float)
+    np.testing.assert_array_equal(z[0], [99.0, 12.0, 13.0])
+    assert z[1, 0] == 21.0 and z[1, 1] == 22.0 and np.isnan(z[1, 2])
+    assert "Plotly" in page.html()
+
+
+def test_audit_report_colours_every_audited_roller(tmp_path):
+    """`webline audit line.toml --speed '400 fpm' --report FILE` on the EWL: one coloured safety-factor
+    cell per audited roller, each in the band of the audit's own factor; the line file's values with
+    their sources (its comments) are in the page."""
+    from webline.audit import audit
+    from webline.files import load_line
+    from webline.report.audit_section import safety_css
+    from webline.units import FPM
+
+    line_file = Path(__file__).resolve().parents[1] / "examples" / "ewl" / "line.toml"
+    target = tmp_path / "audit.html"
+    result = CliRunner().invoke(app, ["audit", str(line_file), "--speed", "400 fpm", "--report", str(target)],
+                                catch_exceptions=False)
+    assert result.exit_code == 0, result.output
+    html = target.read_text()
+    audited = [r for r in audit(load_line(line_file), [400 * FPM]).points[0].rollers if r.audited]
+    cells = re.findall(r'<td class="(sf-[a-z]+)">([^<]+)</td>', html)
+    assert cells == [(safety_css(r.safety_factor), f"{r.safety_factor:.4g}") for r in audited]
+    assert "paper: 3 inch diameter steel sleeved idlers" in html

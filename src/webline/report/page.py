@@ -41,7 +41,7 @@ class Page:
     title: str
     subtitle: str = ""
     _sections: list[tuple[str, str, list[str]]] = field(default_factory=list)
-    figures: list[str] = field(default_factory=list)
+    figures: dict[str, object] = field(default_factory=dict)  # the plotly figures by id, as drawn
 
     def section(self, key: str, heading: str) -> None:
         """Start a section (an entry of the page's contents)."""
@@ -57,7 +57,7 @@ class Page:
     def add_figure(self, key: str, figure, note: str = "") -> None:
         """A plotly figure, its data embedded; its div has id ``fig-<key>``."""
         div = figure.to_html(full_html=False, include_plotlyjs=False, div_id=f"fig-{key}", config=FIGURE_CONFIG)
-        self.figures.append(key)
+        self.figures[key] = figure
         self.add_html(f'<div class="figure" data-figure="{escape(key)}">{div}</div>')
         self.add_note(note)
 

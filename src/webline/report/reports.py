@@ -226,7 +226,8 @@ def sweep_report(frame, manifest: dict, *, figure: str | None = None, x: str | N
     page.section("inputs", "Sweep")
     page.add_html(pairs([(k, str(v)) for k, v in manifest.items() if k not in ("parameters",)],
                         caption="manifest.json"))
-    page.add_html(table(("parameter",), [(p,) for p in parameters]))
+    page.add_html(table(("parameter", "column", "form"),
+                        [(p.get("name"), p.get("column"), p.get("form")) for p in manifest["parameters"]]))
     return page
 
 
