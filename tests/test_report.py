@@ -210,10 +210,12 @@ def test_inputs_give_each_value_its_source(tmp_path):
     assert entries[("element[3] 'idler 2'", "inertia")].source == "computed: a steel shell"
 
 
-def test_sweep_report_draws_the_key_figure_over_two_parameters():
-    """`sweep-plot --report --y ...`: a heat map whose cell (x, y) is the key figure of the scenario run
-    at x and y (the larger of two runs at one point with reduce='max'); a failed run is a blank cell."""
+def test_sweep_report_draws_the_key_figure_over_two_parameters(tmp_path):
+    """`sweep-plot FOLDER --y weight --report`: FOLDER/report.html, with a heat map whose cell (x, y) is
+    the key figure of the scenario run at x and y (the larger of two runs at one point with
+    reduce='max'); a failed run is a blank cell. The folder is a sweep store written by hand."""
     from webline.report import sweep_report
+    from webline.sweep.store import FORMAT
 
     rows = []
     for k, (speed, weight) in enumerate([(s, w) for s in (100.0, 200.0, 300.0) for w in (1.0, 2.0)]):
@@ -232,6 +234,12 @@ def test_sweep_report_draws_the_key_figure_over_two_parameters():
     np.testing.assert_array_equal(z[0], [99.0, 12.0, 13.0])
     assert z[1, 0] == 21.0 and z[1, 1] == 22.0 and np.isnan(z[1, 2])
     assert "Plotly" in page.html()
+    (tmp_path / "chunks").mkdir()
+    frame.to_parquet(tmp_path / "chunks" / "chunk-000000.parquet")
+    (tmp_path / "manifest.json").write_text(json.dumps({"format": FORMAT, **manifest}))
+    result = CliRunner().invoke(app, ["sweep-plot", str(tmp_path), "--y", "weight", "--report"], catch_exceptions=False)
+    assert result.exit_code == 0, result.output
+    assert "Plotly" in (tmp_path / "report.html").read_text() and (tmp_path / "sweep-plot.png").is_file()
 
 
 def test_audit_report_colours_every_audited_roller(tmp_path):
