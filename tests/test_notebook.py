@@ -64,3 +64,21 @@ def test_example_notebook_runs_top_to_bottom(tmp_path):
     shown = [o["data"]["text/html"] for o in outputs if o.output_type == "execute_result" and "text/html" in o.get("data", {})]
     assert sum("webline-repr" in html for html in shown) == 3  # line, scenario, result
     assert (work / "notebook" / "out" / "ewl-startup-report.html").stat().st_size > 1_000_000
+
+
+def test_compact_repr_leaves_sweep_fingerprints_seeing_every_value():
+    """A sweep's fingerprint (resume refuses a changed sweep) is made from every field of the line and
+    the scenario, not from their short repr: two EWL lines differing only in idler 9's cof share a
+    repr but not the fingerprint text; the text is the dataclass repr, so fingerprints of sweeps
+    stored before the short repr stay valid."""
+    from dataclasses import replace
+
+    from webline import Line
+    from webline.sweep.spec import every_field
+
+    line = ewl_line()
+    elements = [replace(e, cof=0.12) if e.name == "idler 9" else e for e in line.elements]
+    changed = Line(web=line.web, elements=elements, name=line.name)
+    assert repr(changed) == repr(line)
+    assert every_field(changed) != every_field(line) and "cof=0.12" in every_field(changed)
+    assert every_field(line) == f"Line(web={line.web!r}, elements={line.elements!r}, name={line.name!r})"

@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 import os
 import re
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -26,7 +27,7 @@ from webline.report.display import units_of_files
 from webline.report.figures import MAX_POINTS, thin
 from webline.units import FPM, LBF
 
-CHROMIUM = os.environ.get("WEBLINE_CHROMIUM", "/usr/bin/chromium")
+CHROMIUM = os.environ.get("WEBLINE_CHROMIUM") or shutil.which("chromium") or "/usr/bin/chromium"
 #: Flags of a headless chromium in a closed network: without the background-networking ones
 #: it tries to reach its update and sync services, and the sandbox needs privileges CI lacks.
 CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",

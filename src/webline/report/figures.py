@@ -99,8 +99,7 @@ def run_figures(result: Result, units: DisplayUnits) -> list[tuple[str, object, 
     if motors:
         add("currents", _figure(result, "Current of the motors", "current", Unit("A", 1.0), None,
                                 [(r.name, result.current(r.name)) for r in motors]))
-    slip = slip_figures(result, units)
-    out.extend(slip)
+    out.extend(slip_figures(result, units))
     return out
 
 
@@ -122,7 +121,7 @@ def slip_figures(result: Result, units: DisplayUnits) -> list[tuple[str, object,
                                 "slip velocity", units.speed, units.speed_other,
                                 [(n, result.slip_velocity(n)) for n in names])
     modes = go.Figure()
-    for k, name in enumerate(names):
+    for name in names:
         mode = result.slip_mode(name).astype(float)
         index = thin(mode)
         modes.add_trace(go.Scatter(

@@ -38,13 +38,15 @@ class Markup(str):
     """HTML that is inserted as it is (already escaped by its maker)."""
 
 
-def table(header: Sequence[str], rows: Iterable[Sequence[Any]], *, css: str = "webline-table",
+def table(header: Sequence[str] | None, rows: Iterable[Sequence[Any]], *, css: str = "webline-table",
           caption: str | None = None, digits: int = 4) -> str:
-    """An HTML table: ``header`` names, ``rows`` of values (or ``(value, css class)`` pairs)."""
+    """An HTML table: ``header`` names (None: no header row), ``rows`` of values (or ``(value, css class)`` pairs)."""
     parts = [f'<table class="{escape(css)}">']
     if caption:
         parts.append(f"<caption>{escape(caption)}</caption>")
-    parts.append("<thead><tr>" + "".join(cell(Markup(escape(h)), tag="th") for h in header) + "</tr></thead><tbody>")
+    if header is not None:
+        parts.append("<thead><tr>" + "".join(cell(Markup(escape(h)), tag="th") for h in header) + "</tr></thead>")
+    parts.append("<tbody>")
     for row in rows:
         cells = []
         for value in row:
@@ -59,7 +61,7 @@ def table(header: Sequence[str], rows: Iterable[Sequence[Any]], *, css: str = "w
 
 def pairs(items: Iterable[tuple[str, Any]], *, css: str = "webline-table", caption: str | None = None) -> str:
     """A two-column table of names and values."""
-    return table(("", ""), items, css=css, caption=caption).replace("<thead><tr><th></th><th></th></tr></thead>", "")
+    return table(None, items, css=css, caption=caption)
 
 
 __all__ = ["Markup", "cell", "escape", "number", "pairs", "table"]

@@ -6,7 +6,7 @@ from pathlib import Path
 from typing import Any
 
 from .display import SHOP_FLOOR, DisplayUnits, units_of_files
-from .html import Markup, escape, pairs, table
+from .html import escape, pairs, table
 from .page import Page
 
 
@@ -241,4 +241,4 @@ def write_report(page: Page, path: str | Path) -> Path:
     return path
 
 
-__all__ = ["Markup", "audit_report", "run_audit", "run_report", "sweep_report", "units_of", "write_report"]
+__all__ = ["audit_report", "run_audit", "run_report", "sweep_report", "units_of", "write_report"]

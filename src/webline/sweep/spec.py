@@ -674,8 +674,8 @@ def read_sweep(path: str | Path, *, max_scenarios: int = MAX_SWEEP_SCENARIOS) ->
                                           f"{len(table['scenario'])} (numbered from 0)")])
     digest = hashlib.sha256()
     digest.update(path.read_bytes())
-    digest.update(repr(line).encode())
-    digest.update(repr(scenario).encode())
+    digest.update(every_field(line).encode())
+    digest.update(every_field(scenario).encode())
     digest.update(repr(table).encode())
     return SweepPlan(
         name=str(data.get("name", path.stem)), file=file, line=line, scenario=scenario,
@@ -684,7 +684,16 @@ def read_sweep(path: str | Path, *, max_scenarios: int = MAX_SWEEP_SCENARIOS) ->
     )
 
 
+def every_field(obj) -> str:
+    """A dataclass as text with every field, as the generated dataclass repr writes it: what a
+    fingerprint must see (Line's and Scenario's own repr is a short summary, webline.report.notebook)."""
+    import dataclasses
+
+    return (f"{type(obj).__qualname__}("
+            + ", ".join(f"{f.name}={getattr(obj, f.name)!r}" for f in dataclasses.fields(obj) if f.repr) + ")")
+
+
 __all__ = [
     "Axis", "FIGURES", "Keep", "ROLLER_FIGURES", "SPAN_FIGURES", "SweepPlan", "Target", "apply_values",
-    "read_sweep", "resolve", "sample_table",
+    "every_field", "read_sweep", "resolve", "sample_table",
 ]
