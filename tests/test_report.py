@@ -92,7 +92,8 @@ def test_thinning_keeps_every_extreme():
 
 def test_audit_table_colours_the_safety_factors(report_run):
     """The audit cell of idler 2 carries the band of its safety factor (red < 1, amber < 2, green),
-    the value being the audit's own at the run's top speed and 20 lbf."""
+    the value being the audit's own at the run's top speed and 20 lbf; the page says that the run's
+    2 N m disturbance, which made idler 2 slip, is not in the audit."""
     from webline.audit import audit
     from webline.files import load_scenario
     from webline.report.audit_section import safety_css
@@ -102,6 +103,7 @@ def test_audit_table_colours_the_safety_factors(report_run):
     factor = audit(line, [scenario.profile.top_speed], tension=scenario.initial_tension).points[0].rollers[1].safety_factor
     cells = re.findall(r'<td class="(sf-[a-z]+)">([^<]+)</td>', html)
     assert (safety_css(factor), f"{factor:.4g}") in cells
+    assert "Not in this audit, but in the run: the disturbance on idler 2 (-2 N m from 0.2 s)" in html
 
 
 # -- in the browser ----------------------------------------------------------------------

@@ -90,6 +90,17 @@ def _scenario_rows(scenario, units: DisplayUnits) -> list[tuple[str, Any]]:
     return rows
 
 
+def _not_audited(line, scenario) -> str:
+    """What the run has and the audit leaves out: its drag is bearings and inertia only (docs/audit.md)."""
+    left = [f"the band brake on {r.name}" for r in line.rollers if getattr(r, "band_brake", None) is not None]
+    left += [f"the friction brake on {r.name}" for r in line.rollers if getattr(r, "friction_brake", None) is not None]
+    left += [f"the disturbance on {d.element} ({d.torque:g} N m from {d.start:g} s)" for d in scenario.disturbances]
+    if not left:
+        return ""
+    return ("Not in this audit, but in the run: " + ", ".join(left) + ". The audit's drag is the bearings' and the "
+            "inertia's; `webline audit --torque ROLLER=TORQUE` adds a torque.")
+
+
 def run_audit(line, scenario):
     """The slip audit of the run's line at its top speed (the tension as ``webline audit`` takes it)."""
     from ..audit import audit
@@ -140,6 +151,7 @@ def run_report(result, loaded=None, *, units: DisplayUnits | None = None) -> Pag
     else:
         page.add_note("The steady traction balance of every roller (webline audit, docs/audit.md): safety factor = "
                       "traction capacity / drag; red < 1 slips, amber < 2, green >= 2.")
+        page.add_note(_not_audited(line, scenario))
         page.add_html(audit_tables(audited, units))
         for key, fig, note in audit_figures(audited, units):
             page.add_figure(key, fig, note)
