@@ -164,6 +164,7 @@ def audit_command(
     plot: Optional[Path] = typer.Option(None, "--plot", help="Folder for the PNG plots (created if needed)."),
     overwrite: bool = typer.Option(False, "--overwrite", help="Replace the plots of an earlier audit in the --plot folder."),
     max_points: Optional[int] = typer.Option(None, "--max-points", help="Allow a --speed-range of more speeds (default 100,000)."),
+    report: Optional[Path] = typer.Option(None, "--report", help="Write an HTML report (tables with coloured safety factors, plots, inputs) to this file, e.g. audit.html."),
 ) -> None:
     """Slip audit: traction capacity, drag, safety factor and critical speeds of every idler (docs/audit.md)."""
     with reported_errors():
@@ -234,4 +235,8 @@ def audit_command(
                 against = staged.staging / "safety_against_speed.png"
                 plot_safety_against_speed(sweep, against)
             say.print(f"wrote {escape(str(staged.final(along)))} and {escape(str(staged.final(against)))}")
+        if report is not None:
+            from ..report.commands import audit_report_file
+
+            say.print(f"wrote {escape(str(audit_report_file(result, loaded, report)))}")
 

@@ -216,6 +216,7 @@ def run(
     plots: bool = typer.Option(True, "--plots/--no-plots", help="Write the PNG plots."),
     overwrite: bool = typer.Option(False, "--overwrite", help="Replace the results of an earlier run in OUTPUT."),
     max_memory: Optional[str] = typer.Option(None, "--max-memory", help="Allow the saved samples this much memory, e.g. '8 GB' (default 2 GB)."),
+    report: bool = typer.Option(False, "--report", help="Also write report.html: interactive traces, slip, audit, statistics and inputs (opens off-line)."),
 ) -> None:
     """Simulate a scenario; write result.parquet, summary.json and plots to OUTPUT (one set, docs/outputs.md)."""
     with reported_errors():
@@ -235,6 +236,11 @@ def run(
         from ..outputset import check_target, read_manifest
 
         memory = parse_size(max_memory, "--max-memory") if max_memory is not None else None
+        extra = None
+        if report:
+            from ..report.commands import run_report_files  # webline.report
+
+            extra = run_report_files(loaded)
         check_target(output, overwrite=overwrite)  # refuse now, not after the run
         signals.note("nothing written" + (f"; {output} keeps its previous results" if read_manifest(output) else ""))
         started = time.perf_counter()
@@ -259,11 +265,11 @@ def run(
                 if error.partial is not None:
                     for warning in error.partial.statistics.warnings:
                         console.print(f"[yellow]warning[/yellow]: {escape(warning)}")
-                    written = write_outputs(error.partial, output, csv=csv, plots=plots, overwrite=overwrite)
+                    written = write_outputs(error.partial, output, csv=csv, plots=plots, overwrite=overwrite, extra=extra)
                     fail(f"{file}: {error} (results up to the failure written to {written['table'].parent})")
                 raise
         elapsed = time.perf_counter() - started
-        written = write_outputs(result, output, csv=csv, plots=plots, overwrite=overwrite)
+        written = write_outputs(result, output, csv=csv, plots=plots, overwrite=overwrite, extra=extra)
         stats = result.statistics
         if stats.compile_time > 0:
             console.print(f"compiled the engine in {stats.compile_time:.3g} s (cached for the next runs)")
