@@ -9,7 +9,7 @@ friction has spun it back up to web speed. The torque has no jump, so the only
 first-order error source of the fixed-step engine is its per-step mode switching.
 The steps are powers of two, so every kink of the torque lies on every step grid.
 
-Reference: ``simulate_adaptive`` at rtol 1e-12 and atol 1e-13 (absolute, in each
+Reference: ``simulate(..., Adaptive(...))`` at rtol 1e-12 and atol 1e-13 (absolute, in each
 state's SI unit; switches bracketed to 1e-12 s).
 Columns: the fixed-step onset and re-stick times minus the reference (in units of
 dt: the fixed-step engine applies a switch at the first step start after it, so a
@@ -32,7 +32,7 @@ from webline import (
     Bearing, DrivenRoller, IdealSpeed, Idler, Line, Scenario, Span, SpeedProfile, TorqueDisturbance, Web,
     simulate,
 )
-from webline.adaptive import simulate_adaptive
+from webline.solvers import Adaptive
 
 WEB = Web(modulus=4.8e9, width=0.1524, thickness=50.8e-6, density=1390.0)
 SPEED = 2.0  # m/s
@@ -75,8 +75,8 @@ def observed_order(steps, errors) -> float:
 def convergence_table(line: Line | None = None, steps=STEPS, reference_rtol: float = 1e-12) -> dict:
     """Run the reference and each fixed step; return the rows and the observed orders."""
     line = line or braked_idler_line()
-    reference = simulate_adaptive(line, overload_scenario(), rtol=reference_rtol, atol=reference_rtol * 1e-1,
-                                  event_tolerance=1e-12)
+    reference = simulate(line, overload_scenario(), Adaptive(rtol=reference_rtol, atol=reference_rtol * 1e-1,
+                                                             event_tolerance=1e-12))
     switches = [e["time [s]"] for e in reference.slip_events()]
     if len(switches) != 2:
         raise RuntimeError(f"expected one onset and one re-stick, got {reference.slip_events()}")

@@ -11,8 +11,9 @@ import pytest
 from conftest import WEB, ideal_control, ideal_roller, idler_section
 from webline import (
     BandBrake, Bearing, Idler, Line, LineDefinitionError, Scenario, SimulationError, Span, SpeedProfile,
-    TorqueDisturbance, simulate, simulate_adaptive,
+    TorqueDisturbance, simulate,
 )
+from webline.solvers import Adaptive
 from webline import adaptive as adaptive_module
 from webline.adaptive import discontinuity_times
 from webline.compile import compile_line
@@ -64,7 +65,7 @@ def test_adhesion_agrees_with_fixed_step_rk4():
     sc = Scenario(profile=profile, duration=1.0, control=ideal_control(), initial_tension=T0, dt=1e-4,
                   output_interval=1e-3)
     fixed = simulate(line, sc)
-    adaptive = simulate_adaptive(line, sc, rtol=1e-10, atol=1e-11)
+    adaptive = simulate(line, sc, Adaptive(rtol=1e-10, atol=1e-11))
     assert np.allclose(adaptive.time, fixed.time, rtol=0, atol=1e-12)
     assert np.max(np.abs(adaptive.speed("idler") - fixed.speed("idler"))) < 1e-8 * 3.0
     for span in ("span a", "span b"):
@@ -118,8 +119,8 @@ def test_slip_onset_located_at_the_capstan_crossing(mu):
     expected = capstan_crossing_time(mu, rate)
     line = braked_idlers(cof=mu)
     brake = [TorqueDisturbance(element="idler 1", torque=0.0, rate=-rate, end=expected + 0.1)]
-    result = simulate_adaptive(line, scenario(brake, duration=expected + 0.2, interval=0.01), rtol=1e-10,
-                               atol=1e-11)
+    result = simulate(line, scenario(brake, duration=expected + 0.2, interval=0.01),
+                      Adaptive(rtol=1e-10, atol=1e-11))
     onset = result.slip_events()[0]
     assert (onset["roller"], onset["from"], onset["to"]) == ("idler 1", 0, 1)
     assert onset["time [s]"] == pytest.approx(expected, abs=2e-5)
@@ -154,8 +155,8 @@ def test_fixed_step_converges_to_the_adaptive_result():
     """
     line = braked_idlers(cof=0.24, kinetic=0.20)
     interval = 2.0 ** -9
-    reference = simulate_adaptive(line, scenario(CONVERGENCE_BRAKE, 0.75, interval=interval), rtol=1e-11,
-                                  atol=1e-12, event_tolerance=1e-12)
+    reference = simulate(line, scenario(CONVERGENCE_BRAKE, 0.75, interval=interval),
+                         Adaptive(rtol=1e-11, atol=1e-12, event_tolerance=1e-12))
     onset, restick = (e["time [s]"] for e in reference.slip_events())
     t = reference.time
     before = t < onset
@@ -188,8 +189,8 @@ def test_restick_after_short_overload_located_to_tolerance():
     line = braked_idlers(cof=0.24, kinetic=0.2)
     overload = [TorqueDisturbance(element="idler 1", torque=-2.0, start=0.2, end=0.3)]
     sc = scenario(overload, duration=0.8, interval=1e-3)
-    loose = simulate_adaptive(line, sc, rtol=1e-10, atol=1e-11, event_tolerance=1e-6)
-    tight = simulate_adaptive(line, sc, rtol=1e-10, atol=1e-11, event_tolerance=1e-11)
+    loose = simulate(line, sc, Adaptive(rtol=1e-10, atol=1e-11, event_tolerance=1e-6))
+    tight = simulate(line, sc, Adaptive(rtol=1e-10, atol=1e-11, event_tolerance=1e-11))
     for result in (loose, tight):
         assert [(e["from"], e["to"]) for e in result.slip_events()] == [(0, 1), (1, 0)]
     t_loose, t_tight = loose.slip_events()[1]["time [s]"], tight.slip_events()[1]["time [s]"]
@@ -221,7 +222,7 @@ def test_two_adjacent_rollers_slip_together():
     brakes = [TorqueDisturbance(element="idler 1", torque=-1.0, start=0.05),
               TorqueDisturbance(element="idler 2", torque=-1.0, start=0.05)]
     sc = scenario(brakes, duration=0.4, interval=1e-4)
-    adaptive = simulate_adaptive(line, sc, rtol=1e-10, atol=1e-11)
+    adaptive = simulate(line, sc, Adaptive(rtol=1e-10, atol=1e-11))
     fixed = simulate(line, sc)
     located, stepped = adaptive.slip_events(), fixed.slip_events()
     assert [(e["roller"], e["from"], e["to"]) for e in located] == \
@@ -250,7 +251,7 @@ def test_stiction_breakaway_located_and_held_roller_exactly_at_rest():
     push = [TorqueDisturbance(element="idler", torque=0.0, rate=0.1)]
     sc = Scenario(profile=SpeedProfile([(0.0, 0.0)]), duration=0.6, control=ideal_control(),
                   initial_tension=T0, output_interval=1e-3, disturbances=push)
-    result = simulate_adaptive(line, sc, event_tolerance=1e-9)
+    result = simulate(line, sc, Adaptive(event_tolerance=1e-9))
     events = result.statistics.bearing_events
     # 2e-9 s: the bracket is 1e-9 s wide and the held roller's switching function is the
     # linear torque ramp (no integration error), so 2e-9 is the bracket width with a
@@ -269,7 +270,7 @@ def test_projection_models_are_refused_with_the_reason(model):
     there is no switching surface to locate, so the adaptive integrator says so and names
     what it supports."""
     with pytest.raises(LineDefinitionError, match="supports \\['none', 'stick_slip'"):
-        simulate_adaptive(braked_idlers(), scenario([], 0.1, model=model))
+        simulate(braked_idlers(), scenario([], 0.1, model=model), Adaptive())
 
 
 # --- A band brake before its window (issue 10: the adaptive hang) and the stall guard ------
@@ -312,8 +313,8 @@ def test_band_brake_before_its_window_changes_nothing(profile, push):
                   output_interval=1e-3, disturbances=push, slip_model="stick_slip")
     braked, free = four_idler_line(), four_idler_line(brake_on=None)
     assert np.array_equal(simulate(braked, sc).states, simulate(free, sc).states)
-    adaptive = simulate_adaptive(braked, sc)
-    assert np.array_equal(adaptive.states, simulate_adaptive(free, sc).states)
+    adaptive = simulate(braked, sc, Adaptive())
+    assert np.array_equal(adaptive.states, simulate(free, sc, Adaptive()).states)
     assert adaptive.statistics.mode_switches == 0 and adaptive.statistics.bearing_events == []
     assert adaptive.statistics.restarts == len(discontinuity_times(compile_line(braked, sc), sc.duration)) + 1
 
@@ -346,8 +347,8 @@ def test_band_brake_case_of_the_issue_finishes_and_agrees_with_fixed_step():
     sc = Scenario(profile=START_UP, duration=11.0, control=ideal_control(), initial_tension=T0, dt=2e-4,
                   output_interval=1e-2, slip_model="stick_slip")
     line = four_idler_line()
-    adaptive = simulate_adaptive(line, sc, rtol=1e-10, atol=1e-11)
-    free = simulate_adaptive(four_idler_line(brake_on=None), sc, rtol=1e-10, atol=1e-11)
+    adaptive = simulate(line, sc, Adaptive(rtol=1e-10, atol=1e-11))
+    free = simulate(four_idler_line(brake_on=None), sc, Adaptive(rtol=1e-10, atol=1e-11))
     stats = adaptive.statistics
     assert stats.mode_switches == 0 and stats.bearing_events == [] and stats.restarts == 3
     assert stats.steps <= 2 * free.statistics.steps
@@ -392,7 +393,7 @@ def test_switching_function_that_re_triggers_stops_the_run_naming_it(monkeypatch
     sc = Scenario(profile=START_UP, duration=0.05, control=ideal_control(), initial_tension=T0,
                   output_interval=1e-3, slip_model="stick_slip")
     with pytest.raises(SimulationError, match="time no longer advances") as failure:
-        simulate_adaptive(four_idler_line(), sc)
+        simulate(four_idler_line(), sc, Adaptive())
     message = str(failure.value)
     assert "'idler 2'" in message and "breakaway |torque| - breakaway torque" in message
     assert f"re-triggered {adaptive_module.STALL_IDLE_EVENTS} times in a row" in message
@@ -412,7 +413,7 @@ def test_switches_that_accumulate_stop_the_run_naming_the_roller(monkeypatch):
     monkeypatch.setattr(adaptive_module._AdaptiveRun, "apply", slip_and_undo)
     overload = [TorqueDisturbance(element="idler 1", torque=-2.0, start=0.01)]
     with pytest.raises(SimulationError, match="switches accumulate") as failure:
-        simulate_adaptive(braked_idlers(cof=0.24), scenario(overload, duration=0.1, interval=1e-3))
+        simulate(braked_idlers(cof=0.24), scenario(overload, duration=0.1, interval=1e-3), Adaptive())
     message = str(failure.value)
     assert "'idler 1'" in message and "stick -> slip+" in message
     assert f"{adaptive_module.STALL_EVENTS} located switches" in message
@@ -434,4 +435,4 @@ def test_solver_crawling_without_a_switching_function_stops_the_run(monkeypatch)
         return dy
     monkeypatch.setattr(adaptive_module._AdaptiveRun, "fun", chattering)
     with pytest.raises(SimulationError, match="time no longer advances: 1000 accepted DOP853 steps in a row"):
-        simulate_adaptive(braked_idlers(), scenario([], duration=0.1, interval=1e-3))
+        simulate(braked_idlers(), scenario([], duration=0.1, interval=1e-3), Adaptive())

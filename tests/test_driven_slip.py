@@ -197,11 +197,11 @@ def test_adaptive_integrator_locates_the_end_roller_slip(pull):
     """simulate_adaptive treats the end roller's cone against the exit tension as an event:
     its located onset lies within one fixed step (1e-4 s) of the fixed-step one, and it then
     holds the same kinetic ratio (1e-9, both keep the constraint to solver accuracy)."""
-    from webline import simulate_adaptive
+    from webline.solvers import Adaptive
     scenario = Scenario(profile=SpeedProfile([(0.0, V)]), duration=1.5,
                         control={"roller A": IdealSpeed(), "pull": IdealSpeed(speed_ratio=DRAW)},
                         initial_tension=T0, exit_tension=T0, output_interval=1e-2, slip_model="stick_slip")
-    adaptive = simulate_adaptive(pull_line(), scenario)
+    adaptive = simulate(pull_line(), scenario, Adaptive())
     (event,) = adaptive.slip_events()
     assert event["roller"] == "pull" and event["to"] == 1
     assert abs(event["time [s]"] - pull.slip_events()[0]["time [s]"]) < 1e-4

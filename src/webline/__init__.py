@@ -44,9 +44,10 @@ _PUBLIC = {
     "SpeedProfile": "profile",
     "Result": "result",
     "DwivedulaPagilla": "scenario", "Scenario": "scenario", "TorqueDisturbance": "scenario",
-    "simulate": "simulate",
+    "simulate": "simulate", "simulate_adaptive": "simulate",
+    "Adaptive": "solvers", "RK4": "solvers",
+    "ModelOptions": "scenario",
     "StepAccuracyWarning": "stability",
-    "simulate_adaptive": "adaptive",
 }
 
 __all__ = sorted(_PUBLIC)

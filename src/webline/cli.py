@@ -326,6 +326,7 @@ def run(
     plots: bool = typer.Option(True, "--plots/--no-plots", help="Write the PNG plots."),
     overwrite: bool = typer.Option(False, "--overwrite", help="Replace the results of an earlier run in OUTPUT."),
     max_memory: Optional[str] = typer.Option(None, "--max-memory", help="Allow the saved samples this much memory, e.g. '8 GB' (default 2 GB)."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar and no compile messages."),
 ) -> None:
     """Simulate a scenario; write result.parquet, summary.json and plots to OUTPUT (one set, docs/outputs.md)."""
     with reported_errors():
@@ -348,21 +349,14 @@ def run(
         check_target(output, overwrite=overwrite)  # refuse now, not after the run
         signals.note("nothing written" + (f"; {output} keeps its previous results" if read_manifest(output) else ""))
         started = time.perf_counter()
-        # The engine is one compiled call: there is no progress to report, only what it does
-        # (compiling only when numba has no compiled version for this line in memory or on disk).
-        running = f"simulating {escape(loaded.scenario.name)} ({loaded.scenario.duration:g} s)"
-        stages = {
-            "compiling": f"{running}: compiling the engine for this line (once; a minute or two, then cached)",
-            "loading": f"{running}: loading the compiled engine",
-            "compiling or loading": f"{running}: compiling or loading the engine",
-            "running": running,
-        }
-        with console.status(running, spinner="dots") as status:
+        from .progress import RunDisplay  # stage and simulated time on stderr (webline.progress)
+
+        with RunDisplay(escape(loaded.scenario.name), loaded.scenario.duration, quiet=quiet) as display:
             try:
                 with warnings.catch_warnings():  # the accuracy warning is printed from the statistics
                     warnings.simplefilter("ignore", StepAccuracyWarning)
                     result = signals.interruptible(simulate, loaded.line.line, loaded.scenario, max_memory=memory,
-                                                   on_stage=lambda stage: status.update(stages[stage]))
+                                                   on_stage=display.on_stage, progress=display.progress)
             except LineDefinitionError as error:
                 raise explain(error, loaded) from None
             except SimulationError as error:
@@ -375,7 +369,7 @@ def run(
         elapsed = time.perf_counter() - started
         written = write_outputs(result, output, csv=csv, plots=plots, overwrite=overwrite)
         stats = result.statistics
-        if stats.compile_time > 0:
+        if stats.compile_time > 0 and not quiet:
             console.print(f"compiled the engine in {stats.compile_time:.3g} s (cached for the next runs)")
         console.print(f"[green]done[/green]: {stats.steps} steps of {stats.dt:.3g} s in {stats.wall_time:.3g} s "
                       f"of engine time ({elapsed:.3g} s in all)")

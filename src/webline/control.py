@@ -48,7 +48,13 @@ class SpeedLoop:
 
 @dataclass(frozen=True, kw_only=True)
 class IdealSpeed:
-    """The roller's surface speed follows ``speed_ratio * v_line(t)`` exactly."""
+    """The roller's surface speed follows ``speed_ratio * v_line(t)`` exactly.
+
+    Parameters
+    ----------
+    speed_ratio : float
+        Surface speed over line speed (a draw: 1.001 pulls 0.1 % faster).
+    """
 
     speed_ratio: float = 1.0
 
@@ -99,6 +105,11 @@ class TorqueControl:
     """Open-loop torque that would hold ``tension`` at the current roll radius.
 
     Motor torque ``tension * R`` braking at an unwind, pulling at a rewind.
+
+    Parameters
+    ----------
+    tension : float
+        The tension to hold [N].
     """
 
     tension: float

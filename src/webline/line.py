@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import difflib
-from dataclasses import dataclass
-from typing import Sequence
+from dataclasses import dataclass, field
+from typing import Mapping, Sequence
 
 from .elements import ELEMENT_KINDS, Dancer, Rewind, Roller, Span, Unwind, Web
 from .errors import LineDefinitionError
@@ -27,11 +27,15 @@ class Line:
         In web-path order, starting and ending with a roller.
     name : str
         A label for reports.
+    sources : mapping of str to str
+        Provenance of values, by field path (a line file's ``sources`` tables); written
+        to a run's summary.json. Not part of the line's equality.
     """
 
     web: Web
     elements: Sequence[Roller | Span]
     name: str = "line"
+    sources: Mapping[str, str] = field(default_factory=dict, compare=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "elements", tuple(self.elements))

@@ -168,9 +168,12 @@ def summary(result: Result) -> dict[str, Any]:
         "webline version": __version__,
         "line": line.name,
         "scenario": scenario.name,
+        "sources": {"line": dict(getattr(line, "sources", {})), "scenario": dict(getattr(scenario, "sources", {}))},
         "statistics": {
             "status": stats.status,
             "message": stats.message,
+            "solver": stats.solver,
+            "rhs calls": stats.rhs_calls,
             "steps": int(stats.steps),
             "dt [s]": float(stats.dt),
             "max stable dt [s]": _finite_or_none(stats.max_stable_dt),

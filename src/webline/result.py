@@ -21,20 +21,54 @@ _STATE_COLUMNS = {
 
 @dataclass
 class RunStatistics:
-    """How a run went: steps taken, step size, wall time, and how it ended.
+    """How a run went: steps taken, step size, the times apart, and how it ended.
 
-    ``step_limit`` says what set the step (:class:`webline.simulate.StepPlan`):
-    "stability" (the RK4 stability limit ``max_stable_dt``), "accuracy" (that, and
-    while a Whitworth or SFDR roller slips and turns the step ``slip_dt`` below their
-    accuracy limit ``accuracy_dt``, physics-notes 8, or ``held_slip_dt`` while those
-    slipping are all held at rest; ``slip_steps`` of them were taken), or "given"
-    (the scenario's dt). ``warnings`` lists what the run did that its inputs may not
-    have meant (:mod:`webline.run_warnings`), and a given dt above the accuracy limit.
-
-    ``wall_time`` is the engine's own time [s]: the compiled RK4 call alone.
-    ``compile_time`` [s] is what numba spent compiling kernels for this run before it
-    (0 unless a kernel was neither in memory nor in the disk cache: the first run of a
-    line topology), ``load_time`` [s] what loading them from the disk cache took."""
+    Attributes
+    ----------
+    steps : int
+        Steps taken (RK4: of ``dt``; adaptive: accepted steps).
+    dt : float
+        The step [s] (adaptive: the mean accepted step).
+    wall_time : float
+        The engine's own time [s]: the integration alone, without compiling or loading.
+    compile_time : float
+        What numba spent compiling kernels for this run [s] (0 unless a kernel was
+        neither in memory nor in the disk cache: the first run of a line topology).
+    load_time : float
+        What loading kernels from numba's disk cache took [s].
+    status : str
+        ``"finished"`` or ``"failed"`` (``simulate(..., throw=False)`` returns a failed
+        run's result instead of raising).
+    message : str
+        A failed run's message: when, where and what to try.
+    max_stable_dt : float or None
+        The estimated RK4 stability limit [s] (None: not estimated).
+    slip_events : int
+        Slip mode changes, also those beyond the result's event table.
+    warnings : list of str
+        What the run did that its inputs may not have meant (:mod:`webline.run_warnings`),
+        and a given dt above the accuracy limit.
+    step_limit : str
+        What set the step (:class:`webline.simulate.StepPlan`): "stability" (the RK4
+        stability limit ``max_stable_dt``), "accuracy" (that, and while a Whitworth or
+        SFDR roller slips and turns the step ``slip_dt`` below their accuracy limit
+        ``accuracy_dt``, physics-notes 8, or ``held_slip_dt`` while those slipping are
+        all held at rest), or "given" (the scenario's or the solver's dt).
+    accuracy_dt : float or None
+        The Whitworth/SFDR accuracy limit [s].
+    slip_dt : float or None
+        The step while such a roller slips and turns [s].
+    held_slip_dt : float or None
+        The step while the slipping ones are all held at rest [s].
+    slip_steps : int
+        Sub-steps taken at ``slip_dt`` or ``held_slip_dt``.
+    solver : str
+        The solver (:mod:`webline.solvers`): ``"RK4"`` or ``"adaptive <method>"``.
+    rhs_calls : int or None
+        Right-hand side evaluations: RK4 at least 4 per step (its re-evaluations after
+        a mode switch are not counted; None where sub-steps of two sizes make it
+        unknown), adaptive the solver's own count.
+    """
 
     steps: int
     dt: float
@@ -51,6 +85,8 @@ class RunStatistics:
     slip_dt: float | None = None
     held_slip_dt: float | None = None
     slip_steps: int = 0
+    solver: str = "RK4"
+    rhs_calls: int | None = 0
 
 
 @dataclass
@@ -66,6 +102,11 @@ class Result:
     roller_outputs, span_outputs : ndarray
         Per-roller and per-span outputs (layout ``RO_*``, ``SO_*``).
     statistics : RunStatistics
+    compiled : CompiledLine
+        The line and scenario as the engine ran them (``compiled.line``,
+        ``compiled.scenario``).
+    events : ndarray
+        Slip mode changes, one row ``(time [s], roller index, from mode, to mode)``.
     """
 
     compiled: CompiledLine

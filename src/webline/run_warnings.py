@@ -18,7 +18,17 @@ from .units import FPM
 
 def applied_torque(compiled, roller: int, time: np.ndarray) -> np.ndarray:
     """The torque the scenario's disturbances apply to roller ``roller`` at ``time`` [N m]
-    (the kernel's rule: each window adds ``torque + rate (t - start)`` on ``[start, end)``)."""
+    (the kernel's rule: each window adds ``torque + rate (t - start)`` on ``[start, end)``).
+
+    Parameters
+    ----------
+    compiled : CompiledLine
+        The run's compiled line and scenario (its disturbance tables).
+    roller : int
+        Roller index.
+    time : ndarray
+        Times [s].
+    """
     total = np.zeros_like(time, dtype=float)
     for d in range(compiled.di.shape[0]):
         if compiled.di[d, K.DI_ROLLER] != roller or compiled.di[d, K.DI_KIND] != K.LOAD_TORQUE:
@@ -36,6 +46,15 @@ def reversal_warnings(result) -> list[str]:
     direction of travel (surface speed of the opposite sign to the line speed
     ``v_line(t)``) while the disturbances on it push it that way. Samples where the
     line stands still have no direction and are not judged.
+
+    Parameters
+    ----------
+    result : Result
+        A finished (or failed) run.
+
+    Returns
+    -------
+    list of str
     """
     compiled = result.compiled
     time = result.time

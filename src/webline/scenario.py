@@ -1,9 +1,16 @@
-"""A scenario: how the line is run (profile, controllers, disturbances, numerics)."""
+"""A scenario: how the line is run.
+
+Its jobs, kept apart: the run protocol (profile, controllers, exit tension, disturbances,
+duration, samples: :class:`Scenario`), the model options (slip models, air, the
+Dwivedula-Pagilla constants: :class:`ModelOptions`, ``scenario.model``), the physical
+constants (:class:`PhysicalConstants`, ``scenario.constants``) and the numerics (the
+solver, :mod:`webline.solvers`; the scenario's ``dt`` remains the RK4 default step).
+"""
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import MISSING, dataclass, field, fields
 from typing import Mapping, Sequence
 
 import difflib
@@ -47,6 +54,97 @@ class DwivedulaPagilla:
 
 
 @dataclass(frozen=True, kw_only=True)
+class ModelOptions:
+    """Which model of the machine a run uses: the slip models and their settings.
+
+    The model choice, apart from the run protocol (profile, disturbances, duration) and
+    the numerics (the solver, :mod:`webline.solvers`). Give it as ``Scenario(model=...)``,
+    or give its fields to :class:`Scenario` directly as before (they are the same).
+
+    Parameters
+    ----------
+    slip_model : str
+        Slip model of every roller that has spans on both sides and a ``cof``:
+        ``"none"`` (adhesion), ``"whitworth"``, ``"sfdr"``, ``"stick_slip"``,
+        ``"dwivedula_pagilla"`` or ``"regularized"`` (docs/models.md). Rollers without
+        a ``cof`` always adhere.
+    slip_models : mapping of roller name to slip model
+        Per-roller overrides of ``slip_model``.
+    stick_slip_torque : str
+        Torque on a slipping roller in the ``stick_slip`` model: ``"tension"``, the
+        exact ``R (t_out - t_in)`` of a massless web, or ``"sfdr"``, the SFDR sliding
+        torque ``Ind mu_k F_n R``.
+    dwivedula_pagilla : DwivedulaPagilla, optional
+        ``p`` and ``b`` of paper {2}; required when a roller uses ``dwivedula_pagilla``.
+    regularized_speed : float
+        Velocity scale v_s of the ``regularized`` model's tanh [m/s]; the smaller, the
+        closer to true stick and the stiffer. Default 0.01 m/s (assumed: a
+        cross-check setting, not a material property).
+    air_entrainment : bool
+        Reduce the ``stick_slip`` model's COF by the air film (physics-notes 4) on
+        every ``stick_slip`` roller with a roughness (its own or the web's).
+    """
+
+    slip_model: str = "none"
+    slip_models: Mapping[str, str] = field(default_factory=dict)
+    stick_slip_torque: str = "tension"
+    dwivedula_pagilla: DwivedulaPagilla | None = None
+    regularized_speed: float = 0.01
+    air_entrainment: bool = False
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "slip_models", dict(self.slip_models))
+        for where, model in [("slip_model", self.slip_model)] + [
+            (f"slip_models.{name}", model) for name, model in self.slip_models.items()
+        ]:
+            if model not in SLIP_MODELS:
+                close = difflib.get_close_matches(str(model), list(SLIP_MODELS), n=1)
+                hint = f" (did you mean '{close[0]}'?)" if close else ""
+                raise LineDefinitionError(
+                    "scenario", where, f"must be one of {sorted(SLIP_MODELS)}{hint}", model
+                )
+        models = {self.slip_model, *self.slip_models.values()}
+        if "dwivedula_pagilla" in models and not isinstance(self.dwivedula_pagilla, DwivedulaPagilla):
+            raise LineDefinitionError(
+                "scenario", "dwivedula_pagilla",
+                "must give p and b (DwivedulaPagilla(p=..., b=...)) when a roller uses the "
+                "'dwivedula_pagilla' model: no published values exist to default to", self.dwivedula_pagilla,
+            )
+        if not (math.isfinite(self.regularized_speed) and self.regularized_speed > 0):
+            raise LineDefinitionError(
+                "scenario", "regularized_speed", "must be a positive speed [m/s]", self.regularized_speed
+            )
+        if self.stick_slip_torque not in STICK_SLIP_TORQUES:
+            raise LineDefinitionError(
+                "scenario", "stick_slip_torque", "must be 'tension' or 'sfdr'", self.stick_slip_torque
+            )
+
+
+@dataclass(frozen=True, kw_only=True)
+class PhysicalConstants:
+    """Constants of the surroundings a run assumes (not of the line's parts).
+
+    Parameters
+    ----------
+    air_viscosity : float
+        [Pa s]; default 1.81e-5 (air at 20 degC, physics-notes 7).
+    """
+
+    air_viscosity: float = 1.81e-5
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.air_viscosity) and self.air_viscosity > 0):
+            raise LineDefinitionError("scenario", "air_viscosity", "must be a positive viscosity [Pa s]",
+                                      self.air_viscosity)
+
+
+#: Scenario fields that are the model options (:class:`ModelOptions`) and the constants.
+MODEL_FIELDS = ("slip_model", "slip_models", "stick_slip_torque", "dwivedula_pagilla", "regularized_speed",
+                "air_entrainment")
+CONSTANT_FIELDS = ("air_viscosity",)
+
+
+@dataclass(frozen=True, kw_only=True)
 class TorqueDisturbance:
     """A torque applied to a roller over a time window.
 
@@ -84,7 +182,12 @@ class TorqueDisturbance:
 
 @dataclass(frozen=True, kw_only=True)
 class Scenario:
-    """How a line is run.
+    """How a line is run: the run protocol, with its model options and constants.
+
+    The model options may be given as ``model=ModelOptions(...)`` or, as before, as
+    their fields directly (``slip_model=...``); either way ``scenario.model`` holds them
+    and the fields read the same. Likewise ``constants=PhysicalConstants(...)`` or
+    ``air_viscosity=...``.
 
     Parameters
     ----------
@@ -101,7 +204,8 @@ class Scenario:
         Tension in every span at t = 0 [N], the line at rest. Defaults to the
         dancer's static tension if the line has a dancer, else ``exit_tension``.
     dt : float, optional
-        Fixed step [s]; default: half the largest stable step estimated from the line.
+        Fixed step [s] of the default solver (numerics; ``simulate(..., solver=RK4(dt=...))``
+        overrides it); default: half the largest stable step estimated from the line.
     output_interval : float, optional
         Time between saved samples [s]; default ``max(dt, duration / 2000)``.
     disturbances : sequence of TorqueDisturbance
@@ -130,6 +234,13 @@ class Scenario:
         [Pa s]; default 1.81e-5 (air at 20 degC, physics-notes 7).
     name : str
         A label for reports.
+    model : ModelOptions, optional
+        The model options at once (instead of the fields above).
+    constants : PhysicalConstants, optional
+        The constants at once (instead of ``air_viscosity``).
+    sources : mapping of str to str
+        Provenance of values, by field path (a scenario file's ``sources`` tables);
+        written to a run's summary.json. Not part of the scenario's equality.
     """
 
     profile: SpeedProfile
@@ -148,8 +259,15 @@ class Scenario:
     air_entrainment: bool = False
     air_viscosity: float = 1.81e-5
     name: str = "scenario"
+    model: ModelOptions | None = None
+    constants: PhysicalConstants | None = None
+    sources: Mapping[str, str] = field(default_factory=dict, compare=False)
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "sources", dict(self.sources))
+        object.__setattr__(self, "model", self._grouped(ModelOptions, self.model, MODEL_FIELDS, "model"))
+        object.__setattr__(self, "constants",
+                           self._grouped(PhysicalConstants, self.constants, CONSTANT_FIELDS, "constants"))
         object.__setattr__(self, "disturbances", tuple(self.disturbances))
         object.__setattr__(self, "control", dict(self.control))
         if not (math.isfinite(self.duration) and self.duration > 0):
@@ -170,32 +288,24 @@ class Scenario:
             raise LineDefinitionError(
                 "scenario", "output_interval", "must be a positive time [s]", self.output_interval
             )
-        object.__setattr__(self, "slip_models", dict(self.slip_models))
-        for where, model in [("slip_model", self.slip_model)] + [
-            (f"slip_models.{name}", model) for name, model in self.slip_models.items()
-        ]:
-            if model not in SLIP_MODELS:
-                close = difflib.get_close_matches(str(model), list(SLIP_MODELS), n=1)
-                hint = f" (did you mean '{close[0]}'?)" if close else ""
-                raise LineDefinitionError(
-                    "scenario", where, f"must be one of {sorted(SLIP_MODELS)}{hint}", model
-                )
-        models = {self.slip_model, *self.slip_models.values()}
-        if "dwivedula_pagilla" in models and not isinstance(self.dwivedula_pagilla, DwivedulaPagilla):
-            raise LineDefinitionError(
-                "scenario", "dwivedula_pagilla",
-                "must give p and b (DwivedulaPagilla(p=..., b=...)) when a roller uses the "
-                "'dwivedula_pagilla' model: no published values exist to default to", self.dwivedula_pagilla,
-            )
-        if not (math.isfinite(self.regularized_speed) and self.regularized_speed > 0):
-            raise LineDefinitionError(
-                "scenario", "regularized_speed", "must be a positive speed [m/s]", self.regularized_speed
-            )
-        if not (math.isfinite(self.air_viscosity) and self.air_viscosity > 0):
-            raise LineDefinitionError("scenario", "air_viscosity", "must be a positive viscosity [Pa s]",
-                                      self.air_viscosity)
-        if self.stick_slip_torque not in STICK_SLIP_TORQUES:
-            raise LineDefinitionError(
-                "scenario", "stick_slip_torque", "must be 'tension' or 'sfdr'", self.stick_slip_torque
-            )
         check_scenario(self)  # plausibility bounds, output_interval <= duration (webline.guards)
+
+    def _grouped(self, kind, given, names: tuple[str, ...], argument: str):
+        """``given`` (a ModelOptions or PhysicalConstants), or one built from the flat
+        fields ``names``; the flat fields are then set from it, so both spellings read
+        the same. A field given both ways with two values is an error."""
+        defaults = {f.name: (f.default_factory() if f.default_factory is not MISSING else f.default)
+                    for f in fields(Scenario) if f.name in names}
+        flat = {name: getattr(self, name) for name in names}
+        if given is None:
+            given = kind(**flat)
+        elif not isinstance(given, kind):
+            raise LineDefinitionError("scenario", argument, f"must be a {kind.__name__}", type(given).__name__)
+        else:
+            for name in names:
+                if flat[name] != defaults[name] and flat[name] != getattr(given, name):
+                    raise LineDefinitionError("scenario", name, f"is given twice, differently: here and in "
+                                              f"{argument}={kind.__name__}(...); give it once", flat[name])
+        for name in names:
+            object.__setattr__(self, name, getattr(given, name))
+        return given

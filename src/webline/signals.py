@@ -53,7 +53,13 @@ class Interrupted(KeyboardInterrupt):
 
 
 def note(text: str) -> None:
-    """Say what the disk holds now, for the line printed if the command is interrupted."""
+    """Say what the disk holds now, for the line printed if the command is interrupted.
+
+    Parameters
+    ----------
+    text : str
+        E.g. ``"1,200 of 2,000 scenarios stored; continue with --resume"``.
+    """
     _state["note"] = text
 
 
@@ -80,7 +86,13 @@ def _handler(signum, frame) -> None:
 
 @contextmanager
 def interrupts(first_note: str = "nothing written") -> Iterator[None]:
-    """Turn SIGINT and SIGTERM into :class:`Interrupted` for the duration (main thread only)."""
+    """Turn SIGINT and SIGTERM into :class:`Interrupted` for the duration (main thread only).
+
+    Parameters
+    ----------
+    first_note : str
+        What the disk holds at the start (:func:`note`).
+    """
     if threading.current_thread() is not threading.main_thread():
         yield
         return
@@ -123,9 +135,37 @@ def interruptible(function, *args, **kwargs):
     """``function(*args, **kwargs)``, made in a daemon thread so that SIGINT and SIGTERM
     act while it runs (in the main thread, inside :func:`interrupts`; elsewhere it is
     a plain call). Its result or exception is passed on; on an interrupt the thread is
-    abandoned, which is safe only for work that writes nothing (a run's integration)."""
+    abandoned, which is safe only for work that writes nothing (a run's integration).
+
+    Parameters
+    ----------
+    function : callable
+        The work.
+    *args, **kwargs
+        Its arguments.
+    """
     if threading.current_thread() is not threading.main_thread() or _state["started"] is None:
         return function(*args, **kwargs)
+    return polled(function, args, None, **kwargs)
+
+
+def polled(function, args: tuple, poll, **kwargs):
+    """``function(*args, **kwargs)`` in a daemon thread while the calling thread calls
+    ``poll()`` every :data:`WAIT_SLICE` (a progress display reading what the work has
+    written so far; None: only wait). Signals act as in :func:`interruptible` when the
+    caller is the main thread. The result or exception is passed on.
+
+    Parameters
+    ----------
+    function : callable
+        The work.
+    args : tuple
+        Its positional arguments.
+    poll : callable or None
+        Called with no arguments while the work runs.
+    **kwargs
+        Its keyword arguments.
+    """
     outcome: dict = {}
 
     def work() -> None:
@@ -138,14 +178,22 @@ def interruptible(function, *args, **kwargs):
     thread.start()
     while thread.is_alive():
         thread.join(WAIT_SLICE)
+        if poll is not None and thread.is_alive():
+            poll()
     if "error" in outcome:
         raise outcome["error"]
     return outcome["value"]
 
 
 def message(error: Interrupted) -> str:
-    """The one line an interrupted command prints."""
+    """The one line an interrupted command prints.
+
+    Parameters
+    ----------
+    error : Interrupted
+        The interrupt.
+    """
     return f"interrupted by {error.name} after {elapsed():.1f} s: {kept()}"
 
 
-__all__ = ["HANDLED", "Interrupted", "deferred", "elapsed", "interrupts", "interruptible", "kept", "message", "note"]
+__all__ = ["HANDLED", "Interrupted", "deferred", "elapsed", "interrupts", "interruptible", "kept", "message", "note", "polled"]

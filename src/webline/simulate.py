@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time as wallclock
 import warnings
@@ -18,6 +19,7 @@ from .line import Line
 from .result import Result, RunStatistics
 from .run_warnings import reversal_warnings
 from .scenario import Scenario
+from .solvers import RK4, Adaptive
 from . import stability
 from .stability import StepAccuracyWarning, estimate_accuracy_step, estimate_stable_step
 
@@ -90,6 +92,16 @@ def plan_step(compiled: CompiledLine) -> StepPlan:
     A given dt above the stability limit is an error; above the accuracy limit a
     :class:`~webline.stability.StepAccuracyWarning` (the result then depends on dt, which
     a user may want to study).
+
+    Parameters
+    ----------
+    compiled : CompiledLine
+        The line and scenario compiled (:func:`webline.compile.compile_line`); its
+        scenario's ``dt`` is the given step, None for the planned one.
+
+    Returns
+    -------
+    StepPlan
     """
     estimate = estimate_stable_step(compiled)
     accuracy = estimate_accuracy_step(compiled)
@@ -128,7 +140,18 @@ def _model_name(compiled: CompiledLine, index: int) -> str:
 def choose_step(compiled: CompiledLine) -> tuple[float, float]:
     """The run's fixed step and the estimated stability limit, for engines that take one
     step throughout (the sweep): :func:`plan_step`'s step while a Whitworth or SFDR
-    roller slips, so that their results are converged there too."""
+    roller slips, so that their results are converged there too.
+
+    Parameters
+    ----------
+    compiled : CompiledLine
+        The line and scenario compiled (:func:`webline.compile.compile_line`).
+
+    Returns
+    -------
+    (float, float)
+        The step and the stability limit [s].
+    """
     plan = plan_step(compiled)
     return plan.slip_dt, plan.max_stable_dt
 
@@ -143,14 +166,27 @@ def _failure_element(compiled: CompiledLine, status: int, index: int) -> str:
 
 def step_plan(scenario: Scenario, dt: float) -> tuple[int, int]:
     """Steps of ``dt`` to cover the scenario, and steps between saved samples (default
-    interval ``max(dt, duration / 2000)``); rejects a run needing more than MAX_STEPS."""
+    interval ``max(dt, duration / 2000)``); rejects a run needing more than MAX_STEPS.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Its ``duration`` and ``output_interval``.
+    dt : float
+        The step [s].
+
+    Returns
+    -------
+    (int, int)
+        The number of steps and the steps between saved samples.
+    """
     n_steps = max(1, int(math.ceil(scenario.duration / dt - 1e-9)))
     if n_steps > MAX_STEPS:
         raise LineDefinitionError(
             "scenario", "dt",
             f"would need {n_steps:.3g} steps of {dt:.3g} s for {scenario.duration:g} s (at most "
             f"{MAX_STEPS:.0e}): the line is too stiff for a fixed step; a 'regularized' slip model is "
-            "the usual cause (raise regularized_speed, or use simulate_adaptive with an implicit method)",
+            "the usual cause (raise regularized_speed, or use solver=Adaptive(method='Radau'))",
             dt,
         )
     interval = scenario.output_interval or max(dt, scenario.duration / 2000.0)
@@ -159,7 +195,27 @@ def step_plan(scenario: Scenario, dt: float) -> tuple[int, int]:
 
 def failure_message(compiled: CompiledLine, status: int, step: int, element_index: int, dt: float,
                     max_dt: float | None) -> str:
-    """What went wrong, when, where, and what to try: the message of a failed run."""
+    """What went wrong, when, where, and what to try: the message of a failed run.
+
+    Parameters
+    ----------
+    compiled : CompiledLine
+        The run's compiled line (for the element names).
+    status : int
+        The engine's ``STATUS_*`` code (:mod:`webline.kernel.layout`).
+    step : int
+        The step at which it stopped.
+    element_index : int
+        The failing state, span or roller, as the status says.
+    dt : float
+        The step [s].
+    max_dt : float or None
+        The estimated stability limit [s], if it was estimated.
+
+    Returns
+    -------
+    str
+    """
     element = _failure_element(compiled, status, element_index)
     t_fail = step * dt
     step_hint = f"try a smaller step, e.g. dt = {dt / 4:.3g} s"
@@ -198,33 +254,106 @@ class _Preparation:
             self.load_time += seconds + generating
 
 
-def simulate(line: Line, scenario: Scenario, *, check_stability: bool = True,
-             max_memory: float | None = None, on_stage: Callable[[str], None] | None = None) -> Result:
-    """Simulate ``scenario`` on ``line`` with the compiled fixed-step RK4 engine.
+class _CompileTimer:
+    """numba's compiles inside a block, timed (numba's ``"numba:compile"`` event, outermost
+    compiles only): what a driver that compiles its kernels on first call, the adaptive
+    one, spent compiling rather than integrating. Loads from the disk cache are not
+    compiles and are not counted."""
+
+    def __enter__(self):
+        from numba.core import event
+
+        self._listener = event.TimingListener()
+        event.register("numba:compile", self._listener)
+        return self
+
+    def __exit__(self, *exc) -> None:
+        from numba.core import event
+
+        event.unregister("numba:compile", self._listener)
+
+    @property
+    def seconds(self) -> float:
+        return self._listener.duration if self._listener.done else 0.0
+
+
+def simulated_time(out_t: np.ndarray) -> float:
+    """The latest sample time the running engine has written to ``out_t`` [s].
+
+    The engine writes its samples in order into the zero-filled ``out_t`` (row 0 is the
+    start), so the rows written are those before the first zero after row 0; a binary
+    search finds it without the engine counting anything for a reader (a progress bar
+    polling from another thread while the compiled call runs).
+
+    Parameters
+    ----------
+    out_t : ndarray
+        The engine's sample times, zero where not yet written.
+
+    Returns
+    -------
+    float
+    """
+    low, high = 0, out_t.shape[0] - 1  # out_t[low] written (or the start); find the last written row
+    if high <= 0:
+        return float(out_t[0]) if out_t.shape[0] else 0.0
+    t0 = out_t[0]
+    while low < high:
+        middle = (low + high + 1) // 2
+        if out_t[middle] > t0:
+            low = middle
+        else:
+            high = middle - 1
+    return float(out_t[low])
+
+
+def simulate(line: Line, scenario: Scenario, solver: RK4 | Adaptive | None = None, *, throw: bool = True,
+             max_memory: float | None = None, on_stage: Callable[[str], None] | None = None,
+             progress: Callable[[float, float], None] | None = None, check_stability: bool | None = None) -> Result:
+    """Simulate ``scenario`` on ``line`` with ``solver``.
 
     Parameters
     ----------
     line : Line
+        The machine.
     scenario : Scenario
-    check_stability : bool
-        Estimate the stable step (used as the default dt, and to reject a given dt
-        above the limit). Turn off only to study instability on purpose.
+        How it is run: profile, controllers, disturbances, duration, samples
+        (:class:`webline.Scenario`).
+    solver : RK4 or Adaptive, optional
+        The numerics (:mod:`webline.solvers`). Default :class:`~webline.solvers.RK4`
+        with the scenario's dt if it gives one, else the planned step: converged
+        answers for the shipped slip models (:func:`plan_step`).
+    throw : bool
+        True (default): a failed integration raises :class:`SimulationError`. False:
+        the result up to the failure is returned, with ``statistics.status`` =
+        ``"failed"`` and the message in ``statistics.message`` (inputs that are wrong
+        still raise :class:`LineDefinitionError`).
     max_memory : float, optional
         Largest memory the saved samples may take [bytes] (default
-        :data:`webline.guards.MAX_RUN_MEMORY`); a larger run is refused before it allocates.
+        :data:`webline.guards.MAX_RUN_MEMORY`); a larger run is refused before it
+        allocates. (RK4 only.)
     on_stage : callable, optional
         Told what the run does next: ``"compiling"`` (numba compiles a kernel this line
         needs: once, then it is cached on disk), ``"loading"`` (from that cache),
         ``"compiling or loading"`` (the cache could not be inspected), ``"running"``
-        (the timed engine call). The ``webline`` command's spinner says it.
-
-    The statistics' ``wall_time`` is the engine's call alone; ``compile_time`` and
-    ``load_time`` the seconds spent before it compiling the kernels (the stability
-    estimate's right-hand side and the engine) or loading them from numba's cache.
+        (the timed engine call). The ``webline`` command's progress display says it.
+    progress : callable, optional
+        ``progress(simulated_time, duration)`` [s, s], called from the calling thread
+        about every 0.1 s while the RK4 engine runs (the engine then runs in a helper
+        thread; it writes nothing extra: the time is read from its saved samples,
+        :func:`simulated_time`), and once at the end. The adaptive solver calls it at
+        the start and at the end only.
+    check_stability : bool, optional
+        Deprecated spelling of ``RK4(check_stability=...)``.
 
     Returns
     -------
     Result
+        The time series; ``result.statistics`` (:class:`webline.result.RunStatistics`)
+        carries ``status``, ``message``, ``solver``, ``steps``, ``rhs_calls``,
+        ``slip_events``, ``step_limit``, and the times apart: ``wall_time`` the engine's
+        integration alone, ``compile_time`` what numba spent compiling kernels for this
+        run, ``load_time`` what loading them from its disk cache took.
 
     Raises
     ------
@@ -233,9 +362,34 @@ def simulate(line: Line, scenario: Scenario, *, check_stability: bool = True,
     StepAccuracyWarning
         (a warning) For a given dt above the accuracy limit of a Whitworth or SFDR roller.
     SimulationError
-        When the integration fails; the message names the time, the element and a
-        step to try, and ``error.partial`` holds the result up to the failure.
+        When the integration fails and ``throw`` is True; the message names the time,
+        the element and what to try, and ``error.partial`` holds the result up to the
+        failure.
     """
+    if solver is None:
+        solver = RK4(check_stability=True if check_stability is None else check_stability)
+    elif check_stability is not None:
+        raise LineDefinitionError("simulate", "check_stability", "give it in the solver: RK4(check_stability=...)",
+                                  check_stability)
+    if isinstance(solver, Adaptive):
+        run = _run_adaptive
+    elif isinstance(solver, RK4):
+        run = _run_rk4
+    else:
+        raise LineDefinitionError("simulate", "solver", "must be webline.solvers.RK4(...) or Adaptive(...)",
+                                  type(solver).__name__)
+    try:
+        return run(line, scenario, solver, max_memory=max_memory, on_stage=on_stage, progress=progress)
+    except SimulationError as error:
+        if throw or error.partial is None:
+            raise
+        return error.partial
+
+
+def _run_rk4(line: Line, scenario: Scenario, solver: RK4, *, max_memory, on_stage, progress) -> Result:
+    if solver.dt is not None and solver.dt != scenario.dt:
+        scenario = dataclasses.replace(scenario, dt=solver.dt)
+    check_stability = solver.check_stability
     compiled = compile_line(line, scenario)
     per_row = run_memory(1, compiled.y0.shape[0], compiled.ri.shape[0], compiled.si.shape[0], K.N_RO, K.N_SO)
     if scenario.dt is not None:  # the size is known already: refuse before the stability estimate loads the engine
@@ -275,12 +429,20 @@ def simulate(line: Line, scenario: Scenario, *, check_stability: bool = True,
     if on_stage is not None:
         on_stage("running")
     start = wallclock.perf_counter()
-    status, failed_step, element_index, rows = kernel(*arguments)
+    if progress is None:
+        status, failed_step, element_index, rows = kernel(*arguments)
+    else:
+        from .signals import polled
+
+        status, failed_step, element_index, rows = polled(
+            kernel, arguments, lambda: progress(simulated_time(out_t), scenario.duration))
     wall = wallclock.perf_counter() - start
-    stats = RunStatistics(steps=int(failed_step), dt=dt, wall_time=wall, compile_time=preparation.compile_time,
+    steps = int(failed_step)
+    stats = RunStatistics(steps=steps, dt=dt, wall_time=wall, compile_time=preparation.compile_time,
                           load_time=preparation.load_time, max_stable_dt=max_dt,
                           step_limit=plan.limit, accuracy_dt=plan.accuracy_dt, slip_dt=plan.slip_dt,
-                          held_slip_dt=plan.held_slip_dt, slip_steps=int(fine_steps[0]))
+                          held_slip_dt=plan.held_slip_dt, slip_steps=int(fine_steps[0]), solver=solver.name,
+                          rhs_calls=_rk4_stages(steps, int(fine_steps[0]), plan))
     stats.slip_events = int(event_count[0])
     result = Result(
         compiled=compiled, time=out_t[:rows], states=out_y[:rows],
@@ -288,6 +450,8 @@ def simulate(line: Line, scenario: Scenario, *, check_stability: bool = True,
         events=events[: min(int(event_count[0]), MAX_SLIP_EVENTS)],
     )
     stats.warnings = ([plan.warning] if plan.warning else []) + reversal_warnings(result)
+    if progress is not None:
+        progress(float(result.time[-1]) if rows else 0.0, scenario.duration)
     if status != K.STATUS_OK:
         element = _failure_element(compiled, int(status), int(element_index))
         t_fail = failed_step * dt
@@ -295,3 +459,105 @@ def simulate(line: Line, scenario: Scenario, *, check_stability: bool = True,
         stats.message = failure_message(compiled, int(status), int(failed_step), int(element_index), dt, max_dt)
         raise SimulationError(stats.message, time=t_fail, element=element, partial=result)
     return result
+
+
+def _rk4_stages(steps: int, fine_steps: int, plan: StepPlan) -> int | None:
+    """Right-hand side evaluations of the RK4 engine, at least: 4 per step taken (a
+    sub-step counting as a step), the first stage at the start and the last state's
+    (kernel/integrate.py ``general_step``). A step's first stage evaluated again after
+    a mode switch is not counted (the engine counts nothing for speed). None when
+    sub-steps of two sizes make the number of steps they replaced unknown."""
+    if fine_steps == 0:
+        return 4 * steps + 2
+    if plan.substeps == plan.substeps_held:
+        return 4 * (steps - fine_steps // plan.substeps + fine_steps) + 2
+    return None
+
+
+def _run_adaptive(line: Line, scenario: Scenario, solver: Adaptive, *, max_memory, on_stage, progress) -> Result:
+    """The adaptive driver (:func:`webline.adaptive.simulate_adaptive`), with its kernels made
+    ready before it and any compile it still does on first call taken out of its wall time."""
+    from . import adaptive
+
+    compiled = compile_line(line, scenario)
+    adaptive.check_adaptive_support(compiled)
+    preparation = _Preparation(on_stage)
+    for kernel, arguments in _adaptive_kernels(compiled):
+        preparation.make_ready(kernel, arguments)
+    if on_stage is not None:
+        on_stage("running")
+    if progress is not None:
+        progress(0.0, scenario.duration)
+    try:
+        with _CompileTimer() as compiling:
+            result = adaptive.simulate_adaptive(line, scenario, rtol=solver.rtol, atol=solver.atol,
+                                                event_tolerance=solver.event_tolerance, method=solver.method,
+                                                max_step=solver.max_step)
+    except SimulationError as error:
+        if error.partial is not None:
+            _adaptive_times(error.partial.statistics, preparation, compiling.seconds, solver)
+        raise
+    _adaptive_times(result.statistics, preparation, compiling.seconds, solver)
+    if progress is not None:
+        progress(float(result.time[-1]), scenario.duration)
+    return result
+
+
+def _adaptive_times(stats, preparation: _Preparation, compiled_inside: float, solver: Adaptive) -> None:
+    stats.compile_time = preparation.compile_time + compiled_inside
+    stats.load_time = preparation.load_time
+    stats.wall_time = max(0.0, stats.wall_time - compiled_inside)
+    stats.solver = solver.name
+
+
+def _adaptive_kernels(compiled: CompiledLine) -> list[tuple[object, tuple]]:
+    """The compiled functions the adaptive driver calls at every step, with arguments of
+    the types it calls them with (:class:`webline.adaptive._AdaptiveRun`)."""
+    from .kernel.events import EVENT_SLOTS, switching_functions
+    from .kernel.integrate import record_roller_outputs
+    from .kernel.rhs import line_rhs
+
+    args = compiled.kernel_args()
+    ri, rp, si, sp, gp = args[:5]
+    n_r, n_s, n_y = ri.shape[0], si.shape[0], compiled.y0.shape[0]
+    y = compiled.y0.copy()
+    stuck, direction, slip_mode = np.zeros(n_r, dtype=np.int64), np.zeros(n_r), np.zeros(n_r, dtype=np.int64)
+    ro, so, dy = np.zeros((n_r, K.N_RO)), np.zeros((n_s, K.N_SO)), np.zeros(n_y)
+    g = np.zeros(EVENT_SLOTS * n_r)
+    return [
+        (line_rhs, (0.0, y, dy, *args, stuck, direction, slip_mode, ro, so)),
+        (switching_functions, (0.0, y, dy, *args, stuck, direction, slip_mode, ro, so, g)),
+        (record_roller_outputs, (0.0, y, ri, rp, si, gp, ro, stuck, slip_mode)),
+    ]
+
+
+def simulate_adaptive(line: Line, scenario: Scenario, *, rtol: float = 1e-8, atol: float | np.ndarray = 1e-9,
+                      event_tolerance: float = 1e-9, method: str = "DOP853", max_step: float = math.inf) -> Result:
+    """Deprecated: ``simulate(line, scenario, Adaptive(rtol=..., atol=..., ...))``.
+
+    Parameters
+    ----------
+    line : Line
+        The machine.
+    scenario : Scenario
+        How it is run.
+    rtol : float
+        :class:`webline.solvers.Adaptive` ``rtol``.
+    atol : float or array_like
+        :class:`webline.solvers.Adaptive` ``atol``.
+    event_tolerance : float
+        :class:`webline.solvers.Adaptive` ``event_tolerance`` [s].
+    method : str
+        :class:`webline.solvers.Adaptive` ``method``.
+    max_step : float
+        :class:`webline.solvers.Adaptive` ``max_step`` [s].
+
+    Returns
+    -------
+    Result
+        As :func:`simulate`.
+    """
+    warnings.warn("simulate_adaptive(line, scenario, rtol=...) is deprecated; use "
+                  "simulate(line, scenario, Adaptive(rtol=...)) (webline.solvers)", DeprecationWarning, stacklevel=2)
+    return simulate(line, scenario, Adaptive(rtol=rtol, atol=atol, event_tolerance=event_tolerance, method=method,
+                                             max_step=max_step))

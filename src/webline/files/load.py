@@ -287,7 +287,7 @@ def line_from_data(data: dict[str, Any], file: str | Path = "<input>", prefix: s
     name = top.name or (Path(file).stem if not prefix else "line")
     paths.setdefault("web", at("web"))  # where a Line-level check of the web (webline.guards) points
     try:
-        line = Line(web=web, elements=elements, name=name)
+        line = Line(web=web, elements=elements, name=name, sources=sources)
     except LineDefinitionError as error:
         path = paths.get(error.element, at("element"))
         given = f"; got {error.value!r}" if error.value is not None else ""
@@ -503,7 +503,7 @@ def scenario_from_data(
     if duration is not None:
         settings["duration"] = duration
     settings.update(profile=profile, control=control, disturbances=disturbances,
-                    name=table.name or Path(file).stem)
+                    name=table.name or Path(file).stem, sources=sources)
     scenario = _build(Scenario, settings, file, "", data)
     loaded = LoadedScenario(line=loaded_line, scenario=scenario, file=file, sources=sources)
     check_compiles(loaded)

@@ -1,0 +1,83 @@
+"""Progress displays (webline.progress): the compile message at once, a bar only for work
+that lasts, nothing when quiet, and never anything on stdout (where --json output goes)."""
+
+from __future__ import annotations
+
+import io
+
+from rich.console import Console
+
+from webline import progress
+
+
+def recording_console() -> tuple[Console, io.StringIO]:
+    text = io.StringIO()
+    return Console(file=text, force_terminal=True, width=120), text
+
+
+def test_compiling_is_said_at_once_and_the_bar_follows_the_run():
+    """The first run of a topology says that it compiles the engine (before any delay:
+    a compile is never short), then shows the simulated time, and how long the compile took."""
+    console, text = recording_console()
+    with progress.RunDisplay("startup", 10.0, delay=3600.0, console=console, quiet=False) as display:
+        display.on_stage("compiling")
+        assert display.bar.shown
+        display.on_stage("running")
+        display.progress(5.0, 10.0)
+        display.bar.progress.refresh()
+        display.compiled(12.5)
+    output = text.getvalue()
+    assert "compiling the engine for this line topology" in output
+    assert "5 of 10 s" in output
+    assert "compiled the engine in 12.5 s" in output
+
+
+def test_short_work_shows_no_bar():
+    """Work that ends before the delay shows nothing: no flicker for a quick run."""
+    console, text = recording_console()
+    with progress.RunDisplay("quick", 1.0, delay=3600.0, console=console, quiet=False) as display:
+        display.on_stage("running")
+        display.progress(1.0, 1.0)
+        display.compiled(0.0)  # nothing compiled: nothing said
+    assert not display.bar.shown and text.getvalue() == ""
+
+
+def test_quiet_shows_nothing():
+    """--quiet (set_quiet) turns every display off, the compile message too."""
+    console, text = recording_console()
+    progress.set_quiet(True)
+    try:
+        with progress.RunDisplay("startup", 10.0, delay=0.0, console=console) as display:
+            display.on_stage("compiling")
+            display.progress(5.0, 10.0)
+            display.compiled(3.0)
+        with progress.CountDisplay("scenarios", 4, delay=0.0, console=console) as count:
+            count.advance()
+    finally:
+        progress.set_quiet(False)
+    assert text.getvalue() == ""
+
+
+def test_displays_never_write_to_stdout(capsys):
+    """The default console is stderr: a command's --json output on stdout stays JSON."""
+    with progress.RunDisplay("startup", 10.0, delay=0.0, quiet=False) as display:
+        display.on_stage("compiling")
+        display.progress(5.0, 10.0)
+        display.compiled(3.0)
+    with progress.CountDisplay("scenarios", 3, delay=0.0, quiet=False) as count:
+        for _ in range(3):
+            count.advance()
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    assert "compiled the engine in 3 s" in captured.err
+
+
+def test_count_display_counts():
+    """Scenarios done are counted, and shown against the total."""
+    console, text = recording_console()
+    with progress.CountDisplay("scenarios", 8, delay=0.0, console=console, quiet=False) as count:
+        count.advance(3)
+        count.callback()(5)
+        count.bar.progress.refresh()
+        assert count.done == 5
+    assert "5 of 8 scenarios" in text.getvalue()
