@@ -81,3 +81,20 @@ def test_count_display_counts():
         count.bar.progress.refresh()
         assert count.done == 5
     assert "5 of 8 scenarios" in text.getvalue()
+
+
+def test_counting_runs_counts_every_run_inside():
+    """An experiment's runs are counted without it passing callbacks: each simulate call
+    made inside ``counting_runs`` advances the display once, a failed one too."""
+    from conftest import ideal_control, idler_section
+    from webline import RK4, Scenario, SpeedProfile, simulate
+
+    sc = Scenario(profile=SpeedProfile([(0.0, 1.0)]), control=ideal_control(), duration=0.01, dt=1e-4,
+                  initial_tension=50.0)
+    console, _ = recording_console()
+    with progress.counting_runs("runs", console=console, quiet=False) as count:
+        simulate(idler_section(), sc)
+        simulate(idler_section(), sc, RK4(dt=1e-4))
+    assert count.done == 2
+    simulate(idler_section(), sc)  # outside: not counted
+    assert count.done == 2

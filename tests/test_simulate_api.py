@@ -121,18 +121,20 @@ def test_adaptive_compile_is_not_engine_time(monkeypatch):
 
 
 def test_model_options_are_the_scenario_fields():
-    """``Scenario(model=ModelOptions(...))`` and the flat fields are one scenario: equal,
-    and reading the same; one field given both ways with two values is an error."""
+    """``Scenario(model_options=ModelOptions(...))`` and the flat fields are one scenario:
+    equal, and reading the same; ``dataclasses.replace`` of a flat field changes the model
+    options with it; one field given both ways with two values is an error."""
     options = ModelOptions(slip_model="dwivedula_pagilla", dwivedula_pagilla=DwivedulaPagilla(p=0.5, b=100.0),
                            regularized_speed=0.02)
-    grouped = Scenario(**BASE, model=options)
+    grouped = Scenario(**BASE, model_options=options)
     flat = Scenario(**BASE, slip_model="dwivedula_pagilla", dwivedula_pagilla=DwivedulaPagilla(p=0.5, b=100.0),
                     regularized_speed=0.02)
     assert grouped == flat
     assert flat.model == options and grouped.slip_model == "dwivedula_pagilla"
-    assert dataclasses.replace(grouped, dt=1e-4).model == options  # replace keeps both spellings agreeing
+    assert dataclasses.replace(grouped, dt=1e-4).model == options
+    assert dataclasses.replace(grouped, slip_model="stick_slip").model.slip_model == "stick_slip"
     with pytest.raises(LineDefinitionError, match="given twice"):
-        Scenario(**BASE, model=options, slip_model="stick_slip")
+        Scenario(**BASE, model_options=options, slip_model="stick_slip")
     with pytest.raises(LineDefinitionError, match="slip_model"):
         ModelOptions(slip_model="stik_slip")
     assert Scenario(**BASE, air_viscosity=2e-5).constants.air_viscosity == 2e-5
@@ -195,3 +197,26 @@ def test_progress_is_monotonic_and_ends_at_the_last_sample():
     times = [t for t, _ in seen]
     assert times == sorted(times) and all(0.0 <= t <= BASE["duration"] for t in times)
     assert seen[-1] == (result.time[-1], BASE["duration"])
+
+
+def test_a_model_table_in_a_file_is_the_flat_fields(tmp_path):
+    """A scenario file may group its model options in ``[model]`` (and the constants in
+    ``[constants]``): it loads as the same scenario as the top-level fields; one field
+    given both ways is a file error naming it."""
+    from webline.files import FileFormatError
+
+    flat = edit(SCENARIO_FILE, 'name = "test run"\n',
+                'name = "test run"\nregularized_speed = "2 fpm"\nair_viscosity = "2e-5 Pa s"\n')
+    grouped = (SCENARIO_FILE + '\n[model]\nregularized_speed = "2 fpm"\n\n[constants]\n'
+               'air_viscosity = "2e-5 Pa s"\n')
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    _, flat_path = write_case(tmp_path / "a", scenario=flat)
+    _, grouped_path = write_case(tmp_path / "b", scenario=grouped)
+    a, b = read_scenario(flat_path).scenario, read_scenario(grouped_path).scenario
+    assert a == b and b.model.regularized_speed == pytest.approx(2 * 0.00508, rel=1e-15)
+    both = edit(grouped, 'name = "test run"\n', 'name = "test run"\nregularized_speed = "3 fpm"\n')
+    (tmp_path / "c").mkdir()
+    _, both_path = write_case(tmp_path / "c", scenario=both)
+    with pytest.raises(FileFormatError, match="model.regularized_speed"):
+        read_scenario(both_path)

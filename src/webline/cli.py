@@ -902,6 +902,7 @@ def parasitic_command(
     output: Optional[Path] = typer.Option(None, "-o", "--output", help="Folder for parasitic_<model>.png, parasitic_table.csv, parasitic_traces.csv."),
     as_json: bool = typer.Option(False, "--json", help="Print the table and thresholds as JSON (only JSON on stdout)."),
     overwrite: bool = typer.Option(False, "--overwrite", help="Replace the files of an earlier experiment in OUTPUT."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar and no compile messages."),
 ) -> None:
     """Sweep hanging weights on a roller through the start-up, for each slip model (paper Figures 9-15)."""
     with reported_errors():
@@ -916,11 +917,14 @@ def parasitic_command(
             check_target(output, overwrite=overwrite)  # refuse now, not after the runs
         weight_list = _quantity_list(weights, "force", "--weights") if weights else None
         model_list = [m.strip() for m in models.split(",") if m.strip()]
-        sweep = P.parasitic_sweep(
-            line, scenario, weights=weight_list, models=model_list, roller=roller, cloth_cof=cloth_cof,
-            cloth_wrap=to_si(cloth_wrap, "angle", "--cloth-wrap") if cloth_wrap else None,
-            roughness=to_si(roughness, "length", "--roughness") if roughness else None, cof=cof,
-            dt=to_si(dt, "time", "--dt") if dt else None)
+        from .progress import counting_runs  # runs done, on stderr (webline.progress)
+
+        with counting_runs("runs", quiet=quiet):
+            sweep = P.parasitic_sweep(
+                line, scenario, weights=weight_list, models=model_list, roller=roller, cloth_cof=cloth_cof,
+                cloth_wrap=to_si(cloth_wrap, "angle", "--cloth-wrap") if cloth_wrap else None,
+                roughness=to_si(roughness, "length", "--roughness") if roughness else None, cof=cof,
+                dt=to_si(dt, "time", "--dt") if dt else None)
         say = _say(as_json)
         if output is not None:
             with output_set(output, "experiment", name=f"parasitic {roller}", overwrite=overwrite) as staged:
@@ -979,6 +983,7 @@ def calibrate_command(
     observed_stop: Optional[str] = typer.Option(None, "--observed-stop", help="Measured stop weight of the predicted case."),
     validate: bool = typer.Option(False, "--validate", help="Check the fitted thresholds by bisection on full simulations."),
     as_json: bool = typer.Option(False, "--json", help="Print the result as JSON (only JSON on stdout)."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar and no compile messages."),
 ) -> None:
     """Fit parameters of a line to measured slip thresholds or speed traces (docs/experiments.md)."""
     with reported_errors():
@@ -1012,7 +1017,10 @@ def calibrate_command(
                                                    to_si(trace_sigma, "speed", "--trace-sigma"), settings))
         if not observations:
             fail("give what to fit to: --slip-between, --stop-between and/or --trace")
-        result = C.calibrate(line, scenario, parameters, observations, model=model, method=method)
+        from .progress import counting_runs  # runs done, on stderr (webline.progress)
+
+        with counting_runs("runs", quiet=quiet):
+            result = C.calibrate(line, scenario, parameters, observations, model=model, method=method)
         document: dict[str, Any] = {"file": str(file), **result.to_dict()}
         if predict:
             changes = {path: value for path, (value,) in (_path_value(item, "--predict") for item in predict)}

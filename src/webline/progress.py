@@ -24,7 +24,8 @@ from __future__ import annotations
 
 import threading
 import time
-from typing import Callable
+from contextlib import contextmanager
+from typing import Callable, Iterator
 
 #: Seconds of work before a progress bar appears.
 DELAY = 2.0
@@ -207,6 +208,7 @@ class CountDisplay:
         self.what = what
         self.total = total
         self.done = 0
+        self.said_compiling = False
         unit = "{done:.0f} of {total:.0f} " + what if total is not None else "{done:.0f} " + what
         self.bar = _Bar(what, unit, quiet, delay, console)
 
@@ -237,4 +239,58 @@ class CountDisplay:
         return report
 
 
-__all__ = ["DELAY", "CountDisplay", "RunDisplay", "is_quiet", "set_quiet"]
+#: Displays told of every run made in this process (:func:`counting_runs`).
+_observers: list["CountDisplay"] = []
+
+
+@contextmanager
+def counting_runs(what: str = "runs", total: int | None = None, *, quiet: bool | None = None,
+                  delay: float = DELAY, console=None) -> Iterator["CountDisplay"]:
+    """Count the runs that code inside the block makes (a calibration, an experiment),
+    without that code passing callbacks: :func:`webline.simulate` reports each run it
+    finishes (:func:`run_finished`) and each compile it starts (:func:`stage`).
+
+    Parameters
+    ----------
+    what : str
+        What is counted, plural.
+    total : int, optional
+        How many runs there will be, if known.
+    quiet : bool, optional
+        Show nothing; default :func:`is_quiet`.
+    delay : float
+        Seconds before the bar appears (:data:`DELAY`).
+    console : rich.console.Console, optional
+        Where to write (default: stderr).
+    """
+    display = CountDisplay(what, total, quiet=quiet, delay=delay, console=console)
+    _observers.append(display)
+    try:
+        with display:
+            yield display
+    finally:
+        _observers.remove(display)
+
+
+def run_finished() -> None:
+    """One run finished (called by :func:`webline.simulate`): the counting displays advance."""
+    for display in list(_observers):
+        display.advance()
+
+
+def stage(name: str) -> None:
+    """A run's stage (called by :func:`webline.simulate`): a compile is said once.
+
+    Parameters
+    ----------
+    name : str
+        As ``simulate``'s ``on_stage``: ``"compiling"``, ``"loading"``, ... .
+    """
+    for display in list(_observers):
+        if name == "compiling" and not display.said_compiling:
+            display.said_compiling = True
+            display.bar.print("compiling the engine for this line topology: once, then it is cached on disk "
+                              "(a minute or two)")
+
+
+__all__ = ["DELAY", "CountDisplay", "RunDisplay", "counting_runs", "is_quiet", "run_finished", "set_quiet", "stage"]

@@ -10,7 +10,7 @@ solver, :mod:`webline.solvers`; the scenario's ``dt`` remains the RK4 default st
 from __future__ import annotations
 
 import math
-from dataclasses import MISSING, dataclass, field, fields
+from dataclasses import MISSING, InitVar, dataclass, field, fields
 from typing import Mapping, Sequence
 
 import difflib
@@ -58,7 +58,7 @@ class ModelOptions:
     """Which model of the machine a run uses: the slip models and their settings.
 
     The model choice, apart from the run protocol (profile, disturbances, duration) and
-    the numerics (the solver, :mod:`webline.solvers`). Give it as ``Scenario(model=...)``,
+    the numerics (the solver, :mod:`webline.solvers`). Give it as ``Scenario(model_options=...)``,
     or give its fields to :class:`Scenario` directly as before (they are the same).
 
     Parameters
@@ -184,10 +184,10 @@ class TorqueDisturbance:
 class Scenario:
     """How a line is run: the run protocol, with its model options and constants.
 
-    The model options may be given as ``model=ModelOptions(...)`` or, as before, as
-    their fields directly (``slip_model=...``); either way ``scenario.model`` holds them
-    and the fields read the same. Likewise ``constants=PhysicalConstants(...)`` or
-    ``air_viscosity=...``.
+    The model options may be given as ``model_options=ModelOptions(...)`` or, as before,
+    as their fields directly (``slip_model=...``); either way ``scenario.model`` holds
+    them and the fields read the same. Likewise ``physical_constants=PhysicalConstants(...)``
+    (``scenario.constants``) or ``air_viscosity=...``.
 
     Parameters
     ----------
@@ -234,13 +234,22 @@ class Scenario:
         [Pa s]; default 1.81e-5 (air at 20 degC, physics-notes 7).
     name : str
         A label for reports.
-    model : ModelOptions, optional
-        The model options at once (instead of the fields above).
-    constants : PhysicalConstants, optional
-        The constants at once (instead of ``air_viscosity``).
     sources : mapping of str to str
         Provenance of values, by field path (a scenario file's ``sources`` tables);
         written to a run's summary.json. Not part of the scenario's equality.
+    model_options : ModelOptions, optional
+        The model options at once (instead of the fields above); read back as
+        ``scenario.model``.
+    physical_constants : PhysicalConstants, optional
+        The constants at once (instead of ``air_viscosity``); read back as
+        ``scenario.constants``.
+
+    Attributes
+    ----------
+    model : ModelOptions
+        The model options, whichever way they were given.
+    constants : PhysicalConstants
+        The physical constants.
     """
 
     profile: SpeedProfile
@@ -259,15 +268,20 @@ class Scenario:
     air_entrainment: bool = False
     air_viscosity: float = 1.81e-5
     name: str = "scenario"
-    model: ModelOptions | None = None
-    constants: PhysicalConstants | None = None
     sources: Mapping[str, str] = field(default_factory=dict, compare=False)
+    model_options: InitVar[ModelOptions | None] = None
+    physical_constants: InitVar[PhysicalConstants | None] = None
+    #: The model options (derived from the fields above; ``dataclasses.replace`` of one
+    #: of those fields gives a scenario whose ``model`` has it).
+    model: ModelOptions = field(init=False, repr=False, compare=False)
+    #: The physical constants (derived likewise).
+    constants: PhysicalConstants = field(init=False, repr=False, compare=False)
 
-    def __post_init__(self) -> None:
+    def __post_init__(self, model_options: ModelOptions | None, physical_constants: PhysicalConstants | None) -> None:
         object.__setattr__(self, "sources", dict(self.sources))
-        object.__setattr__(self, "model", self._grouped(ModelOptions, self.model, MODEL_FIELDS, "model"))
-        object.__setattr__(self, "constants",
-                           self._grouped(PhysicalConstants, self.constants, CONSTANT_FIELDS, "constants"))
+        object.__setattr__(self, "model", self._grouped(ModelOptions, model_options, MODEL_FIELDS, "model_options"))
+        object.__setattr__(self, "constants", self._grouped(PhysicalConstants, physical_constants, CONSTANT_FIELDS,
+                                                            "physical_constants"))
         object.__setattr__(self, "disturbances", tuple(self.disturbances))
         object.__setattr__(self, "control", dict(self.control))
         if not (math.isfinite(self.duration) and self.duration > 0):

@@ -378,12 +378,21 @@ def simulate(line: Line, scenario: Scenario, solver: RK4 | Adaptive | None = Non
     else:
         raise LineDefinitionError("simulate", "solver", "must be webline.solvers.RK4(...) or Adaptive(...)",
                                   type(solver).__name__)
+    from . import progress as displays  # counting displays of calibrations and experiments (progress.counting_runs)
+
+    def told(stage: str) -> None:
+        displays.stage(stage)
+        if on_stage is not None:
+            on_stage(stage)
+
     try:
-        return run(line, scenario, solver, max_memory=max_memory, on_stage=on_stage, progress=progress)
+        return run(line, scenario, solver, max_memory=max_memory, on_stage=told, progress=progress)
     except SimulationError as error:
         if throw or error.partial is None:
             raise
         return error.partial
+    finally:
+        displays.run_finished()
 
 
 def _run_rk4(line: Line, scenario: Scenario, solver: RK4, *, max_memory, on_stage, progress) -> Result:

@@ -495,6 +495,7 @@ def scenario_from_data(
         raw = data["disturbance"][index - 1]
         disturbances.append(_build(TorqueDisturbance, _kwargs(item), file, path, raw))
 
+    table, data = _grouped_tables(table, data, file)
     slip_settings = _slip_settings(table, data, line, file)
 
     settings = {k: getattr(table, k) for k in ("duration", "dt", "output_interval", "exit_tension",
@@ -508,6 +509,29 @@ def scenario_from_data(
     loaded = LoadedScenario(line=loaded_line, scenario=scenario, file=file, sources=sources)
     check_compiles(loaded)
     return loaded
+
+
+def _grouped_tables(table: ScenarioFileTable, data: dict[str, Any], file: str):
+    """The ``[model]`` and ``[constants]`` tables' fields as the scenario's top-level ones
+    (one spelling for the checks that follow); a field given both ways is an error."""
+    updates: dict[str, Any] = {}
+    raw = dict(data)
+    for group in ("model", "constants"):
+        grouped = getattr(table, group)
+        if grouped is None:
+            continue
+        for name in type(grouped).model_fields:
+            value = getattr(grouped, name)
+            if name == "sources" or value is None:
+                continue
+            if getattr(table, name) is not None:
+                raise FileFormatError(file, [(f"{group}.{name}", f"is also given at the top level ({name}); "
+                                              "give it once")])
+            updates[name] = value
+            raw[name] = data[group][name]
+    if not updates:
+        return table, data
+    return table.model_copy(update=updates), raw
 
 
 def _slip_model_problem(model: str) -> str | None:

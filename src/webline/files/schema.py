@@ -374,6 +374,25 @@ class DwivedulaPagillaTable(Table):
     b: Q("force per speed")
 
 
+class ModelTable(Table):
+    """A scenario's ``[model]`` table (:class:`webline.scenario.ModelOptions`): the model
+    options grouped, instead of giving them at the scenario's top level (either works;
+    not both for one field)."""
+
+    slip_model: StrictStr | None = None
+    slip_models: dict[str, StrictStr] | None = None
+    stick_slip_torque: StrictStr | None = None
+    dwivedula_pagilla: DwivedulaPagillaTable | None = None
+    regularized_speed: Q("speed") = None
+    air_entrainment: StrictBool | None = None
+
+
+class ConstantsTable(Table):
+    """A scenario's ``[constants]`` table (:class:`webline.scenario.PhysicalConstants`)."""
+
+    air_viscosity: Q("viscosity") = None
+
+
 class ScenarioFileTable(Table):
     """A scenario file (:class:`webline.Scenario`), with the line it runs.
 
@@ -398,13 +417,15 @@ class ScenarioFileTable(Table):
     regularized_speed: Q("speed") = None
     air_entrainment: StrictBool | None = None
     air_viscosity: Q("viscosity") = None
+    model: ModelTable | None = None
+    constants: ConstantsTable | None = None
     profile: ProfileTable
     control: dict[str, dict[str, Any]] | None = None
     disturbance: list[DisturbanceTable] | None = None
 
 
 __all__ = [
-    "BandBrakeTable", "BearingTable", "CONTROLLER_TABLES", "CurrentTable", "FrictionBrakeTable", "ShaftTorqueTable", "DancerTable", "DancerTrimTable", "Dim", "DisturbanceTable",
+    "BandBrakeTable", "BearingTable", "CONTROLLER_TABLES", "ConstantsTable", "ModelTable", "CurrentTable", "FrictionBrakeTable", "ShaftTorqueTable", "DancerTable", "DancerTrimTable", "Dim", "DisturbanceTable",
     "DwivedulaPagillaTable",
     "DrivenTable", "ELEMENT_TABLES", "FILE_ONLY_FIELDS", "IdealSpeedTable", "IdlerTable",
     "LineFileTable", "MotorTable", "ProfileTable", "Q", "RewindTable", "RollerTable",
