@@ -25,7 +25,7 @@ import webline
 
 #: Public modules whose public callables are checked besides ``webline.__all__``.
 MODULES = ("webline.simulate", "webline.solvers", "webline.scenario", "webline.result", "webline.run_warnings",
-           "webline.signals", "webline.progress")
+           "webline.signals", "webline.progress", "webline.preparation")
 
 _SECTIONS = ("Parameters", "Other Parameters", "Attributes")
 _HEADING = re.compile(r"^\s*([A-Z][A-Za-z ]+)\s*\n\s*-{3,}\s*$", re.MULTILINE)

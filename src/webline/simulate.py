@@ -17,6 +17,7 @@ from .guards import check_run_size, run_memory
 from .kernel import layout as K
 from .line import Line
 from .result import Result, RunStatistics
+from .preparation import CompileTimer, Preparation, adaptive_kernels
 from .run_warnings import reversal_warnings
 from .scenario import Scenario
 from .solvers import RK4, Adaptive
@@ -229,54 +230,6 @@ def failure_message(compiled: CompiledLine, status: int, step: int, element_inde
     return f"simulation stopped at t = {t_fail:.6g} s at '{element}': {_FAILURES[status]}; {hint}"
 
 
-class _Preparation:
-    """The compiled kernels a run needs, made ready before the timed call
-    (:mod:`webline.kernel.loading`), and the seconds it took: compiling, or loading from
-    numba's disk cache."""
-
-    def __init__(self, on_stage: Callable[[str], None] | None):
-        self.on_stage = on_stage
-        self.compile_time = 0.0
-        self.load_time = 0.0
-
-    def make_ready(self, dispatcher, arguments: tuple, generating: float = 0.0) -> None:
-        from .kernel import loading
-
-        state = loading.readiness(dispatcher, arguments)
-        if state == "in memory":  # compiled earlier in this process: nothing to do, nothing to count
-            return
-        if self.on_stage is not None:
-            self.on_stage({"to compile": "compiling", "cached": "loading"}.get(state, "compiling or loading"))
-        seconds, compiled = loading.make_ready(dispatcher, arguments)
-        if compiled:
-            self.compile_time += seconds + generating  # generating a topology's source is part of its compile
-        else:
-            self.load_time += seconds + generating
-
-
-class _CompileTimer:
-    """numba's compiles inside a block, timed (numba's ``"numba:compile"`` event, outermost
-    compiles only): what a driver that compiles its kernels on first call, the adaptive
-    one, spent compiling rather than integrating. Loads from the disk cache are not
-    compiles and are not counted."""
-
-    def __enter__(self):
-        from numba.core import event
-
-        self._listener = event.TimingListener()
-        event.register("numba:compile", self._listener)
-        return self
-
-    def __exit__(self, *exc) -> None:
-        from numba.core import event
-
-        event.unregister("numba:compile", self._listener)
-
-    @property
-    def seconds(self) -> float:
-        return self._listener.duration if self._listener.done else 0.0
-
-
 def simulated_time(out_t: np.ndarray) -> float:
     """The latest sample time the running engine has written to ``out_t`` [s].
 
@@ -405,7 +358,7 @@ def _run_rk4(line: Line, scenario: Scenario, solver: RK4, *, max_memory, on_stag
         check_run_size(scenario, *step_plan(scenario, scenario.dt), scenario.dt, per_row, max_memory=max_memory)
     from .kernel.integrate import rk4_engine  # numba: imported after the size guards' quick refusals
 
-    preparation = _Preparation(on_stage)
+    preparation = Preparation(on_stage)
     if check_stability:
         from .kernel.rhs import line_rhs
 
@@ -490,15 +443,15 @@ def _run_adaptive(line: Line, scenario: Scenario, solver: Adaptive, *, max_memor
 
     compiled = compile_line(line, scenario)
     adaptive.check_adaptive_support(compiled)
-    preparation = _Preparation(on_stage)
-    for kernel, arguments in _adaptive_kernels(compiled):
+    preparation = Preparation(on_stage)
+    for kernel, arguments in adaptive_kernels(compiled):
         preparation.make_ready(kernel, arguments)
     if on_stage is not None:
         on_stage("running")
     if progress is not None:
         progress(0.0, scenario.duration)
     try:
-        with _CompileTimer() as compiling:
+        with CompileTimer() as compiling:
             result = adaptive.simulate_adaptive(line, scenario, rtol=solver.rtol, atol=solver.atol,
                                                 event_tolerance=solver.event_tolerance, method=solver.method,
                                                 max_step=solver.max_step)
@@ -512,32 +465,11 @@ def _run_adaptive(line: Line, scenario: Scenario, solver: Adaptive, *, max_memor
     return result
 
 
-def _adaptive_times(stats, preparation: _Preparation, compiled_inside: float, solver: Adaptive) -> None:
+def _adaptive_times(stats, preparation: Preparation, compiled_inside: float, solver: Adaptive) -> None:
     stats.compile_time = preparation.compile_time + compiled_inside
     stats.load_time = preparation.load_time
     stats.wall_time = max(0.0, stats.wall_time - compiled_inside)
     stats.solver = solver.name
-
-
-def _adaptive_kernels(compiled: CompiledLine) -> list[tuple[object, tuple]]:
-    """The compiled functions the adaptive driver calls at every step, with arguments of
-    the types it calls them with (:class:`webline.adaptive._AdaptiveRun`)."""
-    from .kernel.events import EVENT_SLOTS, switching_functions
-    from .kernel.integrate import record_roller_outputs
-    from .kernel.rhs import line_rhs
-
-    args = compiled.kernel_args()
-    ri, rp, si, sp, gp = args[:5]
-    n_r, n_s, n_y = ri.shape[0], si.shape[0], compiled.y0.shape[0]
-    y = compiled.y0.copy()
-    stuck, direction, slip_mode = np.zeros(n_r, dtype=np.int64), np.zeros(n_r), np.zeros(n_r, dtype=np.int64)
-    ro, so, dy = np.zeros((n_r, K.N_RO)), np.zeros((n_s, K.N_SO)), np.zeros(n_y)
-    g = np.zeros(EVENT_SLOTS * n_r)
-    return [
-        (line_rhs, (0.0, y, dy, *args, stuck, direction, slip_mode, ro, so)),
-        (switching_functions, (0.0, y, dy, *args, stuck, direction, slip_mode, ro, so, g)),
-        (record_roller_outputs, (0.0, y, ri, rp, si, gp, ro, stuck, slip_mode)),
-    ]
 
 
 def simulate_adaptive(line: Line, scenario: Scenario, *, rtol: float = 1e-8, atol: float | np.ndarray = 1e-9,
