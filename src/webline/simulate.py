@@ -86,7 +86,7 @@ class StepPlan:
         return self.dt / self.substeps_held
 
 
-def plan_step(compiled: CompiledLine) -> StepPlan:
+def plan_step(compiled: CompiledLine, *, stacklevel: int = 3) -> StepPlan:
     """Choose the run's step: the scenario's dt, else the default below the RK4 stability
     limit, with the accuracy limit of the projected models while one of their rollers slips.
 
@@ -99,6 +99,9 @@ def plan_step(compiled: CompiledLine) -> StepPlan:
     compiled : CompiledLine
         The line and scenario compiled (:func:`webline.compile.compile_line`); its
         scenario's ``dt`` is the given step, None for the planned one.
+    stacklevel : int
+        Where the accuracy warning points (``warnings.warn``'s): 3, the caller of the
+        function that called this one.
 
     Returns
     -------
@@ -130,7 +133,7 @@ def plan_step(compiled: CompiledLine) -> StepPlan:
             f"{_model_name(compiled, accuracy.roller)} model at '{roller}': while it slips, one step moves its "
             f"spans' tension by up to {100 * stability.ACCURACY_TENSION_FRACTION * dt / accuracy_dt:.3g} % (physics-notes 8), "
             "so the result depends on dt; leave dt out for a converged run")
-        warnings.warn(warning, StepAccuracyWarning, stacklevel=3)
+        warnings.warn(warning, StepAccuracyWarning, stacklevel=stacklevel)
     return StepPlan(dt, estimate.max_dt, accuracy_dt, 1, 1, "given", warning)
 
 
@@ -363,7 +366,7 @@ def _run_rk4(line: Line, scenario: Scenario, solver: RK4, *, max_memory, on_stag
         from .kernel.rhs import line_rhs
 
         preparation.make_ready(line_rhs, stability.rhs_arguments(compiled, compiled.y0))
-        plan = plan_step(compiled)
+        plan = plan_step(compiled, stacklevel=4)  # the warning points at simulate's caller
         dt, max_dt = plan.dt, plan.max_stable_dt
     else:
         dt, max_dt = scenario.dt, None
