@@ -58,7 +58,7 @@ def speeds_figure(result: Result):
     """The figure of :func:`plot_speeds` (not saved)."""
     import numpy as np
 
-    from .outputs import slipping_rollers
+    from .slips import slipping_rollers
 
     frame = result.to_pandas()
     time = frame["time [s]"].to_numpy()

@@ -9,7 +9,7 @@ from typing import Optional
 import typer
 from rich.markup import escape
 
-from .console import app, console, fail, reported_errors
+from .console import app, console, errors, fail, reported_errors
 
 
 @app.command("sweep")
@@ -24,6 +24,7 @@ def sweep_command(
     dask_local: Optional[int] = typer.Option(None, "--dask-local", help="Start a Dask LocalCluster of N workers."),
     chunk_size: Optional[int] = typer.Option(None, "--chunk-size", help="Scenarios per chunk (default: the file's, else 16; ignored with --resume)."),
     max_scenarios: Optional[int] = typer.Option(None, "--max-scenarios", help="Allow a sweep of more scenarios (default 1,000,000)."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
 ) -> None:
     """Run every scenario of a sweep file; key figures per chunk into OUTPUT (docs/sweeps.md)."""
     with reported_errors():
@@ -62,7 +63,7 @@ def sweep_command(
         progress = Progress(
             TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TextColumn("scenarios"),
             TextColumn("{task.fields[rate]}"), TimeElapsedColumn(), TextColumn("left"), TimeRemainingColumn(),
-            console=console, transient=False,
+            console=errors, transient=False, disable=quiet,  # progress on stderr, as every command's (webline.progress)
         )
         state = {"start": time.perf_counter(), "first": None}
         with progress:
