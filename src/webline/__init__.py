@@ -47,6 +47,7 @@ _PUBLIC = {
     "simulate": "simulate",
     "StepAccuracyWarning": "stability",
     "simulate_adaptive": "adaptive",
+    "linearize": "linear",  # webline.linear (docs/linear-models.md)
 }
 
 __all__ = sorted(_PUBLIC)

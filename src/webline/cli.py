@@ -851,6 +851,8 @@ def _tight_and_slack(path: Path, wrap_column: str | None) -> tuple[str, str]:
 
 
 from .sweep.cli import register as _register_sweep; _register_sweep(app)  # noqa: E402,E702 - webline sweep, sweep-plot
+from .linear.command import register as _register_linearize; _register_linearize(app)  # noqa: E402,E702 - webline linearize
+from .fmu.command import register as _register_fmu; _register_fmu(app)  # noqa: E402,E702 - webline fmu
 
 
 # -- the parasitic-torque experiment and calibration (docs/experiments.md) -----------------------------
