@@ -105,17 +105,20 @@ def test_ewl_model_has_named_signals_and_is_stable(ewl_400fpm):
 
 
 def test_small_step_response_matches_the_nonlinear_run_to_first_order():
-    """A torque step on the idler: the nonlinear run minus the linear model's response is
-    second order in the step, so doubling the step multiplies it by 4 (3.5 to 4.5), and
-    it stays below 1 % of the response. The linear response is exact for the
-    piecewise-constant input (python-control's matrix exponential); the engine's RK4
-    error (dt 1e-4 s, omega_n dt = 0.016) is about 1e-7 of the response, far below."""
+    """A torque step on the idler from the steady state at t = 0: the nonlinear run minus
+    the linear model's step response is second order in the step, so doubling the step
+    multiplies it by 4 (3.5 to 4.5), and it stays below 1e-3 of the response (measured
+    1.3e-4 at 0.02 N m). The step acts from t = 0, the start of an engine step: a step
+    starting inside the run would fall between RK4 stages and shift the response by
+    about dt/6, an error first order in the step. The linear step response is exact
+    (python-control's matrix exponential); the engine's RK4 error (dt 1e-4 s,
+    omega_n dt = 0.016) is about 1e-9 of the response."""
     line = idler_section(Bearing())
     tension, speed = 10.0, 1.0
 
     def scenario(torque: float) -> Scenario:
-        return constant_speed(speed, tension, duration=0.5, dt=1e-4, output_interval=1e-3,
-                              disturbances=[TorqueDisturbance(element="idler", torque=torque, start=0.1)])
+        return constant_speed(speed, tension, duration=0.4, dt=1e-4, output_interval=1e-3,
+                              disturbances=[TorqueDisturbance(element="idler", torque=torque, start=0.0)])
 
     system = linearize(line, scenario(0.0), at=speed)
     plant = system[["tension span a", "tension span b"], "disturbance torque idler"]
@@ -124,13 +127,35 @@ def test_small_step_response_matches_the_nonlinear_run_to_first_order():
         result = simulate(line, scenario(torque))
         table = result.to_pandas()
         nonlinear = np.vstack([table[f"tension span {s} [N]"].to_numpy() - tension for s in "ab"])
-        linear = control.forced_response(plant, result.time, np.where(result.time >= 0.1, torque, 0.0)).outputs
+        linear = torque * control.step_response(plant, result.time).outputs[:, 0, :]
         errors.append(float(np.abs(nonlinear - linear).max()))
         sizes.append(float(np.abs(linear).max()))
-    assert errors[0] < 1e-2 * sizes[0]
+    assert errors[0] < 1e-3 * sizes[0]
     assert 3.5 < errors[1] / errors[0] < 4.5
 
 
 def test_zero_speed_is_refused_with_the_reason():
     with pytest.raises(LinearModelError, match="stiction"):
         linearize(single_span(1.0), constant_speed(1.0, 10.0), at=0.0)
+
+
+def test_linearize_command_prints_modes_and_writes_bode(tmp_path):
+    """`webline linearize`: the pole table (the EWL's slowest mode, the dancer trim loop),
+    the Bode PNG of the pairs asked for, and a clear error for an unknown signal."""
+    from pathlib import Path
+
+    from typer.testing import CliRunner
+
+    from webline.cli import app
+
+    examples = Path(__file__).resolve().parents[1] / "examples" / "ewl"
+    png = tmp_path / "bode.png"
+    runner = CliRunner()
+    done = runner.invoke(app, ["linearize", str(examples / "line.toml"), str(examples / "startup.toml"),
+                               "--at", "400 fpm", "--bode", "speed command lead 10:tension span 8", "-o", str(png)])
+    assert done.exit_code == 0, done.output
+    assert "24 states at 400 fpm" in done.output and "damping ratio" in done.output
+    assert png.stat().st_size > 10_000
+    bad = runner.invoke(app, ["linearize", str(examples / "startup.toml"), "--bode", "speed command lead 11:tension span 8"])
+    assert bad.exit_code == 1
+    assert "no input 'speed command lead 11'" in bad.output and "Traceback" not in bad.output

@@ -73,7 +73,7 @@ def advance(first, count, dt, y, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stu
     v0, a0 = profile_speed_accel(first * dt, knot_t, knot_v, gp[K.GP_ROUNDING])
     row = 0
     for n in range(first, last + 1):
-        save_every = count if n == first else last  # row 0 at the first step, row 1 at the last
+        save_every = 1 if n == first else last  # row 0 at the first step, row 1 at the last (0 < n < last between)
         status, element, row, v0, a0 = general_step(
             n, last, save_every, 0.0, dt, half, sixth, n * dt, v0, a0, row, y, stage, k1, k2, k3, k4,
             ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, slip_mode, ro, so,
