@@ -60,6 +60,34 @@ def ewl_fmu(tmp_path_factory):
     return line, scenario, path
 
 
+#: fmpy in a child process: pythonfmu's binary runs the FMU in the loading Python, and
+#: one instance per process is what works (a second instantiation fails in pythonfmu's
+#: module lookup, and the process aborts in its teardown at exit), so the child saves the
+#: result and leaves with os._exit (docs/fmu.md).
+_CHILD = """
+import os, pickle, sys
+import fmpy
+arguments = pickle.load(open(sys.argv[1], "rb"))
+run = fmpy.simulate_fmu(**arguments)
+pickle.dump({name: run[name] for name in run.dtype.names}, open(sys.argv[2], "wb"))
+sys.stdout.flush()
+os._exit(0)
+"""
+
+
+def run_fmu(tmp_path, **arguments) -> dict:
+    import pickle
+    import subprocess
+    import sys
+
+    request, answer = tmp_path / "request.pickle", tmp_path / "answer.pickle"
+    request.write_bytes(pickle.dumps(arguments))
+    done = subprocess.run([sys.executable, "-c", _CHILD, str(request), str(answer)], capture_output=True, text=True,
+                          timeout=1200)
+    assert done.returncode == 0, done.stderr[-3000:]
+    return pickle.loads(answer.read_bytes())
+
+
 OUTPUTS = ["span_1.tension", "span_8.tension", "idler_9.speed", "lead_10.speed", "dancer_4.angle"]
 COLUMNS = ["tension span 1 [N]", "tension span 8 [N]", "speed idler 9 [m/s]", "speed lead 10 [m/s]",
            "angle dancer 4 [rad]"]
@@ -71,42 +99,52 @@ def _simulated(line, scenario, monkeypatch):
     return table
 
 
-def test_ewl_startup_fmu_matches_simulate(ewl_fmu, monkeypatch):
+def test_ewl_startup_fmu_matches_simulate(ewl_fmu, monkeypatch, tmp_path):
     """fmpy steps the FMU at its communication step 0.01 s (100 engine steps) with the
     line speed from the scenario's profile: the FMU takes simulate's steps, so it
     matches simulate at every communication point to rounding (1e-9 of each output's
     range)."""
     line, scenario, path = ewl_fmu
     table = _simulated(line, scenario, monkeypatch)
-    run = fmpy.simulate_fmu(str(path), start_time=0.0, stop_time=scenario.duration, step_size=0.01,
-                            output=OUTPUTS, fmi_type="CoSimulation")
-    assert np.allclose(run["time"], table["time [s]"].to_numpy(), atol=1e-9)
+    run = run_fmu(tmp_path, filename=str(path), start_time=0.0, stop_time=scenario.duration, step_size=0.01,
+                  output_interval=0.01, output=OUTPUTS, fmi_type="CoSimulation")
+    np.testing.assert_allclose(run["time"], table["time [s]"].to_numpy(), rtol=0, atol=1e-9)
     for name, column in zip(OUTPUTS, COLUMNS):
         expected = table[column].to_numpy()
         span = np.ptp(expected) + 1e-12
+        print(f"follow_profile: {name}: largest difference {np.abs(run[name] - expected).max():.3g} (range {span:.3g})")
         assert np.abs(run[name] - expected).max() <= 1e-9 * span, name
 
 
-def test_ewl_fmu_following_a_line_speed_input_matches_to_the_hold_error(ewl_fmu, monkeypatch):
+def test_ewl_fmu_following_a_line_speed_input_matches_to_the_hold_error(ewl_fmu, monkeypatch, tmp_path):
     """With follow_profile false the line speed is fmpy's input, sampled at the
-    communication points and extrapolated linearly over each step (first-order hold):
-    exact on the ramp's straight part, off by at most jerk h^2 = 0.056 m/s^3 (0.01 s)^2
-    = 6e-6 m/s in speed inside its rounded corners. The speeds agree to 1e-5 m/s and
-    the tensions to 0.1 % of their range (measured: docs/fmu.md)."""
+    communication points and extrapolated linearly over each step from the last two
+    samples (first-order hold). On the ramp's straight part that is exact; inside its
+    rounded corners (jerk j = 0.1016 m/s^2 / 2 s = 0.0508 m/s^3) the speed is off by at
+    most j h^2 (5e-6 m/s at h = 0.01 s), and the acceleration that the speed loops'
+    inertia feed-forward sees lags by about h (off by j h): that torque error, first
+    order in h, dominates. So every output's largest difference from simulate halves
+    with h (ratio 1.6 to 2.4; measured 2.1 to 2.25, docs/fmu.md)."""
     line, scenario, path = ewl_fmu
     table = _simulated(line, scenario, monkeypatch)
-    times = np.arange(0.0, scenario.duration + 0.005, 0.01)
-    signal = np.array(list(zip(times, scenario.profile(times))), dtype=[("time", float), ("line_speed_command", float)])
-    run = fmpy.simulate_fmu(str(path), start_time=0.0, stop_time=scenario.duration, step_size=0.01,
-                            start_values={"follow_profile": False}, input=signal, output=OUTPUTS,
-                            fmi_type="CoSimulation")
-    for name, column in zip(OUTPUTS, COLUMNS):
-        expected = table[column].to_numpy()
-        difference = np.abs(run[name] - expected).max()
-        if "speed" in name:
-            assert difference < 1e-5, name
-        elif "tension" in name:
-            assert difference < 1e-3 * np.ptp(expected), name
+    output_errors = []
+    for h in (0.01, 0.005):
+        times = np.arange(0.0, scenario.duration + 0.5 * h, h)
+        signal = np.array(list(zip(times, scenario.profile(times))), dtype=[("time", float), ("line_speed_command", float)])
+        # fmpy's communication step in co-simulation is its output_interval
+        run = run_fmu(tmp_path, filename=str(path), start_time=0.0, stop_time=scenario.duration, step_size=h,
+                      output_interval=h, start_values={"follow_profile": False}, input=signal, output=OUTPUTS,
+                      fmi_type="CoSimulation")
+        every = int(round(0.01 / h))  # simulate's samples are 0.01 s apart
+        errors = {}
+        for name, column in zip(OUTPUTS, COLUMNS):
+            errors[name] = float(np.abs(run[name][::every] - table[column].to_numpy()).max())
+            print(f"line speed input, h = {h} s: {name}: largest difference {errors[name]:.3g} "
+                  f"(range {np.ptp(table[column].to_numpy()):.3g})")
+        output_errors.append([errors[name] for name in OUTPUTS])
+    ratios = np.array(output_errors[0]) / np.array(output_errors[1])
+    print("error ratios h = 0.01 s / 0.005 s:", dict(zip(OUTPUTS, np.round(ratios, 3))))
+    assert np.all((1.6 < ratios) & (ratios < 2.4)), ratios
 
 
 def test_fmu_declares_the_inputs_outputs_and_parameters(ewl_fmu):

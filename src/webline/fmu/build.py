@@ -7,6 +7,7 @@ import shutil
 import tempfile
 from pathlib import Path
 
+from ..errors import WeblineError
 from ..line import Line
 from ..scenario import Scenario
 
@@ -25,7 +26,10 @@ class {MODEL_CLASS}(LineSlave):
 def build_fmu(line: Line, scenario: Scenario, destination: str | Path) -> Path:
     """Write ``destination`` (a ``.fmu`` file): FMI 2.0 co-simulation of ``line`` run as
     ``scenario``. Running it needs a Python with webline installed (docs/fmu.md)."""
-    from pythonfmu import FmuBuilder  # the optional extra webline[tools]
+    try:
+        from pythonfmu import FmuBuilder  # the optional extra webline[tools]
+    except ImportError:
+        raise WeblineError("webline fmu needs pythonfmu: pip install 'webline[tools]'") from None
 
     from .slave import MODEL_FILE
 

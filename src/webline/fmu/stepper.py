@@ -167,7 +167,10 @@ class LineStepper:
         samples = self._speed_samples
         now = samples[-1]
         slope = (samples[-1] - samples[-2]) / length if len(samples) == 2 and self._started else 0.0
-        return np.array([start, start + length]), np.array([now, now + slope * length])
+        # knots a step beyond both ends: at a knot the profile's acceleration is that of
+        # the constant speed outside, and the step's first and last stages must see the slope
+        return (np.array([start - length, start + 2.0 * length]),
+                np.array([now - slope * length, now + 2.0 * slope * length]))
 
     # -- stepping -------------------------------------------------------------------------
     def advance(self, h: float) -> None:

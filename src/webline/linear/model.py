@@ -309,7 +309,10 @@ def linearize(line: Line, scenario: Scenario, at: float | None = None, *, step_s
     LinearModelError
         For a speed of 0 or when no steady state exists at that speed.
     """
-    import control  # python-control: the optional extra webline[tools]
+    try:
+        import control  # python-control: the optional extra webline[tools]
+    except ImportError:
+        raise LinearModelError("linearize needs python-control: pip install 'webline[tools]'") from None
 
     plant = _plant(line, scenario, at)
     point = _solve_steady(plant)
