@@ -158,3 +158,48 @@ def test_fmu_declares_the_inputs_outputs_and_parameters(ewl_fmu):
         assert causality[name] == "output", name
     for name in ("web.modulus", "span_8.length", "idler_9.inertia", "lead_10.control.kp", "scenario.exit_tension"):
         assert causality[name] == "parameter", name
+
+
+def test_fmu_parameters_and_a_torque_input_act_as_in_simulate(tmp_path):
+    """The FMU's parameters rebuild the line (idler inertia, span b's length) and its
+    disturbance-torque input adds a torque on the idler: stepped by fmpy with the torque
+    held from t = 0, the run equals simulate of the changed line with the same torque as
+    a TorqueDisturbance, to 1e-12 relative (the same engine steps). (An input changed at
+    a communication point acts from that step's first RK4 stage; a scheduled
+    disturbance starting at the same time already acts in the last stage of the step
+    before, a difference of order dt: docs/fmu.md.)"""
+    import dataclasses
+
+    line = idler_section(Bearing(coulomb=0.005, viscous=1e-5))
+    scenario = dataclasses.replace(idler_scenario(output_interval=0.01), disturbances=())
+    path = build_fmu(line, scenario, tmp_path / "idler.fmu")
+    signal = np.array([(0.0, 0.05), (0.5, 0.05)],
+                      dtype=[("time", float), ("idler.disturbance_torque", float)])
+    run = run_fmu(tmp_path, filename=str(path), start_time=0.0, stop_time=0.5, output_interval=0.01,
+                  start_values={"idler.inertia": 3e-3, "span_b.length": 1.2}, input=signal,
+                  output=["span_a.tension", "span_b.tension", "idler.speed"], fmi_type="CoSimulation")
+    changes = {"idler": {"inertia": 3e-3}, "span b": {"length": 1.2}}
+    changed_line = dataclasses.replace(line, elements=[
+        dataclasses.replace(e, **changes[e.name]) if e.name in changes else e for e in line.elements])
+    changed = dataclasses.replace(scenario, disturbances=[TorqueDisturbance(element="idler", torque=0.05, start=0.0)])
+    table = simulate(changed_line, changed).to_pandas()
+    for name, column in (("span_a.tension", "tension span a [N]"), ("span_b.tension", "tension span b [N]"),
+                         ("idler.speed", "speed idler [m/s]")):
+        np.testing.assert_allclose(run[name], table[column].to_numpy(), rtol=1e-12, atol=1e-12, err_msg=name)
+    unchanged = simulate(line, changed).to_pandas()["tension span b [N]"].to_numpy()
+    assert np.abs(unchanged - table["tension span b [N]"].to_numpy()).max() > 1e-3  # the parameters matter
+
+
+def test_fmu_command_writes_the_fmu(tmp_path):
+    from pathlib import Path
+
+    from typer.testing import CliRunner
+
+    from webline.cli import app
+
+    examples = Path(__file__).resolve().parents[1] / "examples" / "ewl"
+    done = CliRunner().invoke(app, ["fmu", str(examples / "line.toml"), str(examples / "startup.toml"),
+                                    "-o", str(tmp_path / "line.fmu")])
+    assert done.exit_code == 0, done.output
+    assert "FMI 2.0 co-simulation, 13 inputs, 29 outputs" in done.output
+    assert fmpy.read_model_description(str(tmp_path / "line.fmu")).coSimulation.modelIdentifier == "WeblineLine"
