@@ -26,8 +26,6 @@ Not covered: Whitworth and SFDR rollers (their sub-stepped engine,
 
 from __future__ import annotations
 
-import math
-
 import numba
 import numpy as np
 
@@ -214,8 +212,3 @@ class LineStepper:
     def dancer_angle(self, roller: int) -> float:
         return float(self.y[self.compiled.ri[roller, K.RI_GAMMA]])
 
-
-def whole_steps(h: float, dt: float) -> bool:
-    """Whether ``h`` is a whole number of steps ``dt`` (to 1e-9 relative)."""
-    count = round(h / dt)
-    return count >= 1 and math.isclose(count * dt, h, rel_tol=1e-9)

@@ -8,8 +8,6 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
-from typing import Callable
-
 from ..control import ConstantCurrent, DancerTrim, IdealSpeed, ShaftTorque, SpeedLoop, TorqueControl
 from ..elements import Span
 from ..line import Line
@@ -143,5 +141,3 @@ def outputs(line: Line, scenario: Scenario) -> list[Signal]:
               for i, roller in enumerate(line.rollers) if roller.cof is not None]
     return found
 
-
-Getter = Callable[[], float]
