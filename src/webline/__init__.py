@@ -48,6 +48,7 @@ _PUBLIC = {
     "Adaptive": "solvers", "RK4": "solvers",
     "ModelOptions": "scenario",
     "StepAccuracyWarning": "stability",
+    "linearize": "linear",  # webline.linear (docs/linear-models.md)
 }
 
 __all__ = sorted(_PUBLIC)

@@ -32,6 +32,11 @@ from .audit import audit_command  # noqa: E402  audit
 from .measurements import cof, spindown  # noqa: E402  spindown, cof
 from .sweep import sweep_command, sweep_plot_command  # noqa: E402  sweep, sweep-plot
 from .experiments import calibrate_command, parasitic_command  # noqa: E402  experiment parasitic, calibrate
+from .linear import register as _register_linearize  # noqa: E402  linearize (webline.linear)
+from .fmu import register as _register_fmu  # noqa: E402  fmu (webline.fmu)
+
+_register_linearize(app)
+_register_fmu(app)
 
 
 def main() -> None:  # pragma: no cover - console entry point alias
