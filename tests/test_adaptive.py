@@ -14,6 +14,7 @@ from webline import (
     TorqueDisturbance, simulate, simulate_adaptive,
 )
 from webline import adaptive as adaptive_module
+from webline import adaptive_switching
 from webline.adaptive import discontinuity_times
 from webline.compile import compile_line
 from webline.kernel import layout as K
@@ -388,7 +389,7 @@ def test_switching_function_that_re_triggers_stops_the_run_naming_it(monkeypatch
     breakaway torque, its function |torque| - 0 fires again and again without a switch,
     each time a quarter tolerance later. The guard stops the run after 20 such events
     with a SimulationError naming the roller and the function, and the partial result."""
-    monkeypatch.setattr(adaptive_module, "update_friction_modes", held_at_zero_breakaway)
+    monkeypatch.setattr(adaptive_switching, "update_friction_modes", held_at_zero_breakaway)
     sc = Scenario(profile=START_UP, duration=0.05, control=ideal_control(), initial_tension=T0,
                   output_interval=1e-3, slip_model="stick_slip")
     with pytest.raises(SimulationError, match="time no longer advances") as failure:

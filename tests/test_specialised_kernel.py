@@ -230,3 +230,29 @@ def test_batched_sweep_with_the_generated_kernel_is_bit_identical(monkeypatch):
         for a, b, c in zip(general[:2], specialised[:2], single[:2]):
             assert np.array_equal(a, b, equal_nan=True) and np.array_equal(b, c, equal_nan=True)
         assert np.array_equal(general[2], specialised[2])
+
+
+def test_the_generator_refuses_what_it_does_not_write():
+    """A kind, controller, slip model or load code the generator has no equations for
+    (one added to the layout later), or a roller column it does not know in use, makes
+    the line run the general kernel: it must never run as the nearest generated branch.
+    Checked by giving the EWL line's arrays one code past every known one."""
+    from webline.kernel import layout as K
+    from webline.kernel import specialise as S
+
+    c = compile_line(ewl_line(), ewl_startup_scenario())
+    ri, si, gp, n_y = c.ri, c.si, c.gp, c.y0.shape[0]
+    di = np.array([[1, K.LOAD_TORQUE]], dtype=np.int64)
+    assert specialisable(ri, si, gp, di, n_y)
+    for column, known in ((K.RI_KIND, S.GENERATED_KINDS), (K.RI_CONTROL, S.GENERATED_CONTROLS),
+                          (K.RI_SLIP_MODEL, S.GENERATED_SLIP_MODELS)):
+        unknown = ri.copy()
+        unknown[1, column] = max(known) + 1
+        assert not specialisable(unknown, si, gp, di, n_y), column
+    new_load = di.copy()
+    new_load[0, K.DI_KIND] = max(S.GENERATED_LOADS) + 1
+    assert not specialisable(ri, si, gp, new_load, n_y)
+    new_column = np.hstack([ri, np.zeros((ri.shape[0], 1), dtype=ri.dtype)])
+    assert specialisable(new_column, si, gp, di, n_y)  # a new column at its absent value: nothing changes
+    new_column[1, -1] = 1
+    assert not specialisable(new_column, si, gp, di, n_y)

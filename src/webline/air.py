@@ -36,6 +36,10 @@ from __future__ import annotations
 
 import numpy as np
 
+# film height, in roughnesses, where traction is gone: the kernel's constant (it reads it
+# too, and kernel/ imports nothing above it)
+from .kernel.contact import TRACTION_LOST_AT
+
 #: Viscosity of dry air at 20 degC and 1 atm [Pa s]. Sutherland's law with
 #: mu_0 = 1.716e-5 Pa s at T_0 = 273.15 K and S = 110.4 K (White, *Viscous Fluid Flow*,
 #: 3rd ed., 2006, eq. 1-36 and Table 1-2) gives 1.813e-5 Pa s at 293.15 K; physics-notes 7
@@ -45,9 +49,6 @@ AIR_VISCOSITY = 1.81e-5
 #: The foil-bearing constant of the uniform-gap film height (Knox & Sweeney 1971).
 FOIL_BEARING_CONSTANT = 0.643
 
-#: Film height, in multiples of the combined roughness, at which traction is gone
-#: (the OSU rule: full traction up to 1 sigma, none from 3 sigma).
-TRACTION_LOST_AT = 3.0
 
 
 def mean_surface_speed(web_speed, roller_speed=None):

@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from .kernel import layout as K
+from .kernel.load_window import in_window, window_level
 from .units import FPM
 
 
@@ -24,8 +25,7 @@ def applied_torque(compiled, roller: int, time: np.ndarray) -> np.ndarray:
         if compiled.di[d, K.DI_ROLLER] != roller or compiled.di[d, K.DI_KIND] != K.LOAD_TORQUE:
             continue
         torque, start, end, rate = (compiled.df[d, c] for c in (K.DF_TORQUE, K.DF_START, K.DF_END, K.DF_RATE))
-        inside = (start <= time) & (time < end)
-        total += np.where(inside, torque + rate * (time - start), 0.0)
+        total += np.where(in_window(time, start, end), window_level(time, start, torque, rate), 0.0)
     return total
 
 

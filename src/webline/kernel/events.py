@@ -1,6 +1,6 @@
 """Compiled switching functions for the event-located adaptive integrator.
 
-Every mode switch the fixed-step kernel decides per step (``integrate.py``:
+Every mode switch the fixed-step kernel decides per step (``switching.py``:
 ``update_stick_slip_modes``, ``update_friction_modes``, ``stop_at_zero_crossing``)
 is written here as a scalar function of ``(t, y)`` that is negative while the
 current mode holds and reaches zero where the switch happens. Roller ``i`` owns
@@ -24,7 +24,7 @@ from __future__ import annotations
 import numba
 
 from .friction import breakaway_torque
-from .integrate import check_state, span_tensions_around
+from .outputs import check_state, span_tensions_around
 from .layout import (
     CTRL_IDEAL, RI_CONTROL, RI_HAS_COULOMB, RI_OMEGA, RI_SLIP_MODEL, RO_SPEED, RO_TORQUE,
     RO_WEB_SPEED, SLIP_DWIVEDULA_PAGILLA, SLIP_STICK_SLIP,

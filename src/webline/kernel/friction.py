@@ -17,6 +17,7 @@ import math
 
 import numba
 
+from . import load_window
 from .layout import (
     DF_END, DF_RATE, DF_START, DF_TORQUE, DI_KIND, DI_ROLLER, LOAD_FRICTION_BRAKE, LOAD_TORQUE,
     RI_BAND_BRAKE, RI_FRICTION_BRAKE, RO_BAND_WEIGHT, RO_BRAKE_TORQUE,
@@ -24,17 +25,22 @@ from .layout import (
 )
 
 
+in_window = numba.njit(cache=True, error_model="numpy")(load_window.in_window)
+window_level = numba.njit(cache=True, error_model="numpy")(load_window.window_level)
+
+
 @numba.njit(cache=True, error_model="numpy", inline="always")
 def scheduled_loads(i, t, di, df):
     """Roller i's scheduled loads at time t: (applied torque [N m], friction-brake
     torque level [N m], band-brake weight [N]), each the sum of its rows that hold at t,
-    a row contributing ``torque + rate (t - start)`` inside ``[start, end)``."""
+    a row contributing ``torque + rate (t - start)`` inside ``[start, end)``
+    (:mod:`webline.kernel.load_window`)."""
     applied = 0.0
     brake_torque = 0.0
     band_weight = 0.0
     for d in range(di.shape[0]):
-        if di[d, DI_ROLLER] == i and df[d, DF_START] <= t < df[d, DF_END]:
-            level = df[d, DF_TORQUE] + df[d, DF_RATE] * (t - df[d, DF_START])
+        if di[d, DI_ROLLER] == i and in_window(t, df[d, DF_START], df[d, DF_END]):
+            level = window_level(t, df[d, DF_START], df[d, DF_TORQUE], df[d, DF_RATE])
             kind = di[d, DI_KIND]
             if kind == LOAD_TORQUE:
                 applied += level
@@ -45,48 +51,76 @@ def scheduled_loads(i, t, di, df):
     return applied, brake_torque, band_weight
 
 
-@numba.njit(cache=True, error_model="numpy", inline="always")
-def band_brake_drag(i, sense, weight, rp):
+@numba.njit(cache=True, error_model="numpy")
+def band_drag(capstan, sense, weight):
     """Drag force of the cloth at the roller surface [N] for rotation (or a driving
     torque) of sign ``sense`` under hanging weight ``weight``: W (e^{mu_c theta_c} - 1)
     forward, where the meter side is tight, W (1 - e^{-mu_c theta_c}) backward, where
-    the weight is (capstan)."""
-    capstan = rp[i, RP_BRAKE_CAPSTAN]
+    the weight is (capstan; ``capstan`` = e^{mu_c theta_c})."""
     if sense > 0.0:
         return weight * (capstan - 1.0)
     return weight * (1.0 - 1.0 / capstan)
 
 
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def band_brake_drag(i, sense, weight, rp):
+    """:func:`band_drag` of roller i's band brake."""
+    return band_drag(rp[i, RP_BRAKE_CAPSTAN], sense, weight)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def bearing_friction(coulomb, static, stribeck_speed, omega):
+    """Magnitude of the bearing's friction torque at ``omega`` [N m]: Coulomb, or the
+    Stribeck curve M_c + (M_s - M_c) exp(-(omega / omega_s)^2) (physics-notes 5)."""
+    torque = coulomb
+    if stribeck_speed > 0.0:
+        x = omega / stribeck_speed
+        torque += (static - coulomb) * math.exp(-x * x)
+    return torque
+
+
 @numba.njit(cache=True, error_model="numpy")
 def running_friction(i, omega, sense, brake_torque, band_weight, ri, rp):
     """Magnitude of the friction torque opposing a roller turning at ``omega`` in
-    direction ``sense`` [N m]: Coulomb, or the Stribeck curve
-    M_c + (M_s - M_c) exp(-(omega / omega_s)^2), plus the friction brake's torque level
-    and the band brake's drag times R (levels at the evaluation time)."""
-    torque = rp[i, RP_COULOMB]
-    stribeck = rp[i, RP_STRIBECK_SPEED]
-    if stribeck > 0.0:
-        x = omega / stribeck
-        torque += (rp[i, RP_STATIC] - rp[i, RP_COULOMB]) * math.exp(-x * x)
+    direction ``sense`` [N m]: the bearing's (:func:`bearing_friction`), plus the
+    friction brake's torque level and the band brake's drag times R (levels at the
+    evaluation time)."""
+    torque = bearing_friction(rp[i, RP_COULOMB], rp[i, RP_STATIC], rp[i, RP_STRIBECK_SPEED], omega)
     if ri[i, RI_FRICTION_BRAKE] != 0:
         torque += brake_torque
     if ri[i, RI_BAND_BRAKE] != 0:
-        torque += rp[i, RP_RADIUS] * band_brake_drag(i, sense, band_weight, rp)
+        torque += rp[i, RP_RADIUS] * band_drag(rp[i, RP_BRAKE_CAPSTAN], sense, band_weight)
     return torque
+
+
+@numba.njit(cache=True, error_model="numpy")
+def breakaway(driving_torque, static, friction_brake, brake_torque, band_brake, band_weight, radius, capstan):
+    """Largest driving torque a stopped roller resists [N m]: the bearing's static
+    torque, plus the friction brake's current torque (``friction_brake`` != 0), plus
+    what the cloth of a band brake (``band_brake`` != 0) can hold against a torque of
+    that sign."""
+    torque = static
+    if friction_brake != 0:
+        torque += brake_torque
+    if band_brake != 0:
+        sense = 1.0 if driving_torque > 0.0 else -1.0
+        torque += radius * band_drag(capstan, sense, band_weight)
+    return torque
+
+
+@numba.njit(cache=True, error_model="numpy")
+def has_dry_friction(static, friction_brake, brake_torque, band_brake, band_weight, radius, capstan):
+    """Whether a roller has dry (Coulomb-type) friction now: a breakaway torque in
+    either sense (see :func:`dry_friction_acts`)."""
+    return (breakaway(1.0, static, friction_brake, brake_torque, band_brake, band_weight, radius, capstan) > 0.0
+            or breakaway(-1.0, static, friction_brake, brake_torque, band_brake, band_weight, radius, capstan) > 0.0)
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
 def breakaway_from(i, driving_torque, brake_torque, band_weight, ri, rp):
-    """Largest driving torque a stopped roller resists [N m]: the bearing's static
-    torque, plus the friction brake's current torque, plus what the cloth can hold
-    against a torque of that sign."""
-    torque = rp[i, RP_STATIC]
-    if ri[i, RI_FRICTION_BRAKE] != 0:
-        torque += brake_torque
-    if ri[i, RI_BAND_BRAKE] != 0:
-        sense = 1.0 if driving_torque > 0.0 else -1.0
-        torque += rp[i, RP_RADIUS] * band_brake_drag(i, sense, band_weight, rp)
-    return torque
+    """:func:`breakaway` of roller i at the given brake levels."""
+    return breakaway(driving_torque, rp[i, RP_STATIC], ri[i, RI_FRICTION_BRAKE], brake_torque,
+                     ri[i, RI_BAND_BRAKE], band_weight, rp[i, RP_RADIUS], rp[i, RP_BRAKE_CAPSTAN])
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
@@ -112,9 +146,9 @@ def dry_friction_acts(i, ri, rp, ro):
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
 def dry_friction_from(i, brake_torque, band_weight, ri, rp):
-    """:func:`dry_friction_acts` at the given brake levels (the generated kernel's scalars)."""
-    return (breakaway_from(i, 1.0, brake_torque, band_weight, ri, rp) > 0.0
-            or breakaway_from(i, -1.0, brake_torque, band_weight, ri, rp) > 0.0)
+    """:func:`dry_friction_acts` at the given brake levels."""
+    return has_dry_friction(rp[i, RP_STATIC], ri[i, RI_FRICTION_BRAKE], brake_torque, ri[i, RI_BAND_BRAKE],
+                            band_weight, rp[i, RP_RADIUS], rp[i, RP_BRAKE_CAPSTAN])
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")

@@ -33,37 +33,20 @@ from .layout import (
     SLIP_DWIVEDULA_PAGILLA, SLIP_REGULARIZED, SI_DANCER_DOWN, SI_DANCER_UP, SI_TENSION, SO_LENGTH, SO_LENGTH_RATE, SO_STRAIN,
     SP_EA, SP_INV_EA, SP_INV_LENGTH, SP_LENGTH,
 )
+from .equations.controls import (
+    constant_current, feedforward_current, held_tension_current, speed_loop_current, trimmed_reference,
+)
+from .equations.dancer import arm_acceleration
+from .equations.roller import (
+    angular_acceleration, inverse_inertia, radius_rate, set_speed_acceleration, shaft_torque,
+)
+from .equations.span import dancer_lengthening, span_strain, tension_rate, tension_rate_moving, upwind_flux
 from .profile import profile_speed_accel
 from .friction import running_friction, scheduled_loads
 from .slip import (
     dwivedula_pagilla_web_speed, flux_held_by_capstan, sliding_friction_force, solve_slip_fluxes,
     strains_beside,
 )
-
-
-@numba.njit(cache=True, error_model="numpy", inline="always")
-def roller_inverse_inertia(i, radius, rp):
-    """1 / J(R), J(R) = J_const + (pi/2) rho w (R^4 - R_core^4) (physics-notes 2)."""
-    coef = rp[i, RP_WOUND_COEF]
-    if coef == 0.0:
-        return rp[i, RP_INV_INERTIA]
-    core = rp[i, RP_CORE_RADIUS]
-    r2 = radius * radius
-    c2 = core * core
-    return 1.0 / (rp[i, RP_INERTIA] + coef * (r2 * r2 - c2 * c2))
-
-
-@numba.njit(cache=True, error_model="numpy", inline="always")
-def speed_loop_current(i, error, integral, feedforward, rp):
-    """PI current command with saturation; returns (current, integrate?)."""
-    command = rp[i, RP_KP] * error + integral + feedforward
-    limit = rp[i, RP_CURRENT_LIMIT]
-    if command > limit:
-        # conditional integration (anti-windup): only errors that unwind it count
-        return limit, error < 0.0
-    if command < -limit:
-        return -limit, error > 0.0
-    return command, True
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -132,7 +115,10 @@ def slipping_friction_force(i, t_in, t_out, y, dy, ri, rp, ro, slip_mode):
     return friction_force
 
 
-@numba.njit(cache=True, error_model="numpy", inline="always")
+# Not inlined (numba's inline="always" would re-type and re-compile the whole right-hand
+# side at each of its call sites: five in the general step alone); a call per stage costs
+# little beside the right-hand side itself.
+@numba.njit(cache=True, error_model="numpy")
 def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so):
     """Evaluate dy/dt at (t, y) given the line speed and acceleration at t.
 
@@ -167,17 +153,17 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
     # Span strains, lengths and length rates: a dancer lengthens both its spans by
     # arm * sin(gamma) (paper {9}, {10}; physics-notes 2 for the cos(gamma) in the rate).
     for k in range(n_s):
-        so[k, SO_STRAIN] = y[si[k, SI_TENSION]] * sp[k, SP_INV_EA]
+        so[k, SO_STRAIN] = span_strain(y[si[k, SI_TENSION]], sp[k, SP_INV_EA])
         length = sp[k, SP_LENGTH]
         rate = 0.0
         up = si[k, SI_DANCER_UP]
         if up >= 0:
-            length += rp[up, RP_ARM_OUT] * ro[up, RO_SIN_GAMMA]
-            rate += rp[up, RP_ARM_OUT] * ro[up, RO_COS_GAMMA] * y[ri[up, RI_GAMMA_RATE]]
+            length, rate = dancer_lengthening(length, rate, rp[up, RP_ARM_OUT], ro[up, RO_SIN_GAMMA],
+                                              ro[up, RO_COS_GAMMA], y[ri[up, RI_GAMMA_RATE]])
         down = si[k, SI_DANCER_DOWN]
         if down >= 0:
-            length += rp[down, RP_ARM_IN] * ro[down, RO_SIN_GAMMA]
-            rate += rp[down, RP_ARM_IN] * ro[down, RO_COS_GAMMA] * y[ri[down, RI_GAMMA_RATE]]
+            length, rate = dancer_lengthening(length, rate, rp[down, RP_ARM_IN], ro[down, RO_SIN_GAMMA],
+                                              ro[down, RO_COS_GAMMA], y[ri[down, RI_GAMMA_RATE]])
         so[k, SO_LENGTH] = length
         so[k, SO_LENGTH_RATE] = rate
 
@@ -198,8 +184,7 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
     for i in range(n_r):
         speed = ro[i, RO_SPEED]
         strain_down = so[i, SO_STRAIN] if i < n_s else strain_exit
-        strain_from = strain_up if speed >= 0.0 else strain_down
-        ro[i, RO_FLUX] = speed * (1.0 - strain_from)
+        ro[i, RO_FLUX] = upwind_flux(speed, strain_up, strain_down)
         ro[i, RO_WEB_SPEED] = speed
         ro[i, RO_WEB_SPEED_OUT] = speed
         strain_up = strain_down
@@ -209,12 +194,12 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
 
     # Span tensions, paper {5} / {9} / {10} in flux form (physics-notes 7).
     for k in range(n_s):
-        strain = so[k, SO_STRAIN]
-        net = ro[k + 1, RO_FLUX] - ro[k, RO_FLUX] + (1.0 - strain) * so[k, SO_LENGTH_RATE]
         if si[k, SI_DANCER_UP] >= 0 or si[k, SI_DANCER_DOWN] >= 0:
-            dy[si[k, SI_TENSION]] = sp[k, SP_EA] * net / so[k, SO_LENGTH]
+            dy[si[k, SI_TENSION]] = tension_rate_moving(sp[k, SP_EA], ro[k, RO_FLUX], ro[k + 1, RO_FLUX],
+                                                        so[k, SO_STRAIN], so[k, SO_LENGTH_RATE], so[k, SO_LENGTH])
         else:
-            dy[si[k, SI_TENSION]] = sp[k, SP_EA] * net * sp[k, SP_INV_LENGTH]
+            dy[si[k, SI_TENSION]] = tension_rate(sp[k, SP_EA], ro[k, RO_FLUX], ro[k + 1, RO_FLUX],
+                                                 so[k, SO_STRAIN], so[k, SO_LENGTH_RATE], sp[k, SP_INV_LENGTH])
     dy[int(gp[GP_INFLOW])] = ro[0, RO_FLUX]
     dy[int(gp[GP_OUTFLOW])] = ro[n_r - 1, RO_FLUX]
 
@@ -241,7 +226,7 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
         friction_force = t_out - t_in
         if any_slip and (slip_mode[i] != 0 or ri[i, RI_WEB_SPEED] >= 0):
             friction_force = slipping_friction_force(i, t_in, t_out, y, dy, ri, rp, ro, slip_mode)
-        torque = radius * friction_force - rp[i, RP_VISCOUS] * omega
+        torque = shaft_torque(radius, friction_force, rp[i, RP_VISCOUS], omega)
         # Scheduled loads at t: applied torques (disturbances) add to the torque; the
         # brakes' levels set their Coulomb friction (running_friction, and the stiction
         # decision, which reads them from ro).
@@ -259,10 +244,11 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
                 if direction[i] != 0.0:  # only rollers with Coulomb-type friction get a direction
                     torque -= running_friction(
                         i, omega, direction[i], brake_torque, band_weight, ri, rp) * direction[i]
-                dy[k_omega] = torque * rp[i, RP_INV_INERTIA]
+                dy[k_omega] = angular_acceleration(torque, rp[i, RP_INV_INERTIA])
         else:
             speed = ro[i, RO_SPEED]
-            inverse_inertia = roller_inverse_inertia(i, radius, rp)
+            inv_inertia = inverse_inertia(radius, rp[i, RP_WOUND_COEF], rp[i, RP_INV_INERTIA], rp[i, RP_INERTIA],
+                                          rp[i, RP_CORE_RADIUS])
             current = 0.0
             reference = 0.0
             if control == CTRL_SPEED_PI or control == CTRL_DANCER_TRIM:
@@ -271,28 +257,27 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
                     dancer = ri[i, RI_TRIM_DANCER]
                     angle_error = rp[i, RP_TRIM_SETPOINT] - y[ri[dancer, RI_GAMMA]]
                     k_trim = ri[i, RI_TRIM_INT]
-                    reference += rp[i, RP_TRIM_KP] * angle_error + y[k_trim]
+                    reference = trimmed_reference(reference, rp[i, RP_TRIM_KP], angle_error, y[k_trim])
                     dy[k_trim] = rp[i, RP_TRIM_KI] * angle_error
                 error = reference - speed
                 feedforward = 0.0
                 if rp[i, RP_FEEDFORWARD] != 0.0:
                     # current that gives the roller the profile's angular acceleration
-                    accel_ref = rp[i, RP_SPEED_RATIO] * a_line
-                    feedforward = accel_ref / (radius * inverse_inertia) * rp[i, RP_INV_TORQUE_PER_AMP]
+                    feedforward = feedforward_current(rp[i, RP_SPEED_RATIO], a_line, radius, inv_inertia,
+                                                      rp[i, RP_INV_TORQUE_PER_AMP])
                 k_int = ri[i, RI_SPEED_INT]
-                current, integrate = speed_loop_current(i, error, y[k_int], feedforward, rp)
+                current, integrate = speed_loop_current(rp[i, RP_KP], rp[i, RP_CURRENT_LIMIT], error, y[k_int],
+                                                        feedforward)
                 if integrate:
                     dy[k_int] = rp[i, RP_KI] * error
             elif control == CTRL_TORQUE:
                 # Open-loop torque holding a tension: braking at the unwind, pulling at the rewind.
                 sense = -1.0 if kind == KIND_UNWIND else 1.0
-                current = sense * rp[i, RP_HOLD_TENSION] * radius * rp[i, RP_INV_TORQUE_PER_AMP]
-                limit = rp[i, RP_CURRENT_LIMIT]
-                current = min(max(current, -limit), limit)
+                current = held_tension_current(sense, rp[i, RP_HOLD_TENSION], radius, rp[i, RP_INV_TORQUE_PER_AMP],
+                                               rp[i, RP_CURRENT_LIMIT])
             elif control == CTRL_CURRENT:
                 # Open-loop current, saturated at the drive's limit: shaft torque K_m u / GR.
-                limit = rp[i, RP_CURRENT_LIMIT]
-                current = min(max(rp[i, RP_HOLD_TENSION], -limit), limit)
+                current = constant_current(rp[i, RP_HOLD_TENSION], rp[i, RP_CURRENT_LIMIT])
             torque += rp[i, RP_TORQUE_PER_AMP] * current
             if control == CTRL_SHAFT_TORQUE:
                 # Open-loop torque given at the shaft: no motor constant involved; the
@@ -303,32 +288,28 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
             ro[i, RO_SPEED_REF] = reference
             ro[i, RO_TORQUE] = torque
             if control == CTRL_IDEAL:
-                dy[k_omega] = rp[i, RP_SPEED_RATIO] * a_line / radius
+                dy[k_omega] = set_speed_acceleration(rp[i, RP_SPEED_RATIO], a_line, radius)
             elif stuck[i] == 0:
                 if direction[i] != 0.0:
                     torque -= running_friction(
                         i, omega, direction[i], brake_torque, band_weight, ri, rp) * direction[i]
-                dy[k_omega] = torque * inverse_inertia
+                dy[k_omega] = angular_acceleration(torque, inv_inertia)
 
             k_radius = ri[i, RI_RADIUS]
             if k_radius >= 0:
                 # One web thickness per turn: dR/dt = -/+ h v / (2 pi R) (physics-notes 2).
                 sense = -1.0 if kind == KIND_UNWIND else 1.0
-                dy[k_radius] = sense * rp[i, RP_RADIUS_RATE] * omega
+                dy[k_radius] = radius_rate(sense, rp[i, RP_RADIUS_RATE], omega)
 
         if kind == KIND_DANCER:
             gamma = y[ri[i, RI_GAMMA]]
             gamma_rate = y[ri[i, RI_GAMMA_RATE]]
             # Paper {8}, with each tension's moment arm equal to dL/dgamma (physics-notes 2).
-            arm_torque = (
-                -rp[i, RP_PIVOT_DAMPING] * gamma_rate
-                - rp[i, RP_SPRING] * gamma
-                + rp[i, RP_LOADING]
-                - (t_in * rp[i, RP_ARM_IN] + t_out * rp[i, RP_ARM_OUT]) * ro[i, RO_COS_GAMMA]
-                + rp[i, RP_GRAVITY] * ro[i, RO_SIN_GAMMA]
-            )
             dy[ri[i, RI_GAMMA]] = gamma_rate
-            dy[ri[i, RI_GAMMA_RATE]] = arm_torque / rp[i, RP_ARM_INERTIA]
+            dy[ri[i, RI_GAMMA_RATE]] = arm_acceleration(
+                gamma, gamma_rate, t_in, t_out, ro[i, RO_SIN_GAMMA], ro[i, RO_COS_GAMMA], rp[i, RP_PIVOT_DAMPING],
+                rp[i, RP_SPRING], rp[i, RP_LOADING], rp[i, RP_ARM_IN], rp[i, RP_ARM_OUT], rp[i, RP_GRAVITY],
+                rp[i, RP_ARM_INERTIA])
 
 
 @numba.njit(cache=True, error_model="numpy")

@@ -20,7 +20,7 @@ import math
 
 import numba
 
-from ..air import TRACTION_LOST_AT  # film height, in roughnesses, where traction is gone
+from .contact import TRACTION_LOST_AT  # film height, in roughnesses, where traction is gone
 from .layout import (
     GP_EXIT_STRAIN, GP_WOUND_STRAIN, KIND_REWIND, RI_KIND,
     RO_CAPSTAN_NOW_KINETIC, RO_CAPSTAN_NOW_STATIC, RO_FILM, RO_FLUX, RO_MU_EFF, RO_SPEED,

@@ -13,11 +13,14 @@ parameter values are read from the arrays once, before the time loop. The step l
 then touches no arrays at all except at save points: its speed no longer depends on
 placement, and it does less work.
 
-Bit-identical to the general kernel: every floating-point expression below is the
-general kernel's (:mod:`webline.kernel.rhs`, :mod:`webline.kernel.integrate`) with
-the same operands in the same order; only indexing is resolved at generation time.
-Save points, failures and the per-roller outputs are computed by the general code
-itself (:func:`webline.kernel.integrate.refresh_outputs`), on the same state.
+Bit-identical to the general kernel by construction: every equation is a call to the
+same scalar function the general kernel calls (:mod:`webline.kernel.equations`,
+:mod:`webline.kernel.friction`; emitted by :mod:`webline.kernel.generate_rhs`), on the
+scalar locals instead of values read from arrays; only indexing is resolved at
+generation time, and what remains written here is the RK4 update and the order of the
+calls, the general step's. Anything the generator has no equations for is refused by
+:func:`specialisable` (``GENERATED_*``), so it runs the general kernel. Save points, failures and the per-roller outputs are computed by the general code
+itself (:func:`webline.kernel.outputs.refresh_outputs`), on the same state.
 
 Scope: lines whose rollers adhere or use the ``stick_slip`` / ``dwivedula_pagilla``
 models with constant capstan limits (no air film, no slip-speed dependent COF);
@@ -48,59 +51,61 @@ from pathlib import Path
 import numpy as np
 
 from . import layout as K
+from .generate_rhs import Source, coulomb_rollers, emit_rhs, tensions_around
 
 #: Bump when the generator's output changes in a way the source hash would not show.
-GENERATOR_VERSION = 8
+GENERATOR_VERSION = 10
+
+#: Runs this long (or longer) use the generated kernel by default: at about 0.5 us
+#: saved per step, 100,000 steps are worth a compilation that is then cached.
+SPECIALISE_FROM_STEPS = 100_000
 
 _loaded: dict[str, object] = {}
 
 
-def _names(prefix: str) -> dict[int, str]:
-    return {getattr(K, n): n[len(prefix):] for n in dir(K) if n.startswith(prefix) and not n.startswith("N_")}
+#: What the generator writes equations for (:mod:`webline.kernel.generate_rhs`). Any other
+#: code (a kind, controller, slip model or load added to the layout later) is refused by
+#: :func:`specialisable` until the generator learns it: it would otherwise run as the
+#: nearest branch the generator has, silently.
+GENERATED_KINDS = frozenset({K.KIND_UNWIND, K.KIND_IDLER, K.KIND_DANCER, K.KIND_DRIVEN, K.KIND_REWIND})
+GENERATED_CONTROLS = frozenset({K.CTRL_NONE, K.CTRL_SPEED_PI, K.CTRL_IDEAL, K.CTRL_DANCER_TRIM, K.CTRL_TORQUE,
+                                K.CTRL_CURRENT, K.CTRL_SHAFT_TORQUE})
+GENERATED_SLIP_MODELS = frozenset({K.SLIP_NONE, K.SLIP_STICK_SLIP, K.SLIP_DWIVEDULA_PAGILLA})
+GENERATED_LOADS = frozenset({K.LOAD_TORQUE, K.LOAD_FRICTION_BRAKE, K.LOAD_BAND_WEIGHT})
+#: Roller columns the generator reads (or whose non-default values it refuses below).
+GENERATED_RI_COLUMNS = frozenset({
+    K.RI_KIND, K.RI_CONTROL, K.RI_OMEGA, K.RI_RADIUS, K.RI_SPEED_INT, K.RI_TRIM_INT, K.RI_GAMMA, K.RI_GAMMA_RATE,
+    K.RI_TRIM_DANCER, K.RI_HAS_COULOMB, K.RI_SLIP_MODEL, K.RI_SLIDE, K.RI_ENERGY, K.RI_SFDR_TORQUE, K.RI_WEB_SPEED,
+    K.RI_BAND_BRAKE, K.RI_VARIABLE_COF, K.RI_FRICTION_BRAKE,
+})
+GENERATED_SI_COLUMNS = frozenset({K.SI_TENSION, K.SI_DANCER_UP, K.SI_DANCER_DOWN})
 
 
-_RP = _names("RP_")
-_SP = _names("SP_")
-_GP = _names("GP_")
+def _only(values, allowed) -> bool:
+    return all(int(v) in allowed for v in np.asarray(values).ravel())
 
 
-class _Source:
-    """Lines of generated Python with indentation, and the parameters they read."""
-
-    def __init__(self):
-        self.lines: list[str] = []
-        self.params: dict[str, str] = {}  # local name -> array expression
-
-    def emit(self, indent: int, text: str):
-        self.lines.append("    " * indent + text)
-
-    def rp(self, i: int, col: int) -> str:
-        name = f"r{i}_{_RP[col].lower()}"
-        self.params[name] = f"rp[{i}, {col}]"
-        return name
-
-    def sp(self, k: int, col: int) -> str:
-        name = f"s{k}_{_SP[col].lower()}"
-        self.params[name] = f"sp[{k}, {col}]"
-        return name
-
-    def gp(self, col: int) -> str:
-        name = f"g_{_GP[col].lower()}"
-        self.params[name] = f"gp[{col}]"
-        return name
+def _unknown_columns_unused(table, known) -> bool:
+    """Columns the generator does not know hold only their 'absent' values (-1 or 0)."""
+    unknown = [c for c in range(table.shape[1]) if c not in known]
+    return not unknown or not np.any((table[:, unknown] != 0) & (table[:, unknown] != -1))
 
 
 def specialisable(ri, si, gp, di, n_y) -> bool:
     """True if the generated kernel covers this line: spans between consecutive
-    rollers, every state written by one equation, and slip models (if any) only
+    rollers, kinds, controllers and loads the generator writes (``GENERATED_*``), no
+    roller or span column it does not know in use, and slip models (if any) only
     ``stick_slip`` and ``dwivedula_pagilla`` with constant capstan limits (no air film,
     no slip-speed dependent COF). Whitworth, SFDR and regularized rollers keep the
-    general kernel."""
+    general kernel, as does anything new until the generator learns it."""
+    ri, si, di = np.asarray(ri), np.asarray(si), np.asarray(di)
     n_r, n_s = ri.shape[0], si.shape[0]
     if n_r < 2 or n_s != n_r - 1:
         return False
-    models = ri[:, K.RI_SLIP_MODEL]
-    if np.any((models != K.SLIP_NONE) & (models != K.SLIP_STICK_SLIP) & (models != K.SLIP_DWIVEDULA_PAGILLA)):
+    if not (_only(ri[:, K.RI_KIND], GENERATED_KINDS) and _only(ri[:, K.RI_CONTROL], GENERATED_CONTROLS)
+            and _only(ri[:, K.RI_SLIP_MODEL], GENERATED_SLIP_MODELS) and _only(di[:, K.DI_KIND], GENERATED_LOADS)):
+        return False
+    if not (_unknown_columns_unused(ri, GENERATED_RI_COLUMNS) and _unknown_columns_unused(si, GENERATED_SI_COLUMNS)):
         return False
     if np.any(ri[:, K.RI_WEB_SPEED] >= 0) or np.any(ri[:, K.RI_VARIABLE_COF] != 0):
         return False
@@ -116,231 +121,10 @@ def _slip_rollers(ri, gp) -> list[int]:
             if ri[i, K.RI_SLIP_MODEL] in (K.SLIP_STICK_SLIP, K.SLIP_DWIVEDULA_PAGILLA)]
 
 
-def _tensions_around(src: "_Source", i: int, ri, si, y) -> tuple[str, str]:
-    """integrate.span_tensions_around as source: the spans' tensions, the section
-    boundaries' at the ends."""
-    n_s = si.shape[0]
-    t_in = y(si[i - 1, K.SI_TENSION]) if i > 0 else src.gp(K.GP_ENTRY_TENSION)
-    if i < n_s:
-        t_out = y(si[i, K.SI_TENSION])
-    elif ri[i, K.RI_KIND] == K.KIND_REWIND:
-        t_out = "0.0"
-    else:
-        t_out = src.gp(K.GP_EXIT_TENSION)
-    return t_in, t_out
-
-
 def topology_key(ri, si, gp, di, n_y) -> tuple:
     """Everything the generated source depends on (not the parameter values)."""
     return (GENERATOR_VERSION, n_y, ri.tobytes(), ri.shape, si.tobytes(), si.shape,
             int(gp[K.GP_INFLOW]), int(gp[K.GP_OUTFLOW]), gp[K.GP_ANY_SLIP] != 0.0, tuple(sorted(set(di[:, K.DI_ROLLER].tolist()))))
-
-
-def _coulomb_rollers(ri) -> list[int]:
-    """Rollers whose friction modes update_friction_modes decides (the others keep
-    stuck = 0, direction = 0 for the whole run)."""
-    return [i for i in range(ri.shape[0])
-            if ri[i, K.RI_HAS_COULOMB] != 0 and ri[i, K.RI_CONTROL] != K.CTRL_IDEAL]
-
-
-def _emit_rhs(src: _Source, ind: int, ri, si, gp, disturbed, y, dy, t, v, a, tag):
-    """The body of line_rhs_at for this topology (adhesion): dy[j] named ``dy(j)``.
-
-    ``y(j)`` names state j; friction modes are the scalars ``st{i}`` and ``dr{i}``;
-    the net torque excluding Coulomb friction goes to ``tq{i}`` (ro[:, RO_TORQUE]).
-    Intermediates carry the suffix ``tag`` so that the copies do not share names.
-    """
-    e = lambda text: src.emit(ind, text)  # noqa: E731
-    n_r, n_s = ri.shape[0], si.shape[0]
-    coulomb = set(_coulomb_rollers(ri))
-    written = set()
-
-    def put(j, expr):
-        written.add(j)
-        e(f"{dy(j)} = {expr}")
-
-    # Roller kinematics: radius, surface speed, and a dancer's sin and cos.
-    for i in range(n_r):
-        k_radius = ri[i, K.RI_RADIUS]
-        e(f"R{i}{tag} = {y(k_radius) if k_radius >= 0 else src.rp(i, K.RP_RADIUS)}")
-        if ri[i, K.RI_CONTROL] == K.CTRL_IDEAL:
-            e(f"V{i}{tag} = {src.rp(i, K.RP_SPEED_RATIO)} * {v}")
-        else:
-            e(f"V{i}{tag} = R{i}{tag} * {y(ri[i, K.RI_OMEGA])}")
-        if ri[i, K.RI_KIND] == K.KIND_DANCER:
-            e(f"SG{i}{tag} = math.sin({y(ri[i, K.RI_GAMMA])})")
-            e(f"CG{i}{tag} = math.cos({y(ri[i, K.RI_GAMMA])})")
-
-    # Span strains, lengths and length rates (paper {9}, {10}; physics-notes 2).
-    for k in range(n_s):
-        e(f"E{k}{tag} = {y(si[k, K.SI_TENSION])} * {src.sp(k, K.SP_INV_EA)}")
-        up, down = si[k, K.SI_DANCER_UP], si[k, K.SI_DANCER_DOWN]
-        length, rate = src.sp(k, K.SP_LENGTH), "0.0"
-        if up >= 0:
-            length = f"({length} + {src.rp(up, K.RP_ARM_OUT)} * SG{up}{tag})"
-            rate = f"({rate} + {src.rp(up, K.RP_ARM_OUT)} * CG{up}{tag} * {y(ri[up, K.RI_GAMMA_RATE])})"
-        if down >= 0:
-            length = f"({length} + {src.rp(down, K.RP_ARM_IN)} * SG{down}{tag})"
-            rate = f"({rate} + {src.rp(down, K.RP_ARM_IN)} * CG{down}{tag} * {y(ri[down, K.RI_GAMMA_RATE])})"
-        if up >= 0 or down >= 0:
-            e(f"L{k}{tag} = {length}")
-        e(f"LR{k}{tag} = {rate}")
-
-    # Web flux over each adhering roller, upwind in the direction of travel
-    # (physics-notes 7, 9): q_n = v_n (1 - e_{n-1}) when v_n >= 0, v_n (1 - e_n) when
-    # v_n < 0; the section boundaries' strains beyond the end rollers.
-    if ri[n_r - 1, K.RI_KIND] == K.KIND_REWIND:
-        strain_exit = f"E{n_s - 1}{tag}"
-    else:
-        strain_exit = src.gp(K.GP_EXIT_STRAIN)
-    for i in range(n_r):
-        strain_up = src.gp(K.GP_WOUND_STRAIN) if i == 0 else f"E{i - 1}{tag}"
-        strain_down = f"E{i}{tag}" if i < n_s else strain_exit
-        e(f"Q{i}{tag} = V{i}{tag} * (1.0 - ({strain_up} if V{i}{tag} >= 0.0 else {strain_down}))")
-
-    # Span tensions, paper {5} / {9} / {10} in flux form.
-    for k in range(n_s):
-        net = f"(Q{k + 1}{tag} - Q{k}{tag} + (1.0 - E{k}{tag}) * LR{k}{tag})"
-        if si[k, K.SI_DANCER_UP] >= 0 or si[k, K.SI_DANCER_DOWN] >= 0:
-            put(si[k, K.SI_TENSION], f"{src.sp(k, K.SP_EA)} * {net} / L{k}{tag}")
-        else:
-            put(si[k, K.SI_TENSION], f"{src.sp(k, K.SP_EA)} * {net} * {src.sp(k, K.SP_INV_LENGTH)}")
-    put(int(gp[K.GP_INFLOW]), f"Q0{tag}")
-    put(int(gp[K.GP_OUTFLOW]), f"Q{n_r - 1}{tag}")
-
-    # Rollers: torques, controllers, the dancer arm (paper {3}, {4}, {6}, {7}, {8}).
-    for i in range(n_r):
-        kind, control = ri[i, K.RI_KIND], ri[i, K.RI_CONTROL]
-        radius = f"R{i}{tag}"
-        t_in = y(si[i - 1, K.SI_TENSION]) if i > 0 else src.gp(K.GP_ENTRY_TENSION)
-        if i < n_s:
-            t_out = y(si[i, K.SI_TENSION])
-        elif kind == K.KIND_REWIND:
-            t_out = "0.0"
-        else:
-            t_out = src.gp(K.GP_EXIT_TENSION)
-        k_omega = ri[i, K.RI_OMEGA]
-        omega = y(k_omega)
-        torque = f"T{i}{tag}"
-        e(f"{torque} = {radius} * ({t_out} - {t_in}) - {src.rp(i, K.RP_VISCOUS)} * {omega}")
-        # friction.scheduled_loads, written out: applied torques, brake levels at t
-        brake, band = f"BT{i}{tag}", f"BW{i}{tag}"
-        e(f"{brake} = 0.0")
-        e(f"{band} = 0.0")
-        if i in disturbed:
-            e("applied = 0.0")
-            e("for d in range(di.shape[0]):")
-            e(f"    if di[d, {K.DI_ROLLER}] == {i} and df[d, {K.DF_START}] <= {t} < df[d, {K.DF_END}]:")
-            e(f"        level = df[d, {K.DF_TORQUE}] + df[d, {K.DF_RATE}] * ({t} - df[d, {K.DF_START}])")
-            e(f"        if di[d, {K.DI_KIND}] == {K.LOAD_TORQUE}:")
-            e("            applied += level")
-            e(f"        elif di[d, {K.DI_KIND}] == {K.LOAD_FRICTION_BRAKE}:")
-            e(f"            {brake} += level")
-            e("        else:")
-            e(f"            {band} += level")
-            e(f"{torque} += applied")
-
-        def friction_and_acceleration(inverse_inertia):
-            # stuck: no acceleration; else the running friction opposes the motion
-            if i not in coulomb:
-                put(k_omega, f"{torque} * {inverse_inertia}")
-                return
-            written.add(k_omega)
-            e(f"{dy(k_omega)} = 0.0")
-            e(f"if st{i} == 0:")
-            e(f"    if dr{i} != 0.0:")
-            # friction.running_friction, written out: a call would make every live
-            # floating-point value spill around it (all xmm registers are caller-saved)
-            e(f"        friction = {src.rp(i, K.RP_COULOMB)}")
-            e(f"        if {src.rp(i, K.RP_STRIBECK_SPEED)} > 0.0:")
-            e(f"            xs = {omega} / {src.rp(i, K.RP_STRIBECK_SPEED)}")
-            e(f"            friction += ({src.rp(i, K.RP_STATIC)} - {src.rp(i, K.RP_COULOMB)}) * math.exp(-xs * xs)")
-            if ri[i, K.RI_FRICTION_BRAKE] != 0:
-                e(f"        friction += {brake}")
-            if ri[i, K.RI_BAND_BRAKE] != 0:
-                e(f"        friction += {src.rp(i, K.RP_RADIUS)} * band_brake_drag(np.int64({i}), dr{i}, {band}, rp)")
-            e(f"        {torque} -= friction * dr{i}")
-            e(f"    {dy(k_omega)} = {torque} * {inverse_inertia}")
-
-        if control == K.CTRL_NONE:
-            e(f"tq{i} = {torque}")
-            friction_and_acceleration(src.rp(i, K.RP_INV_INERTIA))
-        else:
-            speed = f"V{i}{tag}"
-            inv_j = f"IJ{i}{tag}"
-            # rhs.roller_inverse_inertia: 1 / J(R), J(R) = J_const + (pi/2) rho w (R^4 - R_core^4)
-            coef = src.rp(i, K.RP_WOUND_COEF)
-            e(f"if {coef} == 0.0:")
-            e(f"    {inv_j} = {src.rp(i, K.RP_INV_INERTIA)}")
-            e("else:")
-            e(f"    r2 = {radius} * {radius}")
-            e(f"    c2 = {src.rp(i, K.RP_CORE_RADIUS)} * {src.rp(i, K.RP_CORE_RADIUS)}")
-            e(f"    {inv_j} = 1.0 / ({src.rp(i, K.RP_INERTIA)} + {coef} * (r2 * r2 - c2 * c2))")
-            current = f"C{i}{tag}"
-            if control in (K.CTRL_SPEED_PI, K.CTRL_DANCER_TRIM):
-                e(f"ref = {src.rp(i, K.RP_SPEED_RATIO)} * {v}")
-                if control == K.CTRL_DANCER_TRIM:
-                    dancer = ri[i, K.RI_TRIM_DANCER]
-                    k_trim = ri[i, K.RI_TRIM_INT]
-                    e(f"angle_error = {src.rp(i, K.RP_TRIM_SETPOINT)} - {y(ri[dancer, K.RI_GAMMA])}")
-                    e(f"ref += {src.rp(i, K.RP_TRIM_KP)} * angle_error + {y(k_trim)}")
-                    put(k_trim, f"{src.rp(i, K.RP_TRIM_KI)} * angle_error")
-                e(f"error = ref - {speed}")
-                e("feedforward = 0.0")
-                e(f"if {src.rp(i, K.RP_FEEDFORWARD)} != 0.0:")
-                e(f"    accel_ref = {src.rp(i, K.RP_SPEED_RATIO)} * {a}")
-                e(f"    feedforward = accel_ref / ({radius} * {inv_j}) * {src.rp(i, K.RP_INV_TORQUE_PER_AMP)}")
-                # speed_loop_current: PI with saturation, conditional integration
-                k_int = ri[i, K.RI_SPEED_INT]
-                limit = src.rp(i, K.RP_CURRENT_LIMIT)
-                written.add(k_int)
-                e(f"command = {src.rp(i, K.RP_KP)} * error + {y(k_int)} + feedforward")
-                e(f"{dy(k_int)} = 0.0")
-                e(f"if command > {limit}:")
-                e(f"    {current} = {limit}")
-                e("    if error < 0.0:")
-                e(f"        {dy(k_int)} = {src.rp(i, K.RP_KI)} * error")
-                e(f"elif command < -{limit}:")
-                e(f"    {current} = -{limit}")
-                e("    if error > 0.0:")
-                e(f"        {dy(k_int)} = {src.rp(i, K.RP_KI)} * error")
-                e("else:")
-                e(f"    {current} = command")
-                e(f"    {dy(k_int)} = {src.rp(i, K.RP_KI)} * error")
-            elif control == K.CTRL_TORQUE:
-                sense = "-1.0" if kind == K.KIND_UNWIND else "1.0"
-                limit = src.rp(i, K.RP_CURRENT_LIMIT)
-                e(f"{current} = {sense} * {src.rp(i, K.RP_HOLD_TENSION)} * {radius} * "
-                  f"{src.rp(i, K.RP_INV_TORQUE_PER_AMP)}")
-                e(f"{current} = min(max({current}, -{limit}), {limit})")
-            elif control == K.CTRL_CURRENT:
-                limit = src.rp(i, K.RP_CURRENT_LIMIT)
-                e(f"{current} = min(max({src.rp(i, K.RP_HOLD_TENSION)}, -{limit}), {limit})")
-            else:
-                e(f"{current} = 0.0")
-            e(f"{torque} += {src.rp(i, K.RP_TORQUE_PER_AMP)} * {current}")
-            if control == K.CTRL_SHAFT_TORQUE:
-                e(f"{torque} += {src.rp(i, K.RP_SHAFT_TORQUE)}")
-            e(f"tq{i} = {torque}")
-            if control == K.CTRL_IDEAL:
-                put(k_omega, f"{src.rp(i, K.RP_SPEED_RATIO)} * {a} / {radius}")
-            else:
-                friction_and_acceleration(inv_j)
-            k_radius = ri[i, K.RI_RADIUS]
-            if k_radius >= 0:
-                # one web thickness per turn: dR/dt = -/+ h v / (2 pi R) (physics-notes 2)
-                sense = "-1.0" if kind == K.KIND_UNWIND else "1.0"
-                put(k_radius, f"{sense} * {src.rp(i, K.RP_RADIUS_RATE)} * {omega}")
-
-        if kind == K.KIND_DANCER:
-            gamma, gamma_rate = y(ri[i, K.RI_GAMMA]), y(ri[i, K.RI_GAMMA_RATE])
-            put(ri[i, K.RI_GAMMA], gamma_rate)
-            # paper {8}, each tension's moment arm equal to dL/dgamma (physics-notes 2)
-            e(f"arm_torque = (-{src.rp(i, K.RP_PIVOT_DAMPING)} * {gamma_rate} - {src.rp(i, K.RP_SPRING)} * {gamma}"
-              f" + {src.rp(i, K.RP_LOADING)} - ({t_in} * {src.rp(i, K.RP_ARM_IN)} + {t_out} * "
-              f"{src.rp(i, K.RP_ARM_OUT)}) * CG{i}{tag} + {src.rp(i, K.RP_GRAVITY)} * SG{i}{tag})")
-            put(ri[i, K.RI_GAMMA_RATE], f"arm_torque / {src.rp(i, K.RP_ARM_INERTIA)}")
-    return written
 
 
 def generate_source(ri, si, gp, di, n_y) -> str:
@@ -348,11 +132,11 @@ def generate_source(ri, si, gp, di, n_y) -> str:
     ri = np.asarray(ri)
     si = np.asarray(si)
     n_r = ri.shape[0]
-    coulomb = _coulomb_rollers(ri)
+    coulomb = coulomb_rollers(ri)
     slip_rollers = _slip_rollers(ri, gp)
     disturbed = set(int(d) for d in di[:, K.DI_ROLLER])
-    src = _Source()
-    body = _Source()
+    src = Source()
+    body = Source()
     body.params = src.params
 
     y = lambda j: f"x{j}"  # noqa: E731  (state j; y0 is the argument)
@@ -363,7 +147,7 @@ def generate_source(ri, si, gp, di, n_y) -> str:
     zero_rate: set[int] = set()
 
     def rhs(ind, state, out, t, v, a, tag):
-        written = _emit_rhs(body, ind, ri, si, gp, disturbed, state, out, t, v, a, tag)
+        written = emit_rhs(body, ind, ri, si, gp, disturbed, state, out, t, v, a, tag)
         zero_rate.update(j for j in range(n_y) if j not in written)
 
     def friction_modes(ind, t):
@@ -371,23 +155,16 @@ def generate_source(ri, si, gp, di, n_y) -> str:
         body.emit(ind, "changed = False")
         for i in coulomb:
             omega = y(ri[i, K.RI_OMEGA])
-            body.emit(ind, "new_stuck = 0")
-            body.emit(ind, "new_direction = 0.0")
+            static = body.rp(i, K.RP_STATIC)
             if ri[i, K.RI_FRICTION_BRAKE] == 0 and ri[i, K.RI_BAND_BRAKE] == 0:
-                # friction.dry_friction_from without brakes: the bearing's breakaway torque
-                # alone, a parameter read before the loop (no array access in the step loop)
-                body.emit(ind, f"if {body.rp(i, K.RP_STATIC)} > 0.0:")
+                # without brakes the breakaway torque is the bearing's alone, a parameter read
+                # before the loop (no array access and no call in the step loop)
+                dry, hold = f"{static} > 0.0", static
             else:
-                body.emit(ind, f"if dry_friction_from(np.int64({i}), BT{i}, BW{i}, ri, rp):")
-            body.emit(ind, f"    if {omega} > 0.0:")
-            body.emit(ind, "        new_direction = 1.0")
-            body.emit(ind, f"    elif {omega} < 0.0:")
-            body.emit(ind, "        new_direction = -1.0")
-            body.emit(ind, "    else:")
-            body.emit(ind, f"        if abs(tq{i}) <= breakaway_from(np.int64({i}), tq{i}, BT{i}, BW{i}, ri, rp):")
-            body.emit(ind, "            new_stuck = 1")
-            body.emit(ind, "        else:")
-            body.emit(ind, f"            new_direction = 1.0 if tq{i} > 0.0 else -1.0")
+                brakes = (f"{static}, {ri[i, K.RI_FRICTION_BRAKE]}, BT{i}, {ri[i, K.RI_BAND_BRAKE]}, BW{i}, "
+                          f"{body.rp(i, K.RP_RADIUS)}, {body.rp(i, K.RP_BRAKE_CAPSTAN)}")
+                dry, hold = f"has_dry_friction({brakes})", f"breakaway(tq{i}, {brakes})"
+            body.emit(ind, f"new_stuck, new_direction = friction_mode({dry}, {omega}, tq{i}, {hold})")
             body.emit(ind, f"if new_stuck != st{i} or new_direction != dr{i}:")
             body.emit(ind, "    changed = True")
             body.emit(ind, f"    st{i} = new_stuck")
@@ -408,8 +185,10 @@ def generate_source(ri, si, gp, di, n_y) -> str:
         b(1, f"st{i} = 0")
         b(1, f"dr{i} = 0.0")
     b(1, "v0, a0 = profile_speed_accel(t0, knot_t, knot_v, rounding)")
-    rhs(1, y, lambda j: f"k1_{j}", "t0", "v0", "a0", "")
-    friction_modes(1, "t0")
+    # No evaluation at t0 before the loop (the general kernel's first one decides the
+    # friction modes at t0, then its first step evaluates k1 under them): here step 0's
+    # first pass below decides them from the same torques (which do not depend on the
+    # modes) and its second pass evaluates k1 under them, the same numbers.
     b(1, "slipping = False")
     b(1, "for n in range(n_steps + 1):")
     b(2, "t = t0 + n * dt")
@@ -420,9 +199,9 @@ def generate_source(ri, si, gp, di, n_y) -> str:
         # other step is adhesion for the general kernel too: the fast path below.
         enter = []
         for i in slip_rollers:
-            t_in, t_out = _tensions_around(src, i, ri, si, y)
+            t_in, t_out = tensions_around(src, i, ri, si, y)
             limit = src.rp(i, K.RP_CAPSTAN_STATIC)
-            enter.append(f"({t_out} > {limit} * {t_in}) | ({t_out} * {limit} < {t_in})")
+            enter.append(f"cone_exit({t_in}, {t_out}, {limit}) != 0")
         b(2, "if slipping or " + " or ".join(enter) + ":")
         store_state(3)
         b(3, "status, element, row, v0, a0 = general_step(")
@@ -440,10 +219,17 @@ def generate_source(ri, si, gp, di, n_y) -> str:
             b(3, f"dr{i} = direction[{i}]")
         b(3, "slipping = " + " or ".join(f"slip_mode[{i}] != 0" for i in slip_rollers))
         b(3, "continue")
-    rhs(2, y, lambda j: f"k1_{j}", "t", "v0", "a0", "")
-    friction_modes(2, "t")
-    b(2, "if changed:")
+    # The first stage, written once: evaluated, the friction modes decided from it, and
+    # evaluated again when one changed (the general step's order). One copy of the
+    # right-hand side instead of two keeps the kernel small (its compile time grows
+    # with its length).
+    b(2, "for k1_pass in range(2):")
     rhs(3, y, lambda j: f"k1_{j}", "t", "v0", "a0", "")
+    b(3, "if k1_pass == 1:")
+    b(4, "break")
+    friction_modes(3, "t")
+    b(3, "if not changed:")
+    b(4, "break")
     # check_state's conditions, without branches; any hit (or a non-finite state) is
     # re-checked by the general check_state, which names the status and the element.
     total = " + ".join(["0.0"] + [y(j) for j in range(n_y)])
@@ -462,11 +248,12 @@ def generate_source(ri, si, gp, di, n_y) -> str:
     b(2, "status = STATUS_OK")
     b(2, "if bad or not math.isfinite(total):")
     store_state(3)
-    b(3, "status, element = check_outputs(t, v0, a0, y, k_work, ri, rp, si, sp, gp, di, df, stuck, "
+    b(3, "status, element = check_outputs(t, y, k_work, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, "
          "direction, slip_mode, ro, so)")
     b(2, "if n % save_every == 0 or status != STATUS_OK:")
     store_state(3)
-    b(3, "refresh_outputs(t, v0, a0, y, k_work, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)")
+    b(3, "refresh_outputs(t, y, k_work, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, slip_mode, ro, "
+         "so)")
     b(3, "out_t[row] = t")
     b(3, "out_y[row, :] = y")
     b(3, "out_roller[row, :, :] = ro")
@@ -480,18 +267,29 @@ def generate_source(ri, si, gp, di, n_y) -> str:
     b(2, "t_next = t0 + (n + 1) * dt")
     b(2, "v_half, a_half = profile_speed_accel(t_half, knot_t, knot_v, rounding)")
     b(2, "v0, a0 = profile_speed_accel(t_next, knot_t, knot_v, rounding)")
-    stage = lambda j: f"z{j}"  # noqa: E731
-    for stage_k, (factor, source, out, tt, vv, aa) in enumerate([
-            ("half", "k1_", "k2_", "t_half", "v_half", "a_half"),
-            ("half", "k2_", "k3_", "t_half", "v_half", "a_half"),
-            ("dt", "k3_", "k4_", "t_next", "v0", "a0")]):
-        for j in range(n_y):
-            if j not in zero_rate:
-                b(2, f"z{j} = x{j} + {factor} * {source}{j}")
-        rhs(2, stage, lambda j, out=out: f"{out}{j}", tt, vv, aa, f"_{stage_k + 2}")
-    for j in range(n_y):
-        if j not in zero_rate:
-            b(2, f"x{j} += sixth * (k1_{j} + 2.0 * (k2_{j} + k3_{j}) + k4_{j})")
+    # Stages 2 to 4, the right-hand side written once in a loop over them: stage s takes
+    # the state x + h_s k_{s-1} (h = dt/2, dt/2, dt) and gives k_s (kept as k2_, k3_; the
+    # last one stays in p_).
+    live = [j for j in range(n_y) if j not in zero_rate]
+    for j in live:
+        b(2, f"p{j} = k1_{j}")
+    b(2, "for stage in range(3):")
+    b(3, "last = stage == 2")
+    b(3, "factor = dt if last else half")
+    b(3, "t_stage = t_next if last else t_half")
+    b(3, "v_stage = v0 if last else v_half")
+    b(3, "a_stage = a0 if last else a_half")
+    for j in live:
+        b(3, f"z{j} = x{j} + factor * p{j}")
+    rhs(3, lambda j: f"z{j}", lambda j: f"p{j}", "t_stage", "v_stage", "a_stage", "_s")
+    b(3, "if stage == 0:")
+    for j in live:
+        b(4, f"k2_{j} = p{j}")
+    b(3, "elif stage == 1:")
+    for j in live:
+        b(4, f"k3_{j} = p{j}")
+    for j in live:
+        b(2, f"x{j} += sixth * (k1_{j} + 2.0 * (k2_{j} + k3_{j}) + p{j})")
     # stop_at_zero_crossing: clamp a roller whose speed crossed zero against its friction
     for i in coulomb:
         omega = y(ri[i, K.RI_OMEGA])
@@ -508,10 +306,24 @@ def generate_source(ri, si, gp, di, n_y) -> str:
     for i in range(n_r):
         head.append(f"  roller {i}: kind {ri[i, K.RI_KIND]} control {ri[i, K.RI_CONTROL]} "
                     f"omega y{ri[i, K.RI_OMEGA]} coulomb {ri[i, K.RI_HAS_COULOMB]}")
-    batch = _batch_source()
     head += ['"""', "", "import math", "", "import numba", "import numpy as np", "",
-             "from webline.kernel.friction import band_brake_drag, breakaway_from, dry_friction_from",
-             "from webline.kernel.integrate import check_outputs, general_step, refresh_outputs",
+             "from webline.kernel.batch import batch_loop",
+             "from webline.kernel.equations.controls import (",
+             "    constant_current, feedforward_current, held_tension_current, speed_loop_current, trimmed_reference,",
+             ")",
+             "from webline.kernel.equations.dancer import arm_acceleration",
+             "from webline.kernel.equations.modes import cone_exit, friction_mode",
+             "from webline.kernel.equations.roller import (",
+             "    angular_acceleration, inverse_inertia, radius_rate, set_speed_acceleration, shaft_torque,",
+             ")",
+             "from webline.kernel.equations.span import (",
+             "    dancer_lengthening, span_strain, tension_rate, tension_rate_moving, upwind_flux,",
+             ")",
+             "from webline.kernel.friction import (",
+             "    band_drag, bearing_friction, breakaway, has_dry_friction, in_window, window_level,",
+             ")",
+             "from webline.kernel.integrate import general_step",
+             "from webline.kernel.outputs import check_outputs, refresh_outputs",
              "from webline.kernel.profile import profile_speed_accel",
              "", f"STATUS_OK = {K.STATUS_OK}", "", "",
              '@numba.njit(cache=True, error_model="numpy", nogil=True)  # nogil: as integrate_rk4_general',
@@ -544,22 +356,9 @@ def generate_source(ri, si, gp, di, n_y) -> str:
              "    # parameter values, read once (the topology is in the code, the values are not)"]
     for name, expr in sorted(src.params.items()):
         head.append(f"    {name} = {expr}")
-    return "\n".join(head + body.lines) + "\n\n\n" + batch
-
-
-def _batch_source() -> str:
-    """The sweep's batch loop (webline.sweep.batch.run_batch_general) calling the
-    generated integrator: its own source with one name changed, so that the two
-    loops cannot drift apart."""
-    import inspect
-
-    from ..sweep import batch
-
-    text = inspect.getsource(batch.run_batch_general)
-    text = text.replace("def run_batch_general(", "def run_batch_specialised(")
-    text = text.replace("integrate_rk4(", "integrate_rk4_specialised(")
-    names = ", ".join(n for n in ("OC_ELEMENT", "OC_EVENTS", "OC_ROWS", "OC_STATUS", "OC_STEP", "reduce_traces"))
-    return f"from webline.sweep.batch import {names}  # noqa: E402\n\n\n" + text
+    tail = ["", "", "# the batch loop of the sweeps over this kernel (one template: webline.kernel.batch)",
+            'run_batch_specialised = batch_loop(integrate_rk4_specialised, "run_batch_" + __name__)']
+    return "\n".join(head + body.lines + tail) + "\n"
 
 
 def _kernel_dir() -> Path:
@@ -591,8 +390,6 @@ def specialised_batch_kernel(ri, si, gp, di, n_y, n_steps):
     None: when the scenarios do not all share one covered topology, when
     ``WEBLINE_KERNEL=general``, or (by default) when the stack has fewer than
     ``SPECIALISE_FROM_STEPS`` scenario-steps in all."""
-    from .integrate import SPECIALISE_FROM_STEPS
-
     choice = os.environ.get("WEBLINE_KERNEL", "auto")
     if choice == "general" or (choice != "specialised" and int(np.sum(n_steps)) < SPECIALISE_FROM_STEPS):
         return None

@@ -1,0 +1,246 @@
+"""The right-hand side of one line topology as Python source (for :mod:`webline.kernel.specialise`).
+
+:func:`emit_rhs` writes the body of :func:`webline.kernel.rhs.line_rhs_at` for a given
+topology: which roller is what, which state is where and which span touches a dancer
+are resolved at generation time, every intermediate is a local scalar, and every
+equation is a call to the same scalar function the general kernel calls
+(:mod:`webline.kernel.equations`, :mod:`webline.kernel.friction`), on those scalars.
+The parameters it reads are collected (:class:`Source`) and read from the arrays
+once, before the time loop.
+"""
+
+from __future__ import annotations
+
+from . import layout as K
+
+
+def _names(prefix: str) -> dict[int, str]:
+    return {getattr(K, n): n[len(prefix):] for n in dir(K) if n.startswith(prefix) and not n.startswith("N_")}
+
+
+_RP = _names("RP_")
+_SP = _names("SP_")
+_GP = _names("GP_")
+
+
+class Source:
+    """Lines of generated Python with indentation, and the parameters they read."""
+
+    def __init__(self):
+        self.lines: list[str] = []
+        self.params: dict[str, str] = {}  # local name -> array expression
+
+    def emit(self, indent: int, text: str):
+        self.lines.append("    " * indent + text)
+
+    def rp(self, i: int, col: int) -> str:
+        name = f"r{i}_{_RP[col].lower()}"
+        self.params[name] = f"rp[{i}, {col}]"
+        return name
+
+    def sp(self, k: int, col: int) -> str:
+        name = f"s{k}_{_SP[col].lower()}"
+        self.params[name] = f"sp[{k}, {col}]"
+        return name
+
+    def gp(self, col: int) -> str:
+        name = f"g_{_GP[col].lower()}"
+        self.params[name] = f"gp[{col}]"
+        return name
+
+
+def tensions_around(src: "Source", i: int, ri, si, y) -> tuple[str, str]:
+    """integrate.span_tensions_around as source: the spans' tensions, the section
+    boundaries' at the ends."""
+    n_s = si.shape[0]
+    t_in = y(si[i - 1, K.SI_TENSION]) if i > 0 else src.gp(K.GP_ENTRY_TENSION)
+    if i < n_s:
+        t_out = y(si[i, K.SI_TENSION])
+    elif ri[i, K.RI_KIND] == K.KIND_REWIND:
+        t_out = "0.0"
+    else:
+        t_out = src.gp(K.GP_EXIT_TENSION)
+    return t_in, t_out
+
+
+def coulomb_rollers(ri) -> list[int]:
+    """Rollers whose friction modes update_friction_modes decides (the others keep
+    stuck = 0, direction = 0 for the whole run)."""
+    return [i for i in range(ri.shape[0])
+            if ri[i, K.RI_HAS_COULOMB] != 0 and ri[i, K.RI_CONTROL] != K.CTRL_IDEAL]
+
+
+def emit_rhs(src: Source, ind: int, ri, si, gp, disturbed, y, dy, t, v, a, tag):
+    """The body of line_rhs_at for this topology (adhesion): dy[j] named ``dy(j)``.
+
+    ``y(j)`` names state j; friction modes are the scalars ``st{i}`` and ``dr{i}``;
+    the net torque excluding Coulomb friction goes to ``tq{i}`` (ro[:, RO_TORQUE]).
+    Intermediates carry the suffix ``tag`` so that the copies do not share names.
+    """
+    e = lambda text: src.emit(ind, text)  # noqa: E731
+    n_r, n_s = ri.shape[0], si.shape[0]
+    coulomb = set(coulomb_rollers(ri))
+    written = set()
+
+    def put(j, expr):
+        written.add(j)
+        e(f"{dy(j)} = {expr}")
+
+    # Roller kinematics: radius, surface speed, and a dancer's sin and cos.
+    for i in range(n_r):
+        k_radius = ri[i, K.RI_RADIUS]
+        e(f"R{i}{tag} = {y(k_radius) if k_radius >= 0 else src.rp(i, K.RP_RADIUS)}")
+        if ri[i, K.RI_CONTROL] == K.CTRL_IDEAL:
+            e(f"V{i}{tag} = {src.rp(i, K.RP_SPEED_RATIO)} * {v}")
+        else:
+            e(f"V{i}{tag} = R{i}{tag} * {y(ri[i, K.RI_OMEGA])}")
+        if ri[i, K.RI_KIND] == K.KIND_DANCER:
+            e(f"SG{i}{tag} = math.sin({y(ri[i, K.RI_GAMMA])})")
+            e(f"CG{i}{tag} = math.cos({y(ri[i, K.RI_GAMMA])})")
+
+    # Span strains, lengths and length rates (paper {9}, {10}; physics-notes 2).
+    for k in range(n_s):
+        e(f"E{k}{tag} = span_strain({y(si[k, K.SI_TENSION])}, {src.sp(k, K.SP_INV_EA)})")
+        up, down = si[k, K.SI_DANCER_UP], si[k, K.SI_DANCER_DOWN]
+        e(f"LR{k}{tag} = 0.0")
+        if up >= 0 or down >= 0:
+            e(f"L{k}{tag} = {src.sp(k, K.SP_LENGTH)}")
+        if up >= 0:
+            e(f"L{k}{tag}, LR{k}{tag} = dancer_lengthening(L{k}{tag}, LR{k}{tag}, {src.rp(up, K.RP_ARM_OUT)}, "
+              f"SG{up}{tag}, CG{up}{tag}, {y(ri[up, K.RI_GAMMA_RATE])})")
+        if down >= 0:
+            e(f"L{k}{tag}, LR{k}{tag} = dancer_lengthening(L{k}{tag}, LR{k}{tag}, {src.rp(down, K.RP_ARM_IN)}, "
+              f"SG{down}{tag}, CG{down}{tag}, {y(ri[down, K.RI_GAMMA_RATE])})")
+
+    # Web flux over each adhering roller, upwind in the direction of travel
+    # (physics-notes 7, 9): q_n = v_n (1 - e_{n-1}) when v_n >= 0, v_n (1 - e_n) when
+    # v_n < 0; the section boundaries' strains beyond the end rollers.
+    if ri[n_r - 1, K.RI_KIND] == K.KIND_REWIND:
+        strain_exit = f"E{n_s - 1}{tag}"
+    else:
+        strain_exit = src.gp(K.GP_EXIT_STRAIN)
+    for i in range(n_r):
+        strain_up = src.gp(K.GP_WOUND_STRAIN) if i == 0 else f"E{i - 1}{tag}"
+        strain_down = f"E{i}{tag}" if i < n_s else strain_exit
+        e(f"Q{i}{tag} = upwind_flux(V{i}{tag}, {strain_up}, {strain_down})")
+
+    # Span tensions, paper {5} / {9} / {10} in flux form.
+    for k in range(n_s):
+        fluxes = f"{src.sp(k, K.SP_EA)}, Q{k}{tag}, Q{k + 1}{tag}, E{k}{tag}, LR{k}{tag}"
+        if si[k, K.SI_DANCER_UP] >= 0 or si[k, K.SI_DANCER_DOWN] >= 0:
+            put(si[k, K.SI_TENSION], f"tension_rate_moving({fluxes}, L{k}{tag})")
+        else:
+            put(si[k, K.SI_TENSION], f"tension_rate({fluxes}, {src.sp(k, K.SP_INV_LENGTH)})")
+    put(int(gp[K.GP_INFLOW]), f"Q0{tag}")
+    put(int(gp[K.GP_OUTFLOW]), f"Q{n_r - 1}{tag}")
+
+    # Rollers: torques, controllers, the dancer arm (paper {3}, {4}, {6}, {7}, {8}).
+    for i in range(n_r):
+        kind, control = ri[i, K.RI_KIND], ri[i, K.RI_CONTROL]
+        radius = f"R{i}{tag}"
+        t_in = y(si[i - 1, K.SI_TENSION]) if i > 0 else src.gp(K.GP_ENTRY_TENSION)
+        if i < n_s:
+            t_out = y(si[i, K.SI_TENSION])
+        elif kind == K.KIND_REWIND:
+            t_out = "0.0"
+        else:
+            t_out = src.gp(K.GP_EXIT_TENSION)
+        k_omega = ri[i, K.RI_OMEGA]
+        omega = y(k_omega)
+        torque = f"T{i}{tag}"
+        e(f"{torque} = shaft_torque({radius}, {t_out} - {t_in}, {src.rp(i, K.RP_VISCOUS)}, {omega})")
+        # friction.scheduled_loads on this roller's rows: applied torques, brake levels at t
+        brake, band = f"BT{i}{tag}", f"BW{i}{tag}"
+        e(f"{brake} = 0.0")
+        e(f"{band} = 0.0")
+        if i in disturbed:
+            e("applied = 0.0")
+            e("for d in range(di.shape[0]):")
+            e(f"    if di[d, {K.DI_ROLLER}] == {i} and in_window({t}, df[d, {K.DF_START}], df[d, {K.DF_END}]):")
+            e(f"        level = window_level({t}, df[d, {K.DF_START}], df[d, {K.DF_TORQUE}], df[d, {K.DF_RATE}])")
+            e(f"        if di[d, {K.DI_KIND}] == {K.LOAD_TORQUE}:")
+            e("            applied += level")
+            e(f"        elif di[d, {K.DI_KIND}] == {K.LOAD_FRICTION_BRAKE}:")
+            e(f"            {brake} += level")
+            e("        else:")
+            e(f"            {band} += level")
+            e(f"{torque} += applied")
+
+        def friction_and_acceleration(inverse_inertia):
+            # stuck: no acceleration; else the running friction opposes the motion
+            if i not in coulomb:
+                put(k_omega, f"angular_acceleration({torque}, {inverse_inertia})")
+                return
+            written.add(k_omega)
+            e(f"{dy(k_omega)} = 0.0")
+            e(f"if st{i} == 0:")
+            e(f"    if dr{i} != 0.0:")
+            # friction.running_friction on scalars: the bearing, then the brakes this roller has
+            e(f"        friction = bearing_friction({src.rp(i, K.RP_COULOMB)}, {src.rp(i, K.RP_STATIC)}, "
+              f"{src.rp(i, K.RP_STRIBECK_SPEED)}, {omega})")
+            if ri[i, K.RI_FRICTION_BRAKE] != 0:
+                e(f"        friction += {brake}")
+            if ri[i, K.RI_BAND_BRAKE] != 0:
+                e(f"        friction += {src.rp(i, K.RP_RADIUS)} * band_drag({src.rp(i, K.RP_BRAKE_CAPSTAN)}, dr{i}, "
+                  f"{band})")
+            e(f"        {torque} -= friction * dr{i}")
+            e(f"    {dy(k_omega)} = angular_acceleration({torque}, {inverse_inertia})")
+
+        if control == K.CTRL_NONE:
+            e(f"tq{i} = {torque}")
+            friction_and_acceleration(src.rp(i, K.RP_INV_INERTIA))
+        else:
+            speed = f"V{i}{tag}"
+            inv_j = f"IJ{i}{tag}"
+            e(f"{inv_j} = inverse_inertia({radius}, {src.rp(i, K.RP_WOUND_COEF)}, {src.rp(i, K.RP_INV_INERTIA)}, "
+              f"{src.rp(i, K.RP_INERTIA)}, {src.rp(i, K.RP_CORE_RADIUS)})")
+            current = f"C{i}{tag}"
+            if control in (K.CTRL_SPEED_PI, K.CTRL_DANCER_TRIM):
+                e(f"ref = {src.rp(i, K.RP_SPEED_RATIO)} * {v}")
+                if control == K.CTRL_DANCER_TRIM:
+                    dancer = ri[i, K.RI_TRIM_DANCER]
+                    k_trim = ri[i, K.RI_TRIM_INT]
+                    e(f"angle_error = {src.rp(i, K.RP_TRIM_SETPOINT)} - {y(ri[dancer, K.RI_GAMMA])}")
+                    e(f"ref = trimmed_reference(ref, {src.rp(i, K.RP_TRIM_KP)}, angle_error, {y(k_trim)})")
+                    put(k_trim, f"{src.rp(i, K.RP_TRIM_KI)} * angle_error")
+                e(f"error = ref - {speed}")
+                e("feedforward = 0.0")
+                e(f"if {src.rp(i, K.RP_FEEDFORWARD)} != 0.0:")
+                e(f"    feedforward = feedforward_current({src.rp(i, K.RP_SPEED_RATIO)}, {a}, {radius}, {inv_j}, "
+                  f"{src.rp(i, K.RP_INV_TORQUE_PER_AMP)})")
+                k_int = ri[i, K.RI_SPEED_INT]
+                written.add(k_int)
+                e(f"{current}, integrate = speed_loop_current({src.rp(i, K.RP_KP)}, {src.rp(i, K.RP_CURRENT_LIMIT)}, "
+                  f"error, {y(k_int)}, feedforward)")
+                e(f"{dy(k_int)} = {src.rp(i, K.RP_KI)} * error if integrate else 0.0")
+            elif control == K.CTRL_TORQUE:
+                sense = "-1.0" if kind == K.KIND_UNWIND else "1.0"
+                e(f"{current} = held_tension_current({sense}, {src.rp(i, K.RP_HOLD_TENSION)}, {radius}, "
+                  f"{src.rp(i, K.RP_INV_TORQUE_PER_AMP)}, {src.rp(i, K.RP_CURRENT_LIMIT)})")
+            elif control == K.CTRL_CURRENT:
+                e(f"{current} = constant_current({src.rp(i, K.RP_HOLD_TENSION)}, {src.rp(i, K.RP_CURRENT_LIMIT)})")
+            else:
+                e(f"{current} = 0.0")
+            e(f"{torque} += {src.rp(i, K.RP_TORQUE_PER_AMP)} * {current}")
+            if control == K.CTRL_SHAFT_TORQUE:
+                e(f"{torque} += {src.rp(i, K.RP_SHAFT_TORQUE)}")
+            e(f"tq{i} = {torque}")
+            if control == K.CTRL_IDEAL:
+                put(k_omega, f"set_speed_acceleration({src.rp(i, K.RP_SPEED_RATIO)}, {a}, {radius})")
+            else:
+                friction_and_acceleration(inv_j)
+            k_radius = ri[i, K.RI_RADIUS]
+            if k_radius >= 0:
+                # one web thickness per turn: dR/dt = -/+ h v / (2 pi R) (physics-notes 2)
+                sense = "-1.0" if kind == K.KIND_UNWIND else "1.0"
+                put(k_radius, f"radius_rate({sense}, {src.rp(i, K.RP_RADIUS_RATE)}, {omega})")
+
+        if kind == K.KIND_DANCER:
+            gamma, gamma_rate = y(ri[i, K.RI_GAMMA]), y(ri[i, K.RI_GAMMA_RATE])
+            put(ri[i, K.RI_GAMMA], gamma_rate)
+            # paper {8}, each tension's moment arm equal to dL/dgamma (physics-notes 2)
+            arm = ", ".join(src.rp(i, c) for c in (K.RP_PIVOT_DAMPING, K.RP_SPRING, K.RP_LOADING, K.RP_ARM_IN,
+                                                  K.RP_ARM_OUT, K.RP_GRAVITY, K.RP_ARM_INERTIA))
+            put(ri[i, K.RI_GAMMA_RATE],
+                f"arm_acceleration({gamma}, {gamma_rate}, {t_in}, {t_out}, SG{i}{tag}, CG{i}{tag}, {arm})")
+    return written

@@ -1,0 +1,142 @@
+"""What the fixed-step kernel reports and checks at a state: the tensions beside a roller,
+the failure checks (non-finite state, runaway, slack web, empty roll, dancer stop) and
+the per-roller slip outputs at a save point (mode, slip velocity, capacity and margin,
+normal and load-cell force, friction force, the band brake's meter).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+
+from .layout import (
+    GP_ENTRY_TENSION, GP_EXIT_TENSION, GP_SPEED_RUNAWAY, GP_TENSION_RUNAWAY, KIND_DANCER, KIND_REWIND, KIND_UNWIND,
+    RI_GAMMA, RI_KIND, RI_OMEGA, RI_RADIUS, RI_SLIP_MODEL, RI_WEB_SPEED, RO_BRAKE_METER, RP_REG_SPEED, RO_CAPACITY,
+    RO_FRICTION_FORCE, RO_LOAD_X, RO_LOAD_Y, RO_MARGIN, RO_NORMAL_FORCE, RO_RADIUS, RO_SLIP_MODE, RO_SLIP_VELOCITY,
+    RO_SPEED, RO_TORQUE, RO_WEB_SPEED, RP_ANGLE_LIMIT, RP_CORE_RADIUS, RP_MU_STATIC, SI_TENSION, SLIP_SFDR,
+    SLIP_WHITWORTH, STATUS_CORE_REACHED, STATUS_DANCER_STOP, STATUS_NOT_FINITE, STATUS_OK, STATUS_RUNAWAY_SPEED,
+    STATUS_RUNAWAY_TENSION, STATUS_SLACK,
+)
+from .friction import band_brake_meter
+from .rhs import line_rhs
+from .slip import capstan_static, sliding_friction_force, web_force_on_roller
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def span_tensions_around(i, y, si, gp, ri):
+    """Tensions of roller i's incoming and outgoing spans; at the ends the section
+    boundary's (the entry tension, 0 for an unwind; the exit tension, 0 for a rewind)."""
+    n_s = si.shape[0]
+    t_in = y[si[i - 1, SI_TENSION]] if i > 0 else gp[GP_ENTRY_TENSION]
+    if i < n_s:
+        t_out = y[si[i, SI_TENSION]]
+    elif ri[i, RI_KIND] == KIND_REWIND:
+        t_out = 0.0
+    else:
+        t_out = gp[GP_EXIT_TENSION]
+    return t_in, t_out
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def check_state(y, ri, rp, si, gp, ro):
+    """Return (status, element index) for NaN, runaway, slack web, empty roll, dancer stop."""
+    total = 0.0
+    for j in range(y.shape[0]):
+        total += y[j]
+    if not math.isfinite(total):
+        for j in range(y.shape[0]):
+            if not math.isfinite(y[j]):
+                return STATUS_NOT_FINITE, j
+    runaway = gp[GP_TENSION_RUNAWAY]
+    for k in range(si.shape[0]):
+        tension = y[si[k, SI_TENSION]]
+        if tension > runaway:
+            return STATUS_RUNAWAY_TENSION, k
+        if tension < 0.0:
+            return STATUS_SLACK, k
+    speed_limit = gp[GP_SPEED_RUNAWAY]
+    for i in range(ri.shape[0]):
+        if abs(ro[i, RO_SPEED]) > speed_limit:
+            return STATUS_RUNAWAY_SPEED, i
+        kind = ri[i, RI_KIND]
+        if kind == KIND_UNWIND and y[ri[i, RI_RADIUS]] <= rp[i, RP_CORE_RADIUS]:
+            return STATUS_CORE_REACHED, i
+        if kind == KIND_DANCER and abs(y[ri[i, RI_GAMMA]]) >= rp[i, RP_ANGLE_LIMIT]:
+            return STATUS_DANCER_STOP, i
+    return STATUS_OK, -1
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def web_on_both_sides(i, ri):
+    """True if free web meets roller i on both sides (a span, or at an end roller the
+    section boundary's web): every roller but an unwind or a rewind, whose web is wound
+    on them."""
+    if i == 0:
+        return ri[i, RI_KIND] != KIND_UNWIND
+    if i == ri.shape[0] - 1:
+        return ri[i, RI_KIND] != KIND_REWIND
+    return True
+
+
+@numba.njit(cache=True, error_model="numpy")
+def record_roller_outputs(t, y, ri, rp, si, gp, ro, stuck, slip_mode):
+    """Slip outputs at a save point: mode, slip velocity, traction capacity and margin,
+    normal force, load-cell force, friction force and the band brake's meter.
+
+    The regularized model has no modes; it is reported slipping (+-1) where its
+    |slip velocity| exceeds 3 v_s, the speed at which tanh reaches 0.995."""
+    for i in range(ri.shape[0]):
+        t_in, t_out = span_tensions_around(i, y, si, gp, ri)
+        model = ri[i, RI_SLIP_MODEL]
+        if model == SLIP_WHITWORTH or model == SLIP_SFDR:
+            # their web moves with the roller inside a step; the slip is the one their
+            # projection made over the last step (whitworth_projection)
+            slip_velocity = ro[i, RO_SLIP_VELOCITY]
+            ro[i, RO_WEB_SPEED] = ro[i, RO_SPEED] + slip_velocity
+        else:
+            slip_velocity = ro[i, RO_WEB_SPEED] - ro[i, RO_SPEED]
+        mode = float(slip_mode[i])
+        if ri[i, RI_WEB_SPEED] >= 0 and abs(slip_velocity) > 3.0 * rp[i, RP_REG_SPEED]:
+            mode = 1.0 if slip_velocity > 0.0 else -1.0
+        ro[i, RO_SLIP_MODE] = mode
+        ro[i, RO_SLIP_VELOCITY] = slip_velocity
+        normal, fx, fy = web_force_on_roller(i, t_in, t_out, rp)
+        ro[i, RO_LOAD_X] = fx
+        ro[i, RO_LOAD_Y] = fy
+        ro[i, RO_NORMAL_FORCE] = normal
+        radius = ro[i, RO_RADIUS]
+        ro[i, RO_FRICTION_FORCE] = sliding_friction_force(i, t_in, t_out, slip_velocity, ri, rp, slip_mode)
+        if rp[i, RP_MU_STATIC] > 0.0 and web_on_both_sides(i, ri):
+            # capstan: the tight side can exceed the slack side by t_low (e^{mu theta} - 1)
+            capacity = radius * min(t_in, t_out) * (capstan_static(i, ri, rp, ro) - 1.0)
+            ro[i, RO_CAPACITY] = capacity
+            ro[i, RO_MARGIN] = capacity - radius * abs(t_out - t_in)
+        else:
+            ro[i, RO_CAPACITY] = 0.0
+            ro[i, RO_MARGIN] = 0.0
+        ro[i, RO_BRAKE_METER] = band_brake_meter(
+            i, y[ri[i, RI_OMEGA]], stuck[i], ro[i, RO_TORQUE], ri, rp, ro)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def refresh_outputs(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, slip_mode, ro, so):
+    """The per-roller and per-span outputs at a save point, as the general kernel has
+    them there: its right-hand side at (t, y), then :func:`record_roller_outputs`.
+    The generated kernels keep their intermediates in scalars and call this (out of
+    line) only when they save.
+
+    It calls :func:`webline.kernel.rhs.line_rhs`, the compiled function the stability
+    estimate uses too, rather than inlining the right-hand side: a run then compiles the
+    general right-hand side once, not once per caller (the profile at t it evaluates is
+    the one the caller has: the same function of the same t)."""
+    line_rhs(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, slip_mode, ro, so)
+    record_roller_outputs(t, y, ri, rp, si, gp, ro, stuck, slip_mode)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def check_outputs(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, slip_mode, ro, so):
+    """:func:`check_state` on the general kernel's outputs at (t, y): the generated
+    kernels call it when their own branch-free test flags a possible failure."""
+    line_rhs(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, slip_mode, ro, so)
+    return check_state(y, ri, rp, si, gp, ro)
