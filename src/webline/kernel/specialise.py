@@ -56,6 +56,10 @@ from .generate_rhs import Source, coulomb_rollers, emit_rhs, tensions_around
 #: Bump when the generator's output changes in a way the source hash would not show.
 GENERATOR_VERSION = 10
 
+#: Stages 2 to 4 of RK4 as one copy of the right-hand side in a loop (True), or one copy
+#: per stage: the same numbers; the loop halves the kernel's source (and its compile).
+STAGES_IN_A_LOOP = True
+
 #: Runs this long (or longer) use the generated kernel by default: at about 0.5 us
 #: saved per step, 100,000 steps are worth a compilation that is then cached.
 SPECIALISE_FROM_STEPS = 100_000
@@ -267,27 +271,36 @@ def generate_source(ri, si, gp, di, n_y) -> str:
     b(2, "t_next = t0 + (n + 1) * dt")
     b(2, "v_half, a_half = profile_speed_accel(t_half, knot_t, knot_v, rounding)")
     b(2, "v0, a0 = profile_speed_accel(t_next, knot_t, knot_v, rounding)")
-    # Stages 2 to 4, the right-hand side written once in a loop over them: stage s takes
-    # the state x + h_s k_{s-1} (h = dt/2, dt/2, dt) and gives k_s (kept as k2_, k3_; the
-    # last one stays in p_).
     live = [j for j in range(n_y) if j not in zero_rate]
-    for j in live:
-        b(2, f"p{j} = k1_{j}")
-    b(2, "for stage in range(3):")
-    b(3, "last = stage == 2")
-    b(3, "factor = dt if last else half")
-    b(3, "t_stage = t_next if last else t_half")
-    b(3, "v_stage = v0 if last else v_half")
-    b(3, "a_stage = a0 if last else a_half")
-    for j in live:
-        b(3, f"z{j} = x{j} + factor * p{j}")
-    rhs(3, lambda j: f"z{j}", lambda j: f"p{j}", "t_stage", "v_stage", "a_stage", "_s")
-    b(3, "if stage == 0:")
-    for j in live:
-        b(4, f"k2_{j} = p{j}")
-    b(3, "elif stage == 1:")
-    for j in live:
-        b(4, f"k3_{j} = p{j}")
+    if STAGES_IN_A_LOOP:
+        # Stages 2 to 4, the right-hand side written once in a loop over them: stage s
+        # takes the state x + h_s k_{s-1} (h = dt/2, dt/2, dt) and gives k_s (kept as k2_,
+        # k3_; the last one stays in p_).
+        for j in live:
+            b(2, f"p{j} = k1_{j}")
+        b(2, "for stage in range(3):")
+        b(3, "last = stage == 2")
+        b(3, "factor = dt if last else half")
+        b(3, "t_stage = t_next if last else t_half")
+        b(3, "v_stage = v0 if last else v_half")
+        b(3, "a_stage = a0 if last else a_half")
+        for j in live:
+            b(3, f"z{j} = x{j} + factor * p{j}")
+        rhs(3, lambda j: f"z{j}", lambda j: f"p{j}", "t_stage", "v_stage", "a_stage", "_s")
+        b(3, "if stage == 0:")
+        for j in live:
+            b(4, f"k2_{j} = p{j}")
+        b(3, "elif stage == 1:")
+        for j in live:
+            b(4, f"k3_{j} = p{j}")
+    else:  # one copy per stage
+        for stage_k, (factor, source, out, tt, vv, aa) in enumerate([
+                ("half", "k1_", "k2_", "t_half", "v_half", "a_half"),
+                ("half", "k2_", "k3_", "t_half", "v_half", "a_half"),
+                ("dt", "k3_", "p", "t_next", "v0", "a0")]):
+            for j in live:
+                b(2, f"z{j} = x{j} + {factor} * {source}{j}")
+            rhs(2, lambda j: f"z{j}", lambda j, out=out: f"{out}{j}", tt, vv, aa, f"_{stage_k + 2}")
     for j in live:
         b(2, f"x{j} += sixth * (k1_{j} + 2.0 * (k2_{j} + k3_{j}) + p{j})")
     # stop_at_zero_crossing: clamp a roller whose speed crossed zero against its friction
