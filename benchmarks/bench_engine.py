@@ -9,7 +9,12 @@ simulated). In one run:
    Python right-hand side (``line_rhs_at.py_func``, the kernel's own source run as
    Python);
 3. the error of each against a webline run at dt = 1e-5 s, on idler 9's speed and
-   span 8's tension sampled every 0.1 s.
+   span 8's tension sampled every 0.1 s;
+4. a hand-written numba RK4 of the same line with every state a scalar
+   (benchmarks/hand_written_ewl.py, the physical reference for this machine: what a
+   person would write for this one line), same dt and samples; its states are
+   compared with webline's run (they agree bit for bit when both compute the same
+   operations).
 
 An adaptive solver has no per-step friction mode, and ``-M_c sgn(omega)`` makes it
 chatter at rest (the line starts at rest), so the scipy right-hand side smooths the
@@ -18,14 +23,16 @@ break free within the first milliseconds either way. To compare integration erro
 rather than that modelling difference, errors are measured over the hold at 400 FPM
 (25 s to 100 s), where every roller turns fast and the smoothed sign is exactly 1.
 
-Ends with one line: ``steps/s: <N>  speedup vs scipy: <R>`` (R against the faster
-scipy method).
+Ends with one line: ``steps/s: <N>  speedup vs scipy: <R>  vs hand-written: <H>`` (R
+against the faster scipy method, H = N / the hand-written kernel's steps/s).
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -36,6 +43,9 @@ from webline.examples.ewl import ewl_line, ewl_startup_scenario
 from webline.kernel import layout as K
 from webline.kernel.profile import profile_speed_accel
 from webline.kernel.rhs import line_rhs_at
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from hand_written_ewl import hand_written_run  # noqa: E402
 
 SAMPLE = 0.1  # s between compared samples
 COULOMB_SMOOTHING = 0.01  # rad/s, scipy's regularised Coulomb sign (about 0.4 mm/s at an idler)
@@ -100,16 +110,33 @@ def main(argv=None):
     print(f"webline RK4 dt=1e-4: {best.statistics.steps} steps in {wall:.3f} s "
           f"= {steps_per_second / 1e6:.2f} million steps/s")
 
+    compiled = compile_line(line, scenario)
+    save_every = int(round(0.01 / 1e-4))
+    hand_written_run(compiled, 1e-4, 1000, save_every)  # compile (or load from the cache)
+    hand_wall = None
+    for _ in range(3):
+        start = time.perf_counter()
+        hand = hand_written_run(compiled, 1e-4, best.statistics.steps, save_every)
+        elapsed = time.perf_counter() - start
+        hand_wall = elapsed if hand_wall is None else min(hand_wall, elapsed)
+    hand_rate = best.statistics.steps / hand_wall
+    same = hand.shape == best.states.shape and np.array_equal(hand, best.states)
+    difference = "bit-identical" if same else (
+        f"max relative difference {np.max(np.abs(hand - best.states)) / np.max(np.abs(best.states)):.2e}"
+        if hand.shape == best.states.shape else f"shapes differ {hand.shape} {best.states.shape}")
+    print(f"hand-written scalar RK4 dt=1e-4: {hand_wall:.3f} s = {hand_rate / 1e6:.2f} million steps/s; "
+          f"states vs webline's run: {difference}")
+    ratio = f"{steps_per_second / hand_rate:.2f}"
+
     reference = simulate(line, ewl_startup_scenario(dt=1e-5, duration=args.duration, output_interval=0.01))
     times = np.arange(min(25.0, 0.5 * args.duration), min(100.0, args.duration), SAMPLE)
     ref = observed(reference, times)
     error_webline = relative_error(observed(best, times), ref)
     print(f"  error vs dt=1e-5 reference: {error_webline:.2e}")
     if args.skip_scipy:
-        print(f"steps/s: {steps_per_second:.0f}  speedup vs scipy: n/a (skipped)")
+        print(f"steps/s: {steps_per_second:.0f}  speedup vs scipy: n/a (skipped)  vs hand-written: {ratio}")
         return
 
-    compiled = compile_line(line, scenario)
     scipy_walls = {}
     for method in ("RK45", "LSODA"):
         solution, scipy_wall, calls = scipy_run(compiled, method, args.duration, rtol=1e-6)
@@ -124,7 +151,7 @@ def main(argv=None):
         print(f"scipy {method} rtol=1e-6: {scipy_wall:.2f} s, {solution.t.size - 1} steps, {calls} RHS calls, "
               f"error vs reference: {error:.2e}; webline is {scipy_wall / wall:.0f} x faster")
     faster = min(scipy_walls.values())
-    print(f"steps/s: {steps_per_second:.0f}  speedup vs scipy: {faster / wall:.1f}")
+    print(f"steps/s: {steps_per_second:.0f}  speedup vs scipy: {faster / wall:.1f}  vs hand-written: {ratio}")
 
 
 if __name__ == "__main__":
