@@ -25,9 +25,6 @@ MAX_LINES = 500
 LONG_MODULES = {
     "webline.files.load": "the loader; its element part is derived from the kind declarations (issue 11, 'kinds')",
     "webline.elements": "one dataclass per element kind until each kind is its own module (issue 11, 'kinds')",
-    "webline.adaptive": "the adaptive driver; its stick/slip rules move to one kernel module (issue 11, 'equations')",
-    "webline.kernel.integrate": "the fixed-step driver; its equations are written once on the 'equations' branch",
-    "webline.kernel.specialise": "the kernel generator; it emits calls to the shared equations on the 'equations' branch",
 }
 
 
@@ -139,12 +136,10 @@ def test_no_import_circle_outside_the_kernel():
     assert cycles == []
 
 
-@pytest.mark.xfail(strict=True, reason="kernel circles are removed on the equations branch")
 def test_no_import_circle_through_the_kernel():
     assert _kernel_cycles() == []
 
 
-@pytest.mark.xfail(strict=True, reason="kernel circles are removed on the equations branch")
 def test_the_kernel_imports_nothing_above_it():
     """kernel/ is the bottom layer: the compiled equations and drivers, no sweep, no Python-level model."""
     outside = {(name, target) for name, targets in import_graph().items() if _is_kernel(name)

@@ -66,7 +66,7 @@ from .kernel import layout as K
 from .line import Line
 from .result import Result, RunStatistics
 from .scenario import Scenario
-from .simulate import _FAILURES, _failure_element
+from .run_failures import FAILURES as _FAILURES, failure_element as _failure_element
 
 _METHODS = {"DOP853": DOP853, "RK45": RK45, "RK23": RK23, "Radau": Radau, "BDF": BDF, "LSODA": LSODA}
 

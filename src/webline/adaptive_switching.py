@@ -24,7 +24,7 @@ from .kernel.friction import breakaway_torque
 from .kernel.outputs import record_roller_outputs, span_tensions_around
 from .kernel.rhs import line_rhs
 from .kernel.switching import project_slipping_run, update_friction_modes
-from .simulate import MAX_SLIP_EVENTS
+from .run_failures import MAX_SLIP_EVENTS
 
 #: Rounds of the kernel's per-step mode decisions after one switch before giving up.
 MAX_CASCADE = 20

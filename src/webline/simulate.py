@@ -20,25 +20,13 @@ from .result import Result, RunStatistics
 from .preparation import CompileTimer, Preparation, adaptive_kernels
 from .run_warnings import reversal_warnings
 from .scenario import Scenario
+from .run_failures import FAILURES as _FAILURES, MAX_SLIP_EVENTS, failure_element as _failure_element, failure_message
 from .solvers import RK4, Adaptive
 from . import stability
 from .stability import StepAccuracyWarning, estimate_accuracy_step, estimate_stable_step
 
 #: Longest fixed-step run accepted (about an hour of compute at the engine's speed).
 MAX_STEPS = 5_000_000_000
-
-#: Slip events kept in a result; later ones are counted in ``statistics.slip_events``.
-MAX_SLIP_EVENTS = 100_000
-
-_FAILURES = {
-    K.STATUS_NOT_FINITE: "a state became NaN or infinite",
-    K.STATUS_RUNAWAY_TENSION: "the tension ran away (strain above 5 %)",
-    K.STATUS_RUNAWAY_SPEED: "the speed ran away (ten times the top line speed)",
-    K.STATUS_SLACK: "the tension went negative: the web would go slack, which this model does not represent",
-    K.STATUS_CORE_REACHED: "the unwind roll ran down to its core",
-    K.STATUS_DANCER_STOP: "the dancer arm reached its mechanical stop (angle_limit)",
-}
-
 
 @dataclass(frozen=True)
 class StepPlan:
@@ -160,14 +148,6 @@ def choose_step(compiled: CompiledLine) -> tuple[float, float]:
     return plan.slip_dt, plan.max_stable_dt
 
 
-def _failure_element(compiled: CompiledLine, status: int, index: int) -> str:
-    if status == K.STATUS_NOT_FINITE:
-        return compiled.state_names[index][0]
-    if status in (K.STATUS_RUNAWAY_TENSION, K.STATUS_SLACK):
-        return compiled.span_names[index]
-    return compiled.roller_names[index]
-
-
 def step_plan(scenario: Scenario, dt: float) -> tuple[int, int]:
     """Steps of ``dt`` to cover the scenario, and steps between saved samples (default
     interval ``max(dt, duration / 2000)``); rejects a run needing more than MAX_STEPS.
@@ -195,42 +175,6 @@ def step_plan(scenario: Scenario, dt: float) -> tuple[int, int]:
         )
     interval = scenario.output_interval or max(dt, scenario.duration / 2000.0)
     return n_steps, max(1, int(round(interval / dt)))
-
-
-def failure_message(compiled: CompiledLine, status: int, step: int, element_index: int, dt: float,
-                    max_dt: float | None) -> str:
-    """What went wrong, when, where, and what to try: the message of a failed run.
-
-    Parameters
-    ----------
-    compiled : CompiledLine
-        The run's compiled line (for the element names).
-    status : int
-        The engine's ``STATUS_*`` code (:mod:`webline.kernel.layout`).
-    step : int
-        The step at which it stopped.
-    element_index : int
-        The failing state, span or roller, as the status says.
-    dt : float
-        The step [s].
-    max_dt : float or None
-        The estimated stability limit [s], if it was estimated.
-
-    Returns
-    -------
-    str
-    """
-    element = _failure_element(compiled, status, element_index)
-    t_fail = step * dt
-    step_hint = f"try a smaller step, e.g. dt = {dt / 4:.3g} s"
-    if max_dt is not None:
-        step_hint += f" (estimated stability limit {max_dt:.3g} s)"
-    if status in (K.STATUS_NOT_FINITE, K.STATUS_RUNAWAY_TENSION, K.STATUS_RUNAWAY_SPEED):
-        hint = f"{step_hint}, or check this element's parameters"
-    else:
-        hint = (f"check the controller set points, the profile and this element's parameters; "
-                f"if the run oscillated before failing, {step_hint}")
-    return f"simulation stopped at t = {t_fail:.6g} s at '{element}': {_FAILURES[status]}; {hint}"
 
 
 def simulated_time(out_t: np.ndarray) -> float:

@@ -6,6 +6,7 @@ into a plan is :mod:`webline.sweep.spec`'s job."""
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import itertools
 import math
 from dataclasses import dataclass, field
@@ -205,5 +206,23 @@ def sample_table(axes: list[Axis], combine: str, samples: int, sampling: str, se
     return {"scenario": table["scenario"], **{a.target.column: table[a.target.column] for a in axes}}
 
 
-__all__ = ["FIGURES", "ROLLER_FIGURES", "SPAN_FIGURES", "Axis", "Keep", "SweepPlan", "Target", "apply_values",
+def every_field(obj) -> str:
+    """A dataclass as text with every field, as the generated dataclass repr writes it: what a
+    fingerprint must see (Line's and Scenario's own repr is a short summary, webline.report.notebook)."""
+    return (f"{type(obj).__qualname__}("
+            + ", ".join(f"{f.name}={getattr(obj, f.name)!r}" for f in dataclasses.fields(obj) if f.repr) + ")")
+
+
+def fingerprint(file_bytes: bytes, line: Line, scenario: Scenario, table) -> str:
+    """What a sweep's resume checks: the sweep file, every field of its line and scenario,
+    and its scenario table (16 hex digits of their SHA-256)."""
+    digest = hashlib.sha256()
+    digest.update(file_bytes)
+    digest.update(every_field(line).encode())
+    digest.update(every_field(scenario).encode())
+    digest.update(repr(table).encode())
+    return digest.hexdigest()[:16]
+
+
+__all__ = ["FIGURES", "ROLLER_FIGURES", "SPAN_FIGURES", "Axis", "Keep", "SweepPlan", "Target", "apply_values", "every_field", "fingerprint",
            "sample_table"]

@@ -20,7 +20,6 @@ element and field names.
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import math
 import re
 from pathlib import Path
@@ -42,6 +41,7 @@ from ..paths import path_owner
 from ..scenario import SLIP_MODELS, STICK_SLIP_TORQUES, Scenario, TorqueDisturbance
 from ..units import UnitError, describe, to_si
 from .plan import (  # noqa: F401  re-exported: a plan is what this module reads
+    every_field, fingerprint,
     FIGURES, ROLLER_FIGURES, SPAN_FIGURES, Axis, Keep, SweepPlan, Target, apply_values, sample_table,
 )
 
@@ -483,25 +483,11 @@ def read_sweep(path: str | Path, *, max_scenarios: int = MAX_SWEEP_SCENARIOS) ->
         if number >= len(table["scenario"]):
             raise FileFormatError(file, [(f"keep.traces[{k}]", f"scenario {number} does not exist: the sweep has "
                                           f"{len(table['scenario'])} (numbered from 0)")])
-    digest = hashlib.sha256()
-    digest.update(path.read_bytes())
-    digest.update(every_field(line).encode())
-    digest.update(every_field(scenario).encode())
-    digest.update(repr(table).encode())
     return SweepPlan(
         name=str(data.get("name", path.stem)), file=file, line=line, scenario=scenario,
         profile_fields=profile_fields, axes=axes, table=table, keep=keep, chunk_size=chunk_size,
-        fingerprint=digest.hexdigest()[:16],
+        fingerprint=fingerprint(path.read_bytes(), line, scenario, table),
     )
-
-
-def every_field(obj) -> str:
-    """A dataclass as text with every field, as the generated dataclass repr writes it: what a
-    fingerprint must see (Line's and Scenario's own repr is a short summary, webline.report.notebook)."""
-    import dataclasses
-
-    return (f"{type(obj).__qualname__}("
-            + ", ".join(f"{f.name}={getattr(obj, f.name)!r}" for f in dataclasses.fields(obj) if f.repr) + ")")
 
 
 __all__ = [
