@@ -16,16 +16,16 @@ import numpy as np
 
 from .air import FOIL_BEARING_CONSTANT, combined_roughness
 from .control import ConstantCurrent, DancerTrim, IdealSpeed, ShaftTorque, SpeedLoop, TorqueControl
-from .elements import STANDARD_GRAVITY, Dancer, DrivenRoller, Idler, Rewind, Unwind, WoundRoll
+from .elements import STANDARD_GRAVITY, Dancer, DrivenRoller, Rewind, Unwind, WoundRoll
 from .errors import LineDefinitionError
 from .kernel import layout as K
+from .kinds import CONTROLLERS, ROLLER_KINDS, SLIP_MODELS, controller_of, kind_of
 from .line import Line
 from .scenario import Scenario
 
-_KIND_CODE = {
-    Unwind: K.KIND_UNWIND, Idler: K.KIND_IDLER, Dancer: K.KIND_DANCER,
-    DrivenRoller: K.KIND_DRIVEN, Rewind: K.KIND_REWIND,
-}
+#: The kernel's kind code of each roller class (a kind built on an existing kernel
+#: behaviour, such as the load-cell idler, shares that behaviour's code).
+_KIND_CODE = {kind.element: kind.code for kind in ROLLER_KINDS.values()}
 
 #: Strain above which a tension is declared a runaway: no web is elastic at 5 %.
 RUNAWAY_STRAIN = 0.05
@@ -90,19 +90,16 @@ def default_initial_tension(line: Line, scenario: Scenario) -> float:
     return scenario.exit_tension
 
 
-#: What each control reads from the roller's motor: a current is turned into shaft
-#: torque through K_m / GR (paper {3}, {4}, {7}), so the controls that command a
-#: current need the torque constant; a shaft torque and an ideal speed use no motor.
-_MOTOR_FIELDS_NEEDED = {
-    SpeedLoop: ("torque_constant",), DancerTrim: ("torque_constant",), TorqueControl: ("torque_constant",),
-    ConstantCurrent: ("torque_constant",), ShaftTorque: (), IdealSpeed: (),
-}
+#: What each control reads from the roller's motor (webline.kinds.controllers, motor_fields):
+#: a current is turned into shaft torque through K_m / GR (paper {3}, {4}, {7}), so the
+#: controls that command a current need the torque constant; a shaft torque and an ideal
+#: speed use no motor.
 _MOTOR_FIELD_MEANING = {"torque_constant": "its torque constant K_m [N m/A], which turns the current into torque"}
 
 
 def _controller_for(roller, scenario: Scenario):
     controller = scenario.control.get(roller.name)
-    motorised = isinstance(roller, (WoundRoll, DrivenRoller))
+    motorised = bool(kind_of(roller).controllers)  # the kinds that may be given a control
     if controller is None:
         if motorised:
             raise LineDefinitionError(
@@ -115,17 +112,13 @@ def _controller_for(roller, scenario: Scenario):
         raise LineDefinitionError(
             roller.name, "control", f"a {roller.kind} has no motor to control", type(controller).__name__
         )
-    allowed = {
-        Unwind: (DancerTrim, TorqueControl, SpeedLoop, ShaftTorque, ConstantCurrent),
-        Rewind: (TorqueControl, SpeedLoop, ShaftTorque, ConstantCurrent),
-        DrivenRoller: (SpeedLoop, IdealSpeed, ShaftTorque, ConstantCurrent),
-    }[type(roller)]
-    if not isinstance(controller, allowed):
-        names = ", ".join(c.__name__ for c in allowed)
+    allowed = [CONTROLLERS[name].class_name for name in kind_of(roller).controllers]
+    if type(controller).__name__ not in allowed:
+        names = ", ".join(allowed)
         raise LineDefinitionError(
             roller.name, "control", f"must be one of {names} for a {roller.kind}", type(controller).__name__
         )
-    needed = _MOTOR_FIELDS_NEEDED[type(controller)]
+    needed = controller_of(controller).motor_fields
     motor = getattr(roller, "motor", None)
     if needed and motor is None:
         raise LineDefinitionError(
@@ -271,9 +264,7 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
 
     for name in scenario.slip_models:
         line.roller_index(name)  # unknown names raise with suggestions
-    slip_codes = {"none": K.SLIP_NONE, "whitworth": K.SLIP_WHITWORTH, "sfdr": K.SLIP_SFDR,
-                  "stick_slip": K.SLIP_STICK_SLIP, "dwivedula_pagilla": K.SLIP_DWIVEDULA_PAGILLA,
-                  "regularized": K.SLIP_REGULARIZED}
+    slip_codes = {name: model.code for name, model in SLIP_MODELS.items()}
     tension0 = default_initial_tension(line, scenario)
     v_line0 = float(scenario.profile(0.0)[0])
     exit_tension = 0.0 if isinstance(rollers[-1], Rewind) else scenario.exit_tension

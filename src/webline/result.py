@@ -7,8 +7,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .compile import CompiledLine
-from .elements import Dancer, DrivenRoller, WoundRoll
 from .kernel import layout as K
+from .kinds import ResultColumn, Row, kind_of
+
+#: The kernel's column numbers by name (the derived layout), for the result declarations.
+_NUMBERS = {name: value for name, value in vars(K).items() if name.isupper() and isinstance(value, int)}
 
 _STATE_COLUMNS = {
     "speed loop integrator": ("speed loop integrator", "A"),
@@ -17,6 +20,37 @@ _STATE_COLUMNS = {
     "web taken up": ("web taken up", "m"),
     "angular speed": ("angular speed", "rad/s"),
 }
+
+
+@dataclass(frozen=True)
+class _RollerSeries:
+    """One roller's series, as a result column's ``source`` function reads them."""
+
+    roller_outputs: np.ndarray  # (time, column)
+    states: np.ndarray
+    ri_row: np.ndarray
+    rp_row: np.ndarray
+    element: object
+
+    def ro(self, name: str) -> np.ndarray:
+        return self.roller_outputs[:, _NUMBERS[name]]
+
+    def rp(self, name: str) -> float:
+        return float(self.rp_row[_NUMBERS[name]])
+
+    def state(self, name: str) -> np.ndarray:
+        return self.states[:, self.ri_row[_NUMBERS[name]]]
+
+    def read(self, column: ResultColumn) -> np.ndarray:
+        source = column.source
+        if callable(source):
+            return source(self)
+        if source.startswith("state:"):
+            return self.state(source.removeprefix("state:"))
+        if "/" in source:
+            top, bottom = source.split("/")
+            return self.ro(top) / self.ro(bottom)
+        return self.ro(source)
 
 
 @dataclass
@@ -180,42 +214,14 @@ class Result:
         """Every series as ``"<quantity> <element> [<unit>]"`` -> array."""
         c = self.compiled
         out: dict[str, np.ndarray] = {"time [s]": self.time}
+        n_r = len(c.line.rollers)
         for i, roller in enumerate(c.line.rollers):
-            ro = self.roller_outputs[:, i, :]
-            out[f"speed {roller.name} [m/s]"] = ro[:, K.RO_SPEED]
-            out[f"angular speed {roller.name} [rad/s]"] = ro[:, K.RO_SPEED] / ro[:, K.RO_RADIUS]
-            out[f"web speed {roller.name} [m/s]"] = ro[:, K.RO_WEB_SPEED]
-            out[f"stuck {roller.name} [-]"] = ro[:, K.RO_STUCK]
-            if isinstance(roller, WoundRoll):
-                out[f"radius {roller.name} [m]"] = ro[:, K.RO_RADIUS]
-            if isinstance(roller, (WoundRoll, DrivenRoller)):
-                out[f"current {roller.name} [A]"] = ro[:, K.RO_CURRENT]
-                out[f"speed reference {roller.name} [m/s]"] = ro[:, K.RO_SPEED_REF]
-            if c.ri[i, K.RI_SLIP_MODEL] != K.SLIP_NONE or c.rp[i, K.RP_MU_STATIC] > 0:
-                out[f"slip mode {roller.name} [-]"] = ro[:, K.RO_SLIP_MODE]
-                out[f"slip velocity {roller.name} [m/s]"] = ro[:, K.RO_SLIP_VELOCITY]
-                out[f"web speed out {roller.name} [m/s]"] = ro[:, K.RO_WEB_SPEED_OUT]
-                out[f"traction capacity {roller.name} [N m]"] = ro[:, K.RO_CAPACITY]
-                out[f"traction margin {roller.name} [N m]"] = ro[:, K.RO_MARGIN]
-                out[f"friction force {roller.name} [N]"] = ro[:, K.RO_FRICTION_FORCE]
-            if c.ri[i, K.RI_SLIP_MODEL] != K.SLIP_NONE:
-                out[f"capstan limit static {roller.name} [-]"] = ro[:, K.RO_CAPSTAN_NOW_STATIC]
-                out[f"capstan limit kinetic {roller.name} [-]"] = ro[:, K.RO_CAPSTAN_NOW_KINETIC]
-            if c.ri[i, K.RI_BAND_BRAKE] == 1:
-                out[f"meter force {roller.name} [N]"] = ro[:, K.RO_BRAKE_METER]
-            if c.ri[i, K.RI_FRICTION_BRAKE] == 1:
-                out[f"brake torque {roller.name} [N m]"] = ro[:, K.RO_BRAKE_TORQUE]  # the profile's level
-            if c.rp[i, K.RP_AIR_FILM_COEF] > 0:
-                out[f"film height {roller.name} [m]"] = ro[:, K.RO_FILM]
-            if c.ri[i, K.RI_VARIABLE_COF] == 1:
-                out[f"effective cof {roller.name} [-]"] = ro[:, K.RO_MU_EFF]
-            if 0 < i < len(c.line.rollers) - 1:
-                out[f"load x {roller.name} [N]"] = ro[:, K.RO_LOAD_X]
-                out[f"load y {roller.name} [N]"] = ro[:, K.RO_LOAD_Y]
-                out[f"normal force {roller.name} [N]"] = ro[:, K.RO_NORMAL_FORCE]
-            if isinstance(roller, Dancer):
-                out[f"angle {roller.name} [rad]"] = self.states[:, c.ri[i, K.RI_GAMMA]]
-                out[f"angle rate {roller.name} [rad/s]"] = self.states[:, c.ri[i, K.RI_GAMMA_RATE]]
+            # the columns each kind declares (webline.kinds), where their condition holds
+            row = Row(c.ri[i], c.rp[i], i, n_r, _NUMBERS)
+            series = _RollerSeries(self.roller_outputs[:, i, :], self.states, c.ri[i], c.rp[i], roller)
+            for column in kind_of(roller).result_columns:
+                if column.when(row):
+                    out[column.label(roller.name)] = series.read(column)
         for k, span in enumerate(c.line.spans):
             out[f"tension {span.name} [N]"] = self.states[:, c.si[k, K.SI_TENSION]]
             out[f"length {span.name} [m]"] = self.span_outputs[:, k, K.SO_LENGTH]

@@ -25,12 +25,11 @@ from typing import Any
 from pydantic import BaseModel, ValidationError
 
 from ..control import ConstantCurrent, DancerTrim, IdealSpeed, ShaftTorque, SpeedLoop, TorqueControl
-from ..elements import (
-    BandBrake, Bearing, Dancer, DrivenRoller, FrictionBrake, Idler, Motor, Rewind, Span, Unwind, Web,
-)
+from ..elements import Rewind, Unwind, Web
 from ..errors import LineDefinitionError
 from ..geometry import SENSES, Circle, GeometryError, Layout, solve_layout
 from ..guards import check_line_file
+from ..kinds import BY_NAME, KINDS, fields_of
 from ..line import Line
 from ..profile import SpeedProfile
 from ..scenario import STICK_SLIP_TORQUES, Scenario, TorqueDisturbance
@@ -40,16 +39,13 @@ from .schema import (
     ScenarioFileTable, SpanTable, Table, WebTable,
 )
 
-_DATACLASSES = {
-    "unwind": Unwind, "idler": Idler, "dancer": Dancer, "driven": DrivenRoller, "rewind": Rewind,
-    "span": Span,
-}
+#: Each kind's dataclass, and how messages name one (webline.kinds).
+_DATACLASSES = {kind.name: kind.element for kind in KINDS}
 _CONTROLLERS = {
     "speed_loop": SpeedLoop, "ideal": IdealSpeed, "dancer_trim": DancerTrim, "torque": TorqueControl,
     "shaft_torque": ShaftTorque, "current": ConstantCurrent,
 }
-_KIND_NAMES = {"unwind": "an unwind roll", "idler": "an idler", "dancer": "a dancer", "driven": "a driven roller",
-               "rewind": "a rewind roll", "span": "a span"}
+_KIND_NAMES = {kind.name: kind.article for kind in KINDS}
 #: An explicit arm_length must agree with the positions to this [m] (a drawing's precision).
 ARM_LENGTH_TOLERANCE = 1e-6
 
@@ -263,7 +259,7 @@ def line_from_data(data: dict[str, Any], file: str | Path = "<input>", prefix: s
                                           f"{suggest(str(kind), list(ELEMENT_TABLES))} (kinds: {', '.join(ELEMENT_TABLES)})")])
         merged, rename = _merge_defaults(defaults.get(kind, {}), raw, kind)
         rename = {loc: at(path) for loc, path in rename.items()}
-        if "band_brake" in merged and kind != "idler":
+        if "band_brake" in merged and "band_brake" not in {f.name for f in BY_NAME[kind].fields}:
             where = rename.get(("band_brake",), join_path(label, ["band_brake"]))
             raise FileFormatError(file, [(where, f"only an idler (kind = \"idler\") can carry a band brake, the "
                                           f"hanging-weight cloth; {raw.get('name', 'this element')!r} is {_KIND_NAMES[kind]} (move the band_brake "
@@ -382,8 +378,7 @@ def _place(tables: list[tuple[str, Table, dict]], file: str) -> tuple[list, Layo
 def _element(table: Table, raw: dict, file: str, label: str, geometry: dict[str, float]):
     """The dataclass of one element table, with the values computed from positions."""
     kwargs = {**_kwargs(table), **geometry}
-    for sub, cls in (("bearing", Bearing), ("motor", Motor), ("band_brake", BandBrake),
-                     ("friction_brake", FrictionBrake)):
+    for sub, cls in ((f.name, f.part) for f in fields_of(_DATACLASSES[table.kind]) if f.part is not None):
         if sub in kwargs:
             sub_kwargs = _kwargs(kwargs[sub])
             if "points" in sub_kwargs:  # a brake's profile: (time, level) pairs

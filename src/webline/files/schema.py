@@ -1,12 +1,13 @@
 """The tables of line and scenario files, as pydantic models.
 
-Each model mirrors a Python object of webline (``WebTable`` -> :class:`webline.Web`,
-``IdlerTable`` -> :class:`webline.Idler`, ...), field for field, with three
-differences:
+The tables of the web and the elements are derived from the declarations of
+:mod:`webline.kinds` (``WebTable`` <- :class:`webline.Web`, ``IdlerTable`` <-
+:class:`webline.Idler`, ...), field for field, with three differences:
 
 - every quantity is read through :func:`webline.units.to_si`, so it may be a unit
   string ("1.5 in", "400 fpm") or a bare SI number; the dimension of each field is
-  declared once, here, by its annotation ``Q("length")``;
+  declared once, on the dataclass (``quantity("length")``), and becomes the
+  annotation ``Q("length")`` here;
 - a field left out is ``None`` and means "the Python default" (the dataclass owns
   its defaults, the file does not repeat them);
 - geometry may be given by roller positions (``position``, ``wrap_side``, a dancer's
@@ -21,8 +22,9 @@ place; the loader reports their errors with the file and field.
 import difflib
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, StrictBool, StrictStr, ValidationInfo, model_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, StrictBool, StrictStr, ValidationInfo, create_model, model_validator
 
+from ..kinds import KINDS, BandBrake, Bearing, Field, FrictionBrake, Kind, Motor, Roller, Web, fields_of
 from ..units import to_si
 
 
@@ -82,171 +84,89 @@ class Table(BaseModel):
         return self
 
 
-class WebTable(Table):
-    """``[web]``: the web material (:class:`webline.Web`)."""
+# -- line files: derived from the element declarations (webline.kinds) -----------------
 
-    modulus: Q("modulus")
-    width: Q("length")
-    thickness: Q("length")
-    density: Q("density") = None
-    roughness: Q("length") = None
+#: A file-only field's type tag (webline.kinds.spec.Kind.file_fields) -> its annotation.
+_FILE_TYPES = {"position": Position, "wrap_side": WrapSide}
 
 
-class BearingTable(Table):
-    """``bearing``: bearing friction (:class:`webline.Bearing`)."""
-
-    viscous: Q("rotational damping") = None
-    coulomb: Q("torque") = None
-    static: Q("torque") = None
-    stribeck_speed: Q("angular speed") = None
-
-
-class BandBrakeTable(Table):
-    """``band_brake``: a hanging-weight cloth over an idler (:class:`webline.BandBrake`).
-
-    ``weight`` is the hanging weight, a force ("2.245 lbf", not the mass "2.245 lb");
-    the cloth's drag at the roller surface is ``W (e^{cof wrap} - 1)`` while it turns.
-    The weight hangs in the window ``start`` .. ``end`` (rising at ``rate``), or follows
-    ``points`` = [[time, weight], ...] (piecewise linear; :class:`webline.elements.Schedule`).
-    """
-
-    weight: Q("force") = None
-    wrap: Q("angle")
-    cof: Q("dimensionless")
-    rate: Q("force rate") = None
-    start: Q("time") = None
-    end: Q("time") = None
-    points: list[tuple[Q("time"), Q("force")]] | None = None
+def _field_annotation(f: Field) -> tuple[Any, Any]:
+    """The pydantic annotation and default of a declared field: a quantity read through
+    ``Q(dimension)``, a sub-table, a profile of (time, level) pairs or a text. Left out,
+    a field is ``None``: the dataclass's default (the file does not repeat it)."""
+    if f.part is not None:
+        return PART_TABLES[f.part] | None, None
+    if f.points is not None:
+        return list[tuple[Q("time"), Q(f.points)]] | None, None
+    required = f.required and not f.file_optional
+    if f.dimension is None:  # a text: the element's name
+        return (StrictStr, ...) if required else (StrictStr | None, None)
+    return Q(f.dimension), (... if required else None)
 
 
-class FrictionBrakeTable(Table):
-    """``friction_brake``: a shaft brake on any roller whose torque follows a profile
-    (:class:`webline.FrictionBrake`).
-
-    ``torque`` ("2 N m") in the window ``start`` .. ``end``, rising at ``rate``
-    ("0.5 N m/s"); or ``points`` = [["0 s", "0 N m"], ["5 s", "3 N m"]], piecewise linear
-    (the first torque before the first time, the last after the last). The brake opposes
-    motion and holds a stopped roller up to its torque; it never drives one.
-    """
-
-    torque: Q("torque") = None
-    rate: Q("torque rate") = None
-    start: Q("time") = None
-    end: Q("time") = None
-    points: list[tuple[Q("time"), Q("torque")]] | None = None
+def derive_table(cls: type, base: type[Table], name: str, doc: str, *, skip=(), first=None, extra=None) -> type[Table]:
+    """The file table of dataclass ``cls`` over ``base``: ``first`` (name -> (annotation,
+    default)), one field per declared field (but ``skip``), then ``extra``."""
+    fields = dict(first or {})
+    fields.update({f.name: _field_annotation(f) for f in fields_of(cls) if f.name not in skip})
+    fields.update(extra or {})
+    table = create_model(name, __base__=base, __module__=__name__, __doc__=doc, **fields)
+    return table
 
 
-class MotorTable(Table):
-    """``motor``: a drive motor and gearbox (:class:`webline.Motor`).
-
-    ``torque_constant`` is needed by the controls that command a current (speed loop,
-    dancer trim, torque, current); a shaft-torque control does not use it."""
-
-    torque_constant: Q("torque constant") = None
-    inertia: Q("inertia") = None
-    gear_ratio: Q("dimensionless") = None
-    damping: Q("rotational damping") = None
-    current_limit: Q("current") = None
+def _file_fields(kind: Kind) -> dict[str, tuple[Any, Any]]:
+    return {name: ((_FILE_TYPES[tag] | None) if tag in _FILE_TYPES else Q(tag), None) for name, tag in kind.file_fields}
 
 
-class RollerTable(Table):
-    """What every roller table has (:class:`webline.elements.Roller`), plus its placement."""
+#: The tables of the parts a roller carries, by their dataclass.
+PART_TABLES: dict[type, type[Table]] = {}
+BearingTable = PART_TABLES[Bearing] = derive_table(
+    Bearing, Table, "BearingTable", "``bearing``: bearing friction (:class:`webline.Bearing`).")
+MotorTable = PART_TABLES[Motor] = derive_table(
+    Motor, Table, "MotorTable", "``motor``: a drive motor and gearbox (:class:`webline.Motor`).\n\n"
+    "``torque_constant`` is needed by the controls that command a current (speed loop,\n"
+    "dancer trim, torque, current); a shaft-torque control does not use it.")
+FrictionBrakeTable = PART_TABLES[FrictionBrake] = derive_table(
+    FrictionBrake, Table, "FrictionBrakeTable",
+    "``friction_brake``: a shaft brake on any roller whose torque follows a profile\n"
+    "(:class:`webline.FrictionBrake`): ``torque`` in the window ``start`` .. ``end``, rising at\n"
+    "``rate``; or ``points`` = [[\"0 s\", \"0 N m\"], [\"5 s\", \"3 N m\"]], piecewise linear.")
+BandBrakeTable = PART_TABLES[BandBrake] = derive_table(
+    BandBrake, Table, "BandBrakeTable",
+    "``band_brake``: a hanging-weight cloth over an idler (:class:`webline.BandBrake`).\n\n"
+    "``weight`` is the hanging weight, a force (\"2.245 lbf\", not the mass \"2.245 lb\"); it\n"
+    "hangs in the window ``start`` .. ``end`` (rising at ``rate``), or follows ``points``.")
+WebTable = derive_table(Web, Table, "WebTable", "``[web]``: the web material (:class:`webline.Web`).")
 
-    kind: str
-    name: StrictStr
-    radius: Q("length")
-    wrap: Q("angle") = None
-    angle_in: Q("angle") = None
-    angle_out: Q("angle") = None
-    bearing: BearingTable | None = None
-    cof: Q("dimensionless") = None
-    kinetic_cof: Q("dimensionless") = None
-    cof_decay_speed: Q("speed") = None
-    roughness: Q("length") = None
-    friction_brake: FrictionBrakeTable | None = None
-    # placement (file only): centre position at t = 0 and the sense the web goes round
-    position: Position | None = None
-    wrap_side: WrapSide | None = None
+#: Placement of a roller (file only): its centre at t = 0 and the sense the web goes round it.
+_PLACEMENT = {"position": (Position | None, None), "wrap_side": (WrapSide | None, None)}
+RollerTable = derive_table(
+    Roller, Table, "RollerTable",
+    "What every roller table has (:class:`webline.elements.Roller`), plus its placement.",
+    first={"kind": (str, ...)}, extra=_PLACEMENT)
+_ROLLER_FIELDS = {f.name for f in fields_of(Roller)}
 
-
-class IdlerTable(RollerTable):
-    """``kind = "idler"`` (:class:`webline.Idler`)."""
-
-    kind: Literal["idler"]
-    inertia: Q("inertia")
-    band_brake: BandBrakeTable | None = None
-
-
-class DrivenTable(RollerTable):
-    """``kind = "driven"`` (:class:`webline.DrivenRoller`)."""
-
-    kind: Literal["driven"]
-    inertia: Q("inertia")
-    motor: MotorTable | None = None
-
-
-class UnwindTable(RollerTable):
-    """``kind = "unwind"`` (:class:`webline.Unwind`)."""
-
-    kind: Literal["unwind"]
-    core_radius: Q("length")
-    core_inertia: Q("inertia")
-    motor: MotorTable | None = None
-    wound_in_tension: Q("tension") = None
-
-
-class RewindTable(RollerTable):
-    """``kind = "rewind"`` (:class:`webline.Rewind`)."""
-
-    kind: Literal["rewind"]
-    core_radius: Q("length")
-    core_inertia: Q("inertia")
-    motor: MotorTable | None = None
-
-
-class DancerTable(RollerTable):
-    """``kind = "dancer"`` (:class:`webline.Dancer`).
-
-    ``loading_tension`` (file only) is an alternative to ``loading_torque``: the torque
-    is the one that holds that tension at gamma = 0, ``(arm_in + arm_out) t``.
-    ``pivot`` (file only) places the arm's pivot when rollers are placed by position;
-    ``arm_length``, ``arm_in`` and ``arm_out`` then follow from the geometry.
-    """
-
-    kind: Literal["dancer"]
-    inertia: Q("inertia")
-    arm_length: Q("length") = None
-    arm_inertia: Q("inertia")
-    pivot_damping: Q("rotational damping") = None
-    spring: Q("rotational stiffness") = None
-    loading_torque: Q("torque") = None
-    loading_tension: Q("tension") = None
-    mass: Q("mass") = None
-    cg_distance: Q("length") = None
-    arm_in: Q("length") = None
-    arm_out: Q("length") = None
-    initial_angle: Q("angle") = None
-    angle_limit: Q("angle") = None
-    pivot: Position | None = None
-
-
-class SpanTable(Table):
-    """``kind = "span"`` (:class:`webline.Span`). ``length`` is computed when rollers have positions."""
-
-    kind: Literal["span"]
-    name: StrictStr
-    length: Q("length") = None
-    EA: Q("force") = None
-
-
-#: Element tables by ``kind``.
-ELEMENT_TABLES: dict[str, type[Table]] = {
-    "unwind": UnwindTable, "idler": IdlerTable, "dancer": DancerTable,
-    "driven": DrivenTable, "rewind": RewindTable, "span": SpanTable,
-}
+#: Element tables by ``kind``, one per declared kind (:data:`webline.kinds.KINDS`).
+ELEMENT_TABLES: dict[str, type[Table]] = {}
+for _kind in KINDS:
+    _roller = _kind.code is not None
+    _doc = f"``kind = \"{_kind.name}\"`` (:class:`webline.{_kind.element.__name__}`)."
+    if _kind.file_fields:
+        _doc += " File only: " + ", ".join(name for name, _ in _kind.file_fields) + " (the loader turns them into fields)."
+    ELEMENT_TABLES[_kind.name] = derive_table(
+        _kind.element, RollerTable if _roller else Table, _kind.table, _doc,
+        skip=_ROLLER_FIELDS if _roller else (),
+        first={"kind": (Literal[_kind.name], ...)}, extra=_file_fields(_kind))
+IdlerTable = ELEMENT_TABLES["idler"]
+DrivenTable = ELEMENT_TABLES["driven"]
+UnwindTable = ELEMENT_TABLES["unwind"]
+RewindTable = ELEMENT_TABLES["rewind"]
+DancerTable = ELEMENT_TABLES["dancer"]
+SpanTable = ELEMENT_TABLES["span"]
 
 #: Fields that only exist in files (placement, alternatives); not passed to the dataclasses.
-FILE_ONLY_FIELDS = frozenset({"kind", "type", "sources", "position", "wrap_side", "pivot", "loading_tension"})
+FILE_ONLY_FIELDS = frozenset({"kind", "type", "sources", *_PLACEMENT}
+                             | {name for kind in KINDS for name, _ in kind.file_fields})
 
 
 class LineFileTable(Table):

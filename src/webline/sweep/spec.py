@@ -33,6 +33,7 @@ import numpy as np
 from ..control import ConstantCurrent, DancerTrim, IdealSpeed, ShaftTorque, SpeedLoop, TorqueControl
 from ..errors import LineDefinitionError
 from ..files.errors import FileFormatError, field_dimension, suggest
+from ..kinds import field_dimension as declared_dimension
 from ..files.load import read_scenario, read_toml
 from ..files.schema import (
     CONTROLLER_TABLES, ELEMENT_TABLES, BearingTable, DisturbanceTable, MotorTable, ProfileTable,
@@ -69,12 +70,6 @@ SCENARIO_FIELDS = {
 PROFILE_FIELDS = ("top_speed", "ramp_time", "hold_time", "stop_time", "rounding", "start")
 _CONTROLLER_TABLE_OF = {SpeedLoop: "speed_loop", IdealSpeed: "ideal", DancerTrim: "dancer_trim",
                         TorqueControl: "torque", ShaftTorque: "shaft_torque", ConstantCurrent: "current"}
-#: Dimensions of fields the file schema does not list (yet), by field name.
-_FALLBACK_DIMENSIONS = {
-    "weight": "force", "cof": "dimensionless", "kinetic_cof": "dimensionless", "wrap": "angle",
-    "start": "time", "end": "time", "loading_torque": "torque",
-    "cof_decay_speed": "speed", "torque": "torque", "rate": "torque rate",
-}
 _TOP_KEYS = ("name", "description", "scenario", "set", "parameter", "combine", "samples", "sampling",
              "seed", "keep", "chunk_size", "disturbance")
 
@@ -184,7 +179,7 @@ def _element_dimension(element, path: tuple[str, ...]) -> str | None:
         sub = {"bearing": BearingTable, "motor": MotorTable}.get(path[0])
         if sub is not None:
             dimension = field_dimension(sub, path[1:])
-    return dimension or _FALLBACK_DIMENSIONS.get(path[-1])
+    return dimension or declared_dimension(type(element), path)  # the field's declaration (webline.kinds)
 
 
 def _numeric_fields(obj) -> list[str]:
@@ -346,7 +341,7 @@ def _add_part(line: Line, address: str, raw: dict, file: str, where: str) -> Lin
         if key not in fields:
             raise FileFormatError(file, [(f"{where}.{key}", f"unknown field{suggest(key, fields)} of {cls.__name__} "
                                           f"(fields: {', '.join(fields)})")])
-        target = Target(f"{address}.{key}", "element", owner, (part, key), _FALLBACK_DIMENSIONS.get(key))
+        target = Target(f"{address}.{key}", "element", owner, (part, key), declared_dimension(cls, (key,)))
         kwargs[key] = convert(value, target, line.web.width, f"{where}.{key}", file)
     try:
         built = cls(**kwargs)

@@ -1,0 +1,58 @@
+"""The roller controls, declared as one family: each is a short declaration of the kernel
+code, columns and states of a class of :mod:`webline.control` (which holds the objects;
+the kernel holds their equations, kernel/rhs.py). One module for the family because a
+control's declaration is a few lines and the codes are the kernel's one switch."""
+
+from __future__ import annotations
+
+from .spec import Controller, slots
+
+_SPEED_PI = slots(
+    ("RI_SPEED_INT", "state index of the speed-loop integrator, else -1"),
+) + slots(
+    ("RP_KP", "speed loop proportional gain [A/(m/s)]"),
+    ("RP_KI", "speed loop integral gain [A/m]"),
+    ("RP_FEEDFORWARD", "1.0: add inertia feed-forward J a / R"),
+)
+
+#: Undriven rollers (an idler, a dancer roller): no controller.
+NONE = Controller("none", "", 0, "CTRL_NONE", "undriven (idler, dancer roller)")
+
+SPEED_LOOP = Controller(
+    "speed_loop", "SpeedLoop", 1, "CTRL_SPEED_PI", "PI speed loop on the roller's surface speed",
+    ri=_SPEED_PI[:1], rp=_SPEED_PI[1:], states=("speed loop integrator",), motor_fields=("torque_constant",))
+
+IDEAL = Controller("ideal", "IdealSpeed", 2, "CTRL_IDEAL", "surface speed prescribed exactly")
+
+DANCER_TRIM = Controller(
+    "dancer_trim", "DancerTrim", 3, "CTRL_DANCER_TRIM",
+    "speed PI with a dancer-position PI trim on its reference",
+    ri=_SPEED_PI[:1] + slots(
+        ("RI_TRIM_INT", "state index of the dancer-trim integrator, else -1"),
+        ("RI_TRIM_DANCER", "roller index of the dancer the trim watches, else -1"),
+    ),
+    rp=_SPEED_PI[1:] + slots(
+        ("RP_TRIM_KP", "dancer trim [m/s per rad]"),
+        ("RP_TRIM_KI", "dancer trim [m/s per rad s]"),
+        ("RP_TRIM_SETPOINT", "dancer angle set point [rad]"),
+    ),
+    states=("speed loop integrator", "dancer trim integrator"), motor_fields=("torque_constant",))
+
+_HOLD = slots(("RP_HOLD_TENSION", "open-loop torque: tension to hold [N]; constant current: [A]"),)
+
+TORQUE = Controller(
+    "torque", "TorqueControl", 4, "CTRL_TORQUE", "open-loop torque holding a tension: |torque| = tension * R",
+    rp=_HOLD, motor_fields=("torque_constant",))
+
+CURRENT = Controller(
+    "current", "ConstantCurrent", 5, "CTRL_CURRENT",
+    "constant motor current (RP_HOLD_TENSION [A]), clipped at the current limit",
+    rp=_HOLD, motor_fields=("torque_constant",))
+
+SHAFT_TORQUE = Controller(
+    "shaft_torque", "ShaftTorque", 6, "CTRL_SHAFT_TORQUE",
+    "constant torque at the roller shaft (RP_SHAFT_TORQUE), no motor constant used",
+    rp=slots(("RP_SHAFT_TORQUE", "shaft-torque control: torque at the roller shaft [N m], + in the web direction"),))
+
+#: In the order of their codes.
+ALL = (NONE, SPEED_LOOP, IDEAL, DANCER_TRIM, TORQUE, CURRENT, SHAFT_TORQUE)
