@@ -12,6 +12,7 @@ the kernel, the file layer and the command may all import it.
 from __future__ import annotations
 
 import dataclasses
+import inspect
 import re
 from dataclasses import dataclass
 from typing import Any, Callable
@@ -88,28 +89,27 @@ class Field:
 
 
 def _parameter_docs(cls: type) -> dict[str, str]:
-    """First sentence of each entry of the numpydoc Parameters sections along the MRO."""
+    """Field name -> the first sentence of its entry in the numpydoc Parameters sections
+    of ``cls`` and its bases (a class's own entry wins over its base's)."""
     out: dict[str, str] = {}
-    for klass in reversed(cls.__mro__):
-        doc = klass.__dict__.get("__doc__") or ""
-        section = re.search(r"Parameters\n\s*-+\n(.*?)(?:\n\s*\n\s*[A-Z][a-z]+\n\s*-+\n|\Z)", doc, re.S)
+    for klass in cls.__mro__:
+        doc = inspect.cleandoc(klass.__dict__.get("__doc__") or "")
+        section = re.search(r"^Parameters\n-+\n(.*?)(?=^\S.*\n-+\n|\Z)", doc, re.S | re.M)
         if not section:
             continue
+        entries: dict[str, list[str]] = {}
         names: list[str] = []
         for line in section.group(1).splitlines():
-            head = re.match(r"^    ([A-Za-z_][\w, ]*?)\s*(?::|$)", line)
-            if head and not line.startswith("     "):
-                names = [n.strip() for n in head.group(1).split(",")]
-                continue
-            body = line.strip()
-            for name in names:
-                if body and not out.get(f"{klass.__name__}.{name}", "").endswith("."):
-                    key = f"{klass.__name__}.{name}"
-                    out[key] = (out.get(key, "") + " " + body).strip()
-        for key, value in list(out.items()):
-            if key.startswith(f"{klass.__name__}."):
-                out[key.split(".", 1)[1]] = value.split(". ")[0].rstrip(".")
-    return {k: v for k, v in out.items() if "." not in k}
+            if line and not line[0].isspace():  # "name : type" or "a, b : type"
+                names = [name.strip() for name in line.split(":")[0].split(",")]
+                for name in names:
+                    entries.setdefault(name, [])
+            elif line.strip():
+                for name in names:
+                    entries[name].append(line.strip())
+        for name, lines in entries.items():
+            out.setdefault(name, " ".join(lines).split(". ")[0].rstrip("."))
+    return out
 
 
 def fields_of(cls: type) -> tuple[Field, ...]:
