@@ -87,10 +87,14 @@ def sweep_command(
                                    on_chunk=on_chunk)
             finally:
                 executor.close()
-        rate = report.steps / report.wall_time if report.wall_time > 0 else 0.0
+        rate = report.steps / report.engine_time if report.engine_time > 0 else 0.0
         console.print(
             f"[green]done[/green]: {report.chunks_run} chunks run ({report.chunks_done_before} were done already), "
-            f"{report.failed} failed scenarios, {report.wall_time:.3g} s, {rate / 1e6:.3g} million scenario-steps/s")
+            f"{report.failed} failed scenarios, {report.wall_time:.3g} s in all")
+        if report.compile_time > 0:
+            console.print(f"  compiled the engine in {report.compile_time:.3g} s (cached for the next runs)")
+        console.print(f"  engine time {report.engine_time:.3g} s (summed over workers), "
+                      f"{rate / 1e6:.3g} million scenario-steps/s per worker")
         if report.failed:
             console.print("  failed scenarios are in the table with status = 'failed' and their message "
                           "(a worker that died or a chunk that raised is named there)")

@@ -39,10 +39,20 @@ def run_batch(
 ):
     """:func:`run_batch_general`, or the same loop over the kernel generated for the
     stack's topology when every scenario shares one (adhesion runs; the same numbers,
-    see :mod:`webline.kernel.specialise`). Same arguments."""
+    see :mod:`webline.kernel.specialise`). Same arguments.
+
+    Returns ``(seconds, compiled)``: the time spent making the kernel ready before the
+    run (compiling it, ``compiled`` True, or loading it from numba's cache), so that a
+    sweep reports it apart from engine time (:func:`webline.kernel.loading.make_ready`).
+    """
+    from ..kernel.loading import make_ready
+
     kernel = specialised_batch_kernel(ri, si, gp, di, y0.shape[1], n_steps) or run_batch_general
-    kernel(y0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,
-           max_rows, n_ro, n_so, max_events, lanes, roller_figures, span_figures, outcome)
+    arguments = (y0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,
+                 max_rows, n_ro, n_so, max_events, lanes, roller_figures, span_figures, outcome)
+    seconds, compiled = make_ready(kernel, arguments)
+    kernel(*arguments)
+    return seconds, compiled
 
 
 def figures_from_result(result) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -56,7 +56,8 @@ def failure_message(prepared: Prepared, status: int, step: int, index: int) -> s
                                     prepared.max_dt)
 
 
-def run_prepared(items: list[Prepared], threads: int | None = None) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+def run_prepared(items: list[Prepared], threads: int | None = None,
+                 timing: dict[str, float] | None = None) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
     """Run prepared scenarios in batches of one shape; (roller figures, span figures, outcome) each.
 
     Parameters
@@ -64,6 +65,9 @@ def run_prepared(items: list[Prepared], threads: int | None = None) -> list[tupl
     items : list of Prepared
     threads : int, optional
         numba threads for the ``prange`` over scenarios (default: numba's setting).
+    timing : dict, optional
+        Its ``"compile"`` and ``"load"`` entries [s] are increased by the time spent
+        compiling the batch kernels, or loading them from numba's cache, before they ran.
     """
     import numba
 
@@ -85,7 +89,7 @@ def run_prepared(items: list[Prepared], threads: int | None = None) -> list[tupl
         span_figures = np.zeros((count, n_s, N_SF))
         outcome = np.zeros((count, N_OC), dtype=np.int64)
         max_rows = max(items[i].n_steps // items[i].save_every + 2 for i in indices)
-        run_batch(
+        seconds, compiled = run_batch(
             stack("y0", np.float64),
             np.array([items[i].dt for i in indices], dtype=np.float64),
             np.array([items[i].n_steps for i in indices], dtype=np.int64),
@@ -95,6 +99,9 @@ def run_prepared(items: list[Prepared], threads: int | None = None) -> list[tupl
             stack("di", np.int64), stack("df", np.float64),
             max_rows, K.N_RO, K.N_SO, MAX_SLIP_EVENTS, numba.get_num_threads(), roller_figures, span_figures, outcome,
         )
+        if timing is not None:
+            key = "compile" if compiled else "load"
+            timing[key] = timing.get(key, 0.0) + seconds
         for position, i in enumerate(indices):
             results[i] = (roller_figures[position], span_figures[position], outcome[position])
     return results

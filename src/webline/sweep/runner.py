@@ -100,8 +100,10 @@ class ChunkOutput:
     index: int
     rows: list[dict]
     traces: dict[int, pd.DataFrame] = field(default_factory=dict)
-    wall_time: float = 0.0
+    wall_time: float = 0.0  # [s] running the chunk, without compile_time and load_time
     steps: int = 0
+    compile_time: float = 0.0  # [s] compiling engines for the chunk (the first chunk of a topology in a process)
+    load_time: float = 0.0  # [s] loading compiled engines from numba's cache
 
 
 def failed_chunk(plan: SweepPlan, index: int, scenario_ids: list[int], reason: str) -> ChunkOutput:
@@ -144,7 +146,8 @@ def run_chunk(plan: SweepPlan, index: int, scenario_ids: list[int], threads: int
         prepared_ids.append(s)
         if s in plan.keep.traces:
             to_trace[s] = (line, scenario)
-    results = run_prepared(prepared, threads=threads) if prepared else []
+    timing = {"compile": 0.0, "load": 0.0}  # kept apart from the chunk's engine time (issue 14)
+    results = run_prepared(prepared, threads=threads, timing=timing) if prepared else []
     steps = 0
     for s, item, (rf, sf, outcome) in zip(prepared_ids, prepared, results):
         status = int(outcome[OC_STATUS])
@@ -166,7 +169,10 @@ def run_chunk(plan: SweepPlan, index: int, scenario_ids: list[int], threads: int
             result = error.partial
         if result is not None:
             traces[s] = result.to_pandas()
-    return ChunkOutput(index, [rows[s] for s in scenario_ids], traces, time.perf_counter() - started, steps)
+            timing["compile"] += result.statistics.compile_time
+            timing["load"] += result.statistics.load_time
+    engine = time.perf_counter() - started - timing["compile"] - timing["load"]
+    return ChunkOutput(index, [rows[s] for s in scenario_ids], traces, engine, steps, timing["compile"], timing["load"])
 
 
 # -- executors --------------------------------------------------------------------
@@ -420,9 +426,12 @@ class SweepReport:
     chunks_done_before: int
     chunks_run: int
     failed: int
-    wall_time: float
+    wall_time: float  # [s] the session, from start to end
     steps: int
     executor: str
+    engine_time: float = 0.0  # [s] running the chunks, summed over workers (without compiling or loading)
+    compile_time: float = 0.0  # [s] compiling engines, summed over workers
+    load_time: float = 0.0  # [s] loading compiled engines from numba's cache, summed over workers
 
 
 def run_sweep(
@@ -461,6 +470,7 @@ def run_sweep(
     finished = sum(len(chunks[i]) for i in done)
     failed = 0
     steps = 0
+    times = {"engine": 0.0, "compile": 0.0, "load": 0.0}
     started = time.perf_counter()
     signals.note(_stored(finished, plan.size, folder))
     try:
@@ -474,6 +484,9 @@ def run_sweep(
                 signals.note(_stored(finished, plan.size, folder))
             failed += int((frame["status"] == "failed").sum())
             steps += output.steps
+            times["engine"] += output.wall_time
+            times["compile"] += output.compile_time
+            times["load"] += output.load_time
             if on_chunk is not None:
                 on_chunk(output, finished, plan.size)
     except BaseException:  # interrupted (or a store error): stop every worker now, keep what is stored
@@ -483,7 +496,7 @@ def run_sweep(
         if own:
             executor.close()
     return SweepReport(str(folder), plan.size, len(done), len(todo), failed, time.perf_counter() - started, steps,
-                       executor.description)
+                       executor.description, times["engine"], times["compile"], times["load"])
 
 
 __all__ = [
