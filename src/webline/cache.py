@@ -113,6 +113,14 @@ def numba_cache_dir() -> Path:
     return folder
 
 
+def pint_cache_dir() -> Path:
+    """Where pint keeps its parsed unit definitions (:func:`webline.units.registry`): beside
+    the numba cache in effect, ``NUMBA_CACHE_DIR``'s parent when it is set (so a run given
+    a cache folder writes nothing under the user's home), else the per-user one's."""
+    given = os.environ.get("NUMBA_CACHE_DIR")
+    return (Path(given).parent if given else numba_cache_dir().parent) / "pint"
+
+
 def use_numba_cache() -> str:
     """Set ``NUMBA_CACHE_DIR`` to :func:`numba_cache_dir` when it is unset; a value the user
     set is kept. Returns the folder used. Either way webline's kernels are cached in it

@@ -175,10 +175,10 @@ def registry():
     """The pint unit registry with webline's shop-floor units (built once, lazily)."""
     import pint  # slow (about 0.5 s): only when a unit string must be read
 
-    from .cache import numba_cache_dir
+    from .cache import pint_cache_dir
 
     try:  # pint's parsed definitions cached on disk: building the registry takes a fifth of the time
-        ureg = pint.UnitRegistry(cache_folder=numba_cache_dir().parent / "pint")
+        ureg = pint.UnitRegistry(cache_folder=pint_cache_dir())
     except OSError:  # a cache that cannot be written: parse the definitions every time
         ureg = pint.UnitRegistry()
     ureg.define("fpm = foot / minute = FPM")

@@ -210,7 +210,8 @@ def every_field(obj) -> str:
     """A dataclass as text with every field, as the generated dataclass repr writes it: what a
     fingerprint must see (Line's and Scenario's own repr is a short summary, webline.report.notebook)."""
     return (f"{type(obj).__qualname__}("
-            + ", ".join(f"{f.name}={getattr(obj, f.name)!r}" for f in dataclasses.fields(obj) if f.repr) + ")")
+            + ", ".join(f"{f.name}={getattr(obj, f.name)!r}" for f in dataclasses.fields(obj) if f.repr and f.compare)
+            + ")")  # not provenance (``sources``, compare=False): where a value came from does not change the run
 
 
 def fingerprint(file_bytes: bytes, line: Line, scenario: Scenario, table) -> str:
