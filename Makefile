@@ -1,10 +1,12 @@
 # The two commands of the README: `make demo` and `make test`. Both set everything up
-# from nothing (a fresh clone on a fresh machine): the virtual environment, the
-# package and its test dependencies.
+# from nothing (a fresh clone on a fresh machine): the virtual environment and the
+# package (`make demo`), and for `make test` its test dependencies too (the browser
+# driver, the notebook runner, the FMU tools: a demo does not wait for them).
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
+TEST_STAMP := $(VENV)/.installed-test
 export MPLBACKEND := Agg
 export MPLCONFIGDIR := $(CURDIR)/.cache/matplotlib
 # numba's compiled kernels: the one per-user cache of the package and the command
@@ -17,20 +19,24 @@ test test-quick: export NUMBA_CACHE_DIR ?= $(CURDIR)/.cache/numba
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[test]'
+	$(BIN)/python -m pip install --quiet -e .
 	mkdir -p .cache/matplotlib
 	touch $(STAMP)
 
-install: $(STAMP)
+$(TEST_STAMP): $(STAMP)
+	$(BIN)/python -m pip install --quiet -e '.[test]'
+	touch $(TEST_STAMP)
+
+install: $(TEST_STAMP)
 
 demo: $(STAMP)
 	$(BIN)/webline run examples/ewl/startup.toml -o out/ewl-startup --overwrite  # a demo replaces its last results
 
-test: $(STAMP)
+test: $(TEST_STAMP)
 	$(BIN)/python -m pytest
 
 # the quick tier: everything but the tests marked slow
-test-quick: $(STAMP)
+test-quick: $(TEST_STAMP)
 	$(BIN)/python -m pytest -m 'not slow'
 
 # the headless browser of the report test (tests/test_report_browser.py): Debian's chromium,
