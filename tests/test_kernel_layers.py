@@ -34,7 +34,11 @@ def kernel_imports() -> dict[str, set[str]]:
 
 
 def test_the_kernel_imports_nothing_above_it():
-    outside = {name: sorted(t for t in targets if not t.startswith("webline.kernel"))
+    # webline.kinds: the element declarations the layout is derived from, the one layer below
+    # the kernel (its own imports are checked in tests/test_kinds.py); "webline": the package
+    # that holds it (lazy names only)
+    outside = {name: sorted(t for t in targets if not t.startswith(("webline.kernel", "webline.kinds"))
+                            and t != "webline")
                for name, targets in kernel_imports().items()}
     assert not any(outside.values()), {k: v for k, v in outside.items() if v}
 

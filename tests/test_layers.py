@@ -24,7 +24,6 @@ MAX_LINES = 500
 #: (issue 11's kinds, equations and api parts), which splits or shortens them on its branch.
 LONG_MODULES = {
     "webline.files.load": "the loader; its element part is derived from the kind declarations (issue 11, 'kinds')",
-    "webline.elements": "one dataclass per element kind until each kind is its own module (issue 11, 'kinds')",
 }
 
 
@@ -141,9 +140,13 @@ def test_no_import_circle_through_the_kernel():
 
 
 def test_the_kernel_imports_nothing_above_it():
-    """kernel/ is the bottom layer: the compiled equations and drivers, no sweep, no Python-level model."""
+    """kernel/ is the bottom layer but for the element declarations it derives its columns
+    from (webline.kinds, which imports only the standard library, numpy and webline.errors:
+    tests/test_kinds.py): the compiled equations and drivers, no sweep, no Python-level model."""
+    below = ("webline", "webline.errors")  # the package itself (lazy names only) and its error types
     outside = {(name, target) for name, targets in import_graph().items() if _is_kernel(name)
-               for target in targets if not _is_kernel(target) and target != "webline"}
+               for target in targets if not _is_kernel(target) and target not in below
+               and not (target == "webline.kinds" or target.startswith("webline.kinds."))}
     assert outside == set()
 
 

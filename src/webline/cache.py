@@ -10,7 +10,7 @@ which reads the variable once, at its own import.
 A compiled kernel keeps the column numbers of :mod:`webline.kernel.layout` it was
 compiled with (numba reads them as constants), and numba's own cache key is each
 function's file, not the files it imports. So webline's kernels are cached in folders
-named by :func:`kernel_layout_hash`, a hash of the layout derived from the element
+named by :func:`webline.kernel.cache_key.kernel_layout_hash`, a hash of the layout derived from the element
 declarations (:mod:`webline.kinds`), of layout.py and of the kernel generator's version:
 a change to any of them compiles afresh, and no cache is ever stale. The folder sits in
 ``NUMBA_CACHE_DIR`` (the user's, the tests', make's or :func:`numba_cache_dir`) as
@@ -19,71 +19,19 @@ a change to any of them compiles afresh, and no cache is ever stale. The folder 
 
 from __future__ import annotations
 
-import hashlib
 import os
-import re
 import sys
 import tempfile
-from functools import lru_cache
 from pathlib import Path
 
-#: The package's folder: kernels defined under it are cached by layout.
-_PACKAGE = Path(__file__).resolve().parent
-#: The folder name of the generated (specialised) kernel modules (kernel/specialise.py).
-_GENERATED = "webline-kernels"
+def __getattr__(name: str):
+    """The layout-keyed cache names, from :mod:`webline.kernel.cache_key` on first use
+    (importing it imports numba, which ``import webline`` must not)."""
+    if name in ("kernel_layout_hash", "layout_cache_path", "use_layout_cache"):
+        from .kernel import cache_key
 
-
-@lru_cache(maxsize=1)
-def kernel_layout_hash() -> str:
-    """Hash of everything a compiled kernel bakes in besides its own source: the layout
-    derived from :mod:`webline.kinds`, the text of kernel/layout.py (the span and global
-    columns written there) and the generator's ``GENERATOR_VERSION``. Read without
-    importing the kernel (that would import numba before its cache folder is set)."""
-    from . import kinds
-
-    layout_text = (_PACKAGE / "kernel" / "layout.py").read_bytes()
-    generator = (_PACKAGE / "kernel" / "specialise.py").read_text(encoding="utf-8")
-    version = re.search(r"^GENERATOR_VERSION\s*=\s*(\S+)", generator, re.M)
-    extra = f"{version.group(1) if version else '?'}:{hashlib.sha256(layout_text).hexdigest()}"
-    return kinds.layout_hash(generator_version=extra)
-
-
-def layout_cache_path(numba_path: str, digest: str | None = None) -> str:
-    """The folder of a webline kernel's cache: numba's folder for its file, named by the
-    layout hash ``digest`` (:func:`kernel_layout_hash` by default)."""
-    return f"{numba_path}-layout-{digest or kernel_layout_hash()}"
-
-
-def _is_webline_kernel(py_file: str) -> bool:
-    path = Path(py_file).resolve()
-    return path.is_relative_to(_PACKAGE) or _GENERATED in path.parts
-
-
-def use_layout_cache() -> None:
-    """Put webline's kernels in the folders of :func:`layout_cache_path` (numba's cache
-    locators: ours first, for webline's files only). Imports numba: call it once
-    ``NUMBA_CACHE_DIR`` is set."""
-    from numba.core.caching import CacheImpl, UserProvidedCacheLocator
-
-    if any(getattr(c, "webline_layout", False) for c in CacheImpl._locator_classes):
-        return
-
-    class LayoutCacheLocator(UserProvidedCacheLocator):
-        """numba's locator for a user-given cache folder, with the layout in the name."""
-
-        webline_layout = True
-
-        def __init__(self, py_func, py_file):
-            super().__init__(py_func, py_file)
-            self._cache_path = layout_cache_path(self._cache_path)
-
-        @classmethod
-        def from_function(cls, py_func, py_file):
-            if not _is_webline_kernel(py_file):
-                return None
-            return super().from_function(py_func, py_file)
-
-    CacheImpl._locator_classes.insert(0, LayoutCacheLocator)
+        return getattr(cache_key, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def numba_cache_dir() -> Path:
@@ -124,20 +72,18 @@ def pint_cache_dir() -> Path:
 def use_numba_cache() -> str:
     """Set ``NUMBA_CACHE_DIR`` to :func:`numba_cache_dir` when it is unset; a value the user
     set is kept. Returns the folder used. Either way webline's kernels are cached in it
-    by layout (:func:`use_layout_cache`).
+    by layout (:func:`webline.kernel.cache_key.use_layout_cache`, which the kernel package
+    calls as it is imported, so that starting up imports no numba).
 
     When numba was imported before webline (a notebook that imported it first), its
     configuration is reloaded, and each webline kernel already decorated but not yet
     compiled is pointed at the folder.
     """
     if os.environ.get("NUMBA_CACHE_DIR"):
-        use_layout_cache()
         return os.environ["NUMBA_CACHE_DIR"]
     folder = str(numba_cache_dir())
     os.environ["NUMBA_CACHE_DIR"] = folder
-    numba_was_imported = "numba" in sys.modules
-    use_layout_cache()
-    if numba_was_imported:
+    if "numba" in sys.modules:
         from numba.core import config
         from numba.core.caching import FunctionCache
         from numba.core.dispatcher import Dispatcher

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import types
 
-import numba
+from .jit import numba
 import numpy as np
 
 from .layout import RI_ENERGY, RI_SLIDE, RO_MARGIN, RO_SLIP_VELOCITY, RO_SPEED, SI_TENSION

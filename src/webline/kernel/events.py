@@ -21,7 +21,7 @@ Slots that cannot switch hold -1.
 
 from __future__ import annotations
 
-import numba
+from .jit import numba
 
 from .friction import breakaway_torque
 from .outputs import check_state, span_tensions_around

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 
-import numba
+from .jit import numba
 
 from . import load_window
 from .layout import (

@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 import os
 
-import numba
+from .jit import numba
 import numpy as np
 
 from .layout import (

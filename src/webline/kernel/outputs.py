@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 
-import numba
+from .jit import numba
 
 from .layout import (
     GP_ENTRY_TENSION, GP_EXIT_TENSION, GP_SPEED_RUNAWAY, GP_TENSION_RUNAWAY, KIND_DANCER, KIND_REWIND, KIND_UNWIND,

@@ -6,7 +6,7 @@ this is the engine's numba-compiled version of that one function.
 
 from __future__ import annotations
 
-import numba
+from .jit import numba
 
 from . import profile_shape
 

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 
-import numba
+from .jit import numba
 
 from .layout import (
     CTRL_CURRENT, CTRL_DANCER_TRIM, CTRL_IDEAL, CTRL_NONE, CTRL_SHAFT_TORQUE, CTRL_SPEED_PI, CTRL_TORQUE,

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 
-import numba
+from .jit import numba
 
 from .contact import TRACTION_LOST_AT  # film height, in roughnesses, where traction is gone
 from .layout import (

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 
-import numba
+from .jit import numba
 
 from .layout import (
     CTRL_IDEAL, GP_ENTRY_TENSION, GP_EXIT_TENSION, GP_INFLOW, GP_OUTFLOW, RI_CONTROL, RI_ENERGY, RI_HAS_COULOMB,

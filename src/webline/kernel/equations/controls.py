@@ -3,7 +3,7 @@ feedforward, open-loop torque and current. Each returns the motor current [A].""
 
 from __future__ import annotations
 
-import numba
+from ..jit import numba
 
 
 @numba.njit(cache=True, error_model="numpy")

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import numba
+from ..jit import numba
 
 
 @numba.njit(cache=True, error_model="numpy")

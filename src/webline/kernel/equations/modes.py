@@ -7,7 +7,7 @@ which calls them at its located switches.
 
 from __future__ import annotations
 
-import numba
+from ..jit import numba
 
 
 @numba.njit(cache=True, error_model="numpy")

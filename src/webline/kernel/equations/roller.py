@@ -5,7 +5,7 @@ Paper {3}, {4}, {6}, {7} (each divided by R), physics-notes 2 (wound rolls).
 
 from __future__ import annotations
 
-import numba
+from ..jit import numba
 
 
 @numba.njit(cache=True, error_model="numpy")

@@ -6,7 +6,7 @@ Paper {5}, {9}, {10} in the flux form of physics-notes 7: ``L de/dt = q_out - q_
 
 from __future__ import annotations
 
-import numba
+from ..jit import numba
 
 
 @numba.njit(cache=True, error_model="numpy")
