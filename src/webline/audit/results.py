@@ -204,6 +204,25 @@ class LineAudit:
         """Roller names in web order."""
         return tuple(r.name for r in self.points[0].rollers)
 
+    def worst_cases(self) -> list[tuple[str, PointAudit, RollerAudit, int]]:
+        """Each audited roller's worst operating point, for the tables of many points.
+
+        Returns
+        -------
+        list of (name, point, roller audit at that point, points slipping)
+            In web order; the worst point is the one of the lowest safety factor, and
+            "points slipping" counts the points at which it slips or the web is slack.
+        """
+        cases = []
+        for index, name in enumerate(self.roller_names):
+            pairs = [(point, point.rollers[index]) for point in self.points]
+            if not pairs[0][1].audited:
+                continue
+            point, worst = min(pairs, key=lambda pair: pair[1].safety_factor)
+            slipping = sum(1 for _, r in pairs if r.status in ("slips", "slack"))
+            cases.append((name, point, worst, slipping))
+        return cases
+
     def to_pandas(self):
         """One row per operating point and roller; columns carry their units.
 

@@ -135,15 +135,11 @@ def _print_audit_summary(result, units) -> None:
         Column("v air", speed, "lowest critical speed with the air film"),
     ]
     table = unit_table(f"{len(result.points)} operating points: each roller's worst case", columns)
-    for index, name in enumerate(result.roller_names):
-        rows = [(point, point.rollers[index]) for point in result.points]
-        if not rows[0][1].audited:
-            continue
-        worst_point, worst = min(rows, key=lambda pr: pr[1].safety_factor)
-        slipping = sum(1 for _, r in rows if r.status in ("slips", "slack"))
+    for name, worst_point, worst, slipping in result.worst_cases():
+        rollers = [point.rollers[result.roller_names.index(name)] for point in result.points]
         # (none for a driven roller: the audit gives its safety factor only)
-        critical = [r.critical_speed_bearing for _, r in rows if r.critical_speed_bearing is not None]
-        critical_air = [r.critical_speed_air for _, r in rows if r.critical_speed_air is not None]
+        critical = [r.critical_speed_bearing for r in rollers if r.critical_speed_bearing is not None]
+        critical_air = [r.critical_speed_air for r in rollers if r.critical_speed_air is not None]
         table.add_row(escape(name), _safety_text(worst.safety_factor), f"{units.show(worst_point.speed, 'speed'):.4g}",
                       str(slipping), _speed_text(min(critical), units) if critical else "-",
                       _speed_text(min(critical_air), units) if critical_air else "-")

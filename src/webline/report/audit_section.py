@@ -50,12 +50,7 @@ def audit_tables(result, units: DisplayUnits, max_points: int = 3) -> str:
         return "".join(point_table(p, units) for p in result.points)
     v = units.speed
     rows = []
-    for index, name in enumerate(result.roller_names):
-        pairs = [(p, p.rollers[index]) for p in result.points]
-        if not pairs[0][1].audited:
-            continue
-        point, worst = min(pairs, key=lambda pr: pr[1].safety_factor)
-        slipping = sum(1 for _, r in pairs if r.status in ("slips", "slack"))
+    for name, point, worst, slipping in result.worst_cases():
         rows.append((name, (worst.safety_factor, safety_css(worst.safety_factor)), point.speed / v.factor, slipping))
     return table(("roller", "lowest safety factor", f"at [{v.name}]", "points slipping"), rows,
                  caption=f"{len(result.points)} operating points: each roller's worst case", css="webline-table audit")
