@@ -110,7 +110,7 @@ class _AdaptiveRun:
         """Per-roller and per-span outputs at a sample (the kernel's recording)."""
         line_rhs(min(t, self.t_left), y, self.dy_work, *self.args, self.stuck, self.direction, self.slip_mode,
                  self.ro, self.so)
-        record_roller_outputs(t, y, self.ri, self.rp, self.si, self.gp, self.ro, self.stuck, self.slip_mode)
+        record_roller_outputs(t, y, self.ri, self.rp, self.si, self.gp, self.ro, self.stuck, self.slip_mode, self.so)
 
     # -- switches ------------------------------------------------------------------
     def record(self, t, i, old, new, slip):

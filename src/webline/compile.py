@@ -244,6 +244,28 @@ def _compile_contact(i, roller, n_r, line, scenario, slip_codes, ri, rp, new_sta
             ri[i, K.RI_VARIABLE_COF] = 1
 
 
+# --- Kelvin-Voigt web (physics-notes 10; docs/models.md "Slack spans and the Kelvin-Voigt web")
+def _compile_span_damping(k: int, line: Line, sp, si) -> None:
+    """A span's Kelvin-Voigt retardation time, the web's, and the flag the kernels branch on."""
+    retardation = line.web.retardation_time
+    sp[k, K.SP_RETARDATION] = retardation
+    si[k, K.SI_DAMPED] = int(retardation > 0.0)
+
+
+def _refuse_damping_with_slip(line: Line, ri) -> None:
+    """A damped web with a slip model: refused. The slip models hold (or project onto) a
+    capstan ratio between tensions that are the spans' states; a Kelvin-Voigt tension also
+    holds their rates, so the stick/slip flux would solve an equation of a higher order
+    (and the projected models would move tensions without their dampers)."""
+    if line.web.retardation_time > 0.0 and np.any(ri[:, K.RI_SLIP_MODEL] != K.SLIP_NONE):
+        slipping = [line.rollers[i].name for i in np.flatnonzero(ri[:, K.RI_SLIP_MODEL] != K.SLIP_NONE)]
+        raise LineDefinitionError(
+            "web", "retardation_time",
+            f"a Kelvin-Voigt (damped) web runs with adhering rollers only; {', '.join(slipping)} "
+            "has a slip model: set slip_model = \"none\" (or slip_models) in the scenario, or "
+            "retardation_time = \"0 s\"", line.web.retardation_time)
+
+
 def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
     """Build the kernel's arrays and the initial state (line at rest or at v_line(0))."""
     for name in scenario.control:
@@ -391,6 +413,7 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
         si[k, K.SI_TENSION] = new_state(span.name, "tension", tension0)
         si[k, K.SI_DANCER_UP] = k if isinstance(rollers[k], Dancer) else -1
         si[k, K.SI_DANCER_DOWN] = k + 1 if isinstance(rollers[k + 1], Dancer) else -1
+        _compile_span_damping(k, line, sp, si)
         for i in (k, k + 1):
             if isinstance(rollers[i], Dancer):
                 arm = rollers[i].moment_arm_out if i == k else rollers[i].moment_arm_in
@@ -415,6 +438,7 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
     gp[K.GP_INFLOW] = new_state(rollers[0].name, "web paid out", 0.0)
     gp[K.GP_OUTFLOW] = new_state(rollers[-1].name, "web taken up", 0.0)
     gp[K.GP_ANY_SLIP] = float(np.any(ri[:, K.RI_SLIP_MODEL] != K.SLIP_NONE))
+    _refuse_damping_with_slip(line, ri)
     held = ri[:, K.RI_SLIP_MODEL] == K.SLIP_STICK_SLIP
     if n_r > 1 and bool(np.all(held)):
         raise LineDefinitionError(

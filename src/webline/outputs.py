@@ -6,7 +6,8 @@ Layout of an output folder (docs/outputs.md)::
     result.csv       the same table as text (``webline run --csv``)
     summary.json     per roller min / max / final speed, per span tension, per dancer
                      angle, the run's statistics, and slip: the events (time, roller,
-                     from, to) and per-roller slip figures
+                     from, to) and per-roller slip figures, and slack: the slack
+                     events (span, time slack, time taut again, largest slack length)
     speeds.png, tensions.png, dancer.png, currents.png
     slip_velocity.png, slip_modes.png, tension_ratio.png   only when a roller slipped
 
@@ -23,6 +24,7 @@ from typing import Any
 
 from .elements import Dancer
 from .result import Result
+from .slack import slack_summary
 from .slips import SLIP_MODE_NAMES, slip_rollers, slip_summary, slipping_rollers
 from .units import DEG, FPM, LBF
 
@@ -106,6 +108,7 @@ def summary(result: Result) -> dict[str, Any]:
         "rollers": rollers,
         "spans": spans,
         "slip": slip_summary(result),
+        "slack": slack_summary(result),
     }
 
 

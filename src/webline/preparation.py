@@ -105,7 +105,7 @@ def adaptive_kernels(compiled: CompiledLine) -> list[tuple[object, tuple]]:
     return [
         (line_rhs, (0.0, y, dy, *args, stuck, direction, slip_mode, ro, so)),
         (switching_functions, (0.0, y, dy, *args, stuck, direction, slip_mode, ro, so, g)),
-        (record_roller_outputs, (0.0, y, ri, rp, si, gp, ro, stuck, slip_mode)),
+        (record_roller_outputs, (0.0, y, ri, rp, si, gp, ro, stuck, slip_mode, so)),
     ]
 
 

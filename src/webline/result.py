@@ -180,8 +180,21 @@ class Result:
         return self.roller_outputs[:, self._roller(roller), K.RO_RADIUS]
 
     def tension(self, span: str) -> np.ndarray:
-        """Span tension [N]."""
-        return self.states[:, self.compiled.si[self._span(span), K.SI_TENSION]]
+        """Span tension [N], as the rollers feel it: >= 0 (0 while the span is slack), a
+        Kelvin-Voigt span's with its damper (physics-notes 10)."""
+        return self.span_outputs[:, self._span(span), K.SO_TENSION]
+
+    def slack_length(self, span: str) -> np.ndarray:
+        """Slack length S of a span [m]: unstretched web it holds beyond its free length
+        (0 while taut; physics-notes 10)."""
+        return self.span_outputs[:, self._span(span), K.SO_SLACK]
+
+    def slack_events(self) -> list[dict]:
+        """Each time a span went slack: span, time slack and taut again [s] (None: still
+        slack at the end), the largest slack length [m] (:mod:`webline.slack`)."""
+        from .slack import slack_events
+
+        return slack_events(self)
 
     def span_length(self, span: str) -> np.ndarray:
         """Free span length [m]."""
@@ -264,8 +277,9 @@ class Result:
                 if column.when(row):
                     out[column.label(roller.name)] = series.read(column)
         for k, span in enumerate(c.line.spans):
-            out[f"tension {span.name} [N]"] = self.states[:, c.si[k, K.SI_TENSION]]
+            out[f"tension {span.name} [N]"] = self.span_outputs[:, k, K.SO_TENSION]
             out[f"length {span.name} [m]"] = self.span_outputs[:, k, K.SO_LENGTH]
+            out[f"slack {span.name} [m]"] = self.span_outputs[:, k, K.SO_SLACK]
         for j, (owner, quantity) in enumerate(c.state_names):
             if quantity == "web speed over roller":
                 out[f"arc web speed {owner} [m/s]"] = self.states[:, j]

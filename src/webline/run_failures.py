@@ -19,7 +19,6 @@ FAILURES = {
     K.STATUS_NOT_FINITE: "a state became NaN or infinite",
     K.STATUS_RUNAWAY_TENSION: "the tension ran away (strain above 5 %)",
     K.STATUS_RUNAWAY_SPEED: "the speed ran away (ten times the top line speed)",
-    K.STATUS_SLACK: "the tension went negative: the web would go slack, which this model does not represent",
     K.STATUS_CORE_REACHED: "the unwind roll ran down to its core",
     K.STATUS_DANCER_STOP: "the dancer arm reached its mechanical stop (angle_limit)",
 }
@@ -29,7 +28,7 @@ def failure_element(compiled: CompiledLine, status: int, index: int) -> str:
     """The name of the state, span or roller at ``index``, as ``status`` says which."""
     if status == K.STATUS_NOT_FINITE:
         return compiled.state_names[index][0]
-    if status in (K.STATUS_RUNAWAY_TENSION, K.STATUS_SLACK):
+    if status == K.STATUS_RUNAWAY_TENSION:
         return compiled.span_names[index]
     return compiled.roller_names[index]
 

@@ -273,6 +273,7 @@ def run(
             console.print(f"[yellow]warning[/yellow]: {escape(warning)}")
         console.print(_step_limit_line(stats))
         _print_slip(result)
+        _print_slack(result)
         for name, path in written.items():
             console.print(f"  {name:18s} {escape(str(path))}")
 
@@ -288,6 +289,20 @@ def _step_limit_line(stats) -> str:
     if stats.step_limit == "given":
         return "step: the scenario's dt (" + ", ".join(x for x in (stability, accuracy) if x) + ")"
     return "step limit: stability (" + ", ".join(x for x in (stability, accuracy) if x) + ")"
+
+
+def _print_slack(result) -> None:
+    """Spans that went slack (physics-notes 10): when, until when, how much slack."""
+    from ..slack import slack_events
+
+    events = slack_events(result)
+    if not events:
+        return
+    console.print(f"[bold]slack[/bold]: {len(events)} slack interval(s) (summary.json \"slack\")")
+    for e in events:
+        back = f"taut again at {e['taut at [s]']:.4g} s" if e["taut at [s]"] is not None else "still slack at the end"
+        console.print(f"  {escape(e['span'])} slack from {e['slack at [s]']:.4g} s, {back}, "
+                      f"max slack {e['max slack [m]'] * 1000:.4g} mm")
 
 
 def _print_slip(result) -> None:

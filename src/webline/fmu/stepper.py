@@ -203,7 +203,7 @@ class LineStepper:
 
     # -- outputs --------------------------------------------------------------------------
     def tension(self, span: int) -> float:
-        return float(self.y[self.compiled.si[span, K.SI_TENSION]])
+        return max(float(self.y[self.compiled.si[span, K.SI_TENSION]]), 0.0)  # 0 while slack (physics-notes 10)
 
     def roller_output(self, roller: int, column: int) -> float:
         """An output of the last recorded step (``K.RO_*``: speed, slip mode, current, ...)."""

@@ -85,14 +85,14 @@ def reduce_traces(rows, out_y, out_roller, ri, si, events, n_events, roller_figu
         low = np.inf
         high = -np.inf
         for r in range(rows):
-            tension = out_y[r, column]
+            tension = max(out_y[r, column], 0.0)  # a slack span's virtual tension < 0 carries 0
             if tension < low:
                 low = tension
             if tension > high:
                 high = tension
         span_figures[k, SF_MIN_TENSION] = low
         span_figures[k, SF_MAX_TENSION] = high
-        span_figures[k, SF_FINAL_TENSION] = out_y[rows - 1, column]
+        span_figures[k, SF_FINAL_TENSION] = max(out_y[rows - 1, column], 0.0)
 
 
 def _batch_loop_template(

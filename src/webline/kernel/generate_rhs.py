@@ -50,12 +50,12 @@ class Source:
 
 
 def tensions_around(src: "Source", i: int, ri, si, y) -> tuple[str, str]:
-    """integrate.span_tensions_around as source: the spans' tensions, the section
-    boundaries' at the ends."""
+    """integrate.span_tensions_around as source: the spans' tensions (0 while slack,
+    physics-notes 10), the section boundaries' at the ends."""
     n_s = si.shape[0]
-    t_in = y(si[i - 1, K.SI_TENSION]) if i > 0 else src.gp(K.GP_ENTRY_TENSION)
+    t_in = f"span_tension({y(si[i - 1, K.SI_TENSION])})" if i > 0 else src.gp(K.GP_ENTRY_TENSION)
     if i < n_s:
-        t_out = y(si[i, K.SI_TENSION])
+        t_out = f"span_tension({y(si[i, K.SI_TENSION])})"
     elif ri[i, K.RI_KIND] == K.KIND_REWIND:
         t_out = "0.0"
     else:
@@ -98,9 +98,11 @@ def emit_rhs(src: Source, ind: int, ri, si, gp, disturbed, y, dy, t, v, a, tag):
             e(f"SG{i}{tag} = math.sin({y(ri[i, K.RI_GAMMA])})")
             e(f"CG{i}{tag} = math.cos({y(ri[i, K.RI_GAMMA])})")
 
-    # Span strains, lengths and length rates (paper {9}, {10}; physics-notes 2).
+    # Span strains, lengths and length rates (paper {9}, {10}; physics-notes 2); the web
+    # carries max(z, 0) of the virtual tension z and its strain (physics-notes 10).
     for k in range(n_s):
-        e(f"E{k}{tag} = span_strain({y(si[k, K.SI_TENSION])}, {src.sp(k, K.SP_INV_EA)})")
+        e(f"TS{k}{tag} = span_tension({y(si[k, K.SI_TENSION])})")
+        e(f"E{k}{tag} = span_strain(TS{k}{tag}, {src.sp(k, K.SP_INV_EA)})")
         up, down = si[k, K.SI_DANCER_UP], si[k, K.SI_DANCER_DOWN]
         e(f"LR{k}{tag} = 0.0")
         if up >= 0 or down >= 0:
@@ -124,13 +126,21 @@ def emit_rhs(src: Source, ind: int, ri, si, gp, disturbed, y, dy, t, v, a, tag):
         strain_down = f"E{i}{tag}" if i < n_s else strain_exit
         e(f"Q{i}{tag} = upwind_flux(V{i}{tag}, {strain_up}, {strain_down})")
 
-    # Span tensions, paper {5} / {9} / {10} in flux form.
+    # Span tensions, paper {5} / {9} / {10} in flux form, on the virtual tension z: a
+    # moving span's (1 - e) L' term takes its own strain z / EA (physics-notes 10); a fixed
+    # span's is (1 - e) 0.0 = 0.0 for either strain, so it keeps E (the same numbers).
     for k in range(n_s):
-        fluxes = f"{src.sp(k, K.SP_EA)}, Q{k}{tag}, Q{k + 1}{tag}, E{k}{tag}, LR{k}{tag}"
+        k_z = si[k, K.SI_TENSION]
         if si[k, K.SI_DANCER_UP] >= 0 or si[k, K.SI_DANCER_DOWN] >= 0:
-            put(si[k, K.SI_TENSION], f"tension_rate_moving({fluxes}, L{k}{tag})")
+            e(f"EV{k}{tag} = span_strain({y(k_z)}, {src.sp(k, K.SP_INV_EA)})")
+            fluxes = f"{src.sp(k, K.SP_EA)}, Q{k}{tag}, Q{k + 1}{tag}, EV{k}{tag}, LR{k}{tag}"
+            put(k_z, f"tension_rate_moving({fluxes}, L{k}{tag})")
         else:
-            put(si[k, K.SI_TENSION], f"tension_rate({fluxes}, {src.sp(k, K.SP_INV_LENGTH)})")
+            fluxes = f"{src.sp(k, K.SP_EA)}, Q{k}{tag}, Q{k + 1}{tag}, E{k}{tag}, LR{k}{tag}"
+            put(k_z, f"tension_rate({fluxes}, {src.sp(k, K.SP_INV_LENGTH)})")
+        if si[k, K.SI_DAMPED] > 0:
+            # Kelvin-Voigt: the rollers feel z + d_r dz/dt (physics-notes 10)
+            e(f"TS{k}{tag} = kelvin_voigt_tension({y(k_z)}, {dy(k_z)}, {src.sp(k, K.SP_RETARDATION)})")
     put(int(gp[K.GP_INFLOW]), f"Q0{tag}")
     put(int(gp[K.GP_OUTFLOW]), f"Q{n_r - 1}{tag}")
 
@@ -138,9 +148,9 @@ def emit_rhs(src: Source, ind: int, ri, si, gp, disturbed, y, dy, t, v, a, tag):
     for i in range(n_r):
         kind, control = ri[i, K.RI_KIND], ri[i, K.RI_CONTROL]
         radius = f"R{i}{tag}"
-        t_in = y(si[i - 1, K.SI_TENSION]) if i > 0 else src.gp(K.GP_ENTRY_TENSION)
+        t_in = f"TS{i - 1}{tag}" if i > 0 else src.gp(K.GP_ENTRY_TENSION)  # what the web carries, >= 0
         if i < n_s:
-            t_out = y(si[i, K.SI_TENSION])
+            t_out = f"TS{i}{tag}"
         elif kind == K.KIND_REWIND:
             t_out = "0.0"
         else:

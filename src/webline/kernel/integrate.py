@@ -60,7 +60,7 @@ def general_step(
         line_rhs_at(t, v0, a0, y, k1, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
     status, element = check_state(y, ri, rp, si, gp, ro)
     if n % save_every == 0 or status != STATUS_OK:
-        record_roller_outputs(t, y, ri, rp, si, gp, ro, stuck, slip_mode)
+        record_roller_outputs(t, y, ri, rp, si, gp, ro, stuck, slip_mode, so)
         out_t[row] = t
         out_y[row, :] = y
         out_roller[row, :, :] = ro

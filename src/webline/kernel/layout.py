@@ -22,17 +22,19 @@ globals().update(_DERIVED)
 LAYOUT_HASH = _kinds.layout_hash(_DERIVED)
 
 # --- span integer columns (si) -----------------------------------------------
-SI_TENSION = 0  # state index of the tension
+SI_TENSION = 0  # state index of the span's virtual tension z = EA e: tension max(z, 0), slack while z < 0 (physics-notes 10)
 SI_DANCER_UP = 1  # roller index of the upstream roller if it is a dancer, else -1
 SI_DANCER_DOWN = 2  # roller index of the downstream roller if it is a dancer, else -1
-N_SI = 3
+SI_DAMPED = 3  # 1 if the span is a Kelvin-Voigt span (web damping > 0), else 0 or -1
+N_SI = 4
 
 # --- span float columns (sp) -------------------------------------------------
 SP_LENGTH = 0  # free length at dancer angle 0 [m]
 SP_EA = 1  # axial stiffness [N]
 SP_INV_EA = 2  # 1 / EA [1/N]
 SP_INV_LENGTH = 3  # 1 / free length at dancer angle 0 [1/m]
-N_SP = 4
+SP_RETARDATION = 4  # Kelvin-Voigt retardation time d_r [s]: t = EA (e + d_r de/dt) (physics-notes 10)
+N_SP = 5
 
 # --- global parameters (gp) --------------------------------------------------
 GP_ROUNDING = 0  # profile corner duration [s]
@@ -67,14 +69,16 @@ N_DF = 4
 # --- per-span outputs (so) ----------------------------------------------------
 SO_LENGTH = 0  # [m]
 SO_LENGTH_RATE = 1  # [m/s]
-SO_STRAIN = 2  # t / EA
-N_SO = 3
+SO_STRAIN = 2  # strain of the web in the span, max(z, 0) / EA (0 while slack)
+SO_TENSION = 3  # tension the rollers feel [N]: max(z, 0), plus EA d_r de/dt on a Kelvin-Voigt span, >= 0
+SO_SLACK = 4  # slack length S = max(-z, 0) L / EA [m] (physics-notes 10)
+N_SO = 5
 
 # --- run status codes ----------------------------------------------------------
 STATUS_OK = 0
 STATUS_NOT_FINITE = 1
 STATUS_RUNAWAY_TENSION = 2
 STATUS_RUNAWAY_SPEED = 3
-STATUS_SLACK = 4
+STATUS_SLACK = 4  # no longer raised: a slack span is physics (physics-notes 10); kept so codes keep their numbers
 STATUS_CORE_REACHED = 5
 STATUS_DANCER_STOP = 6

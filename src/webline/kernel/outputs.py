@@ -1,5 +1,6 @@
 """What the fixed-step kernel reports and checks at a state: the tensions beside a roller,
-the failure checks (non-finite state, runaway, slack web, empty roll, dancer stop) and
+the failure checks (non-finite state, runaway, empty roll, dancer stop; a slack web is not a
+failure but physics, physics-notes 10) and
 the per-roller slip outputs at a save point (mode, slip velocity, capacity and margin,
 normal and load-cell force, friction force, the band brake's meter).
 """
@@ -16,8 +17,10 @@ from .layout import (
     RO_FRICTION_FORCE, RO_LOAD_X, RO_LOAD_Y, RO_MARGIN, RO_NORMAL_FORCE, RO_RADIUS, RO_SLIP_MODE, RO_SLIP_VELOCITY,
     RO_SPEED, RO_TORQUE, RO_WEB_SPEED, RP_ANGLE_LIMIT, RP_CORE_RADIUS, RP_MU_STATIC, SI_TENSION, SLIP_SFDR,
     SLIP_WHITWORTH, STATUS_CORE_REACHED, STATUS_DANCER_STOP, STATUS_NOT_FINITE, STATUS_OK, STATUS_RUNAWAY_SPEED,
-    STATUS_RUNAWAY_TENSION, STATUS_SLACK,
+    STATUS_RUNAWAY_TENSION,
+    SO_TENSION,
 )
+from .equations.span import span_tension
 from .friction import band_brake_meter
 from .rhs import line_rhs
 from .slip import capstan_static, sliding_friction_force, web_force_on_roller
@@ -26,11 +29,27 @@ from .slip import capstan_static, sliding_friction_force, web_force_on_roller
 @numba.njit(cache=True, error_model="numpy", inline="always")
 def span_tensions_around(i, y, si, gp, ri):
     """Tensions of roller i's incoming and outgoing spans; at the ends the section
-    boundary's (the entry tension, 0 for an unwind; the exit tension, 0 for a rewind)."""
+    boundary's (the entry tension, 0 for an unwind; the exit tension, 0 for a rewind).
+    A slack span's is 0 (its state, the virtual tension, is negative: physics-notes 10)."""
     n_s = si.shape[0]
-    t_in = y[si[i - 1, SI_TENSION]] if i > 0 else gp[GP_ENTRY_TENSION]
+    t_in = span_tension(y[si[i - 1, SI_TENSION]]) if i > 0 else gp[GP_ENTRY_TENSION]
     if i < n_s:
-        t_out = y[si[i, SI_TENSION]]
+        t_out = span_tension(y[si[i, SI_TENSION]])
+    elif ri[i, RI_KIND] == KIND_REWIND:
+        t_out = 0.0
+    else:
+        t_out = gp[GP_EXIT_TENSION]
+    return t_in, t_out
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def felt_tensions_around(i, so, gp, ri):
+    """:func:`span_tensions_around` as the rollers feel them after a right-hand side: the
+    spans' ``SO_TENSION`` (>= 0; a Kelvin-Voigt span's includes its damper)."""
+    n_s = so.shape[0]
+    t_in = so[i - 1, SO_TENSION] if i > 0 else gp[GP_ENTRY_TENSION]
+    if i < n_s:
+        t_out = so[i, SO_TENSION]
     elif ri[i, RI_KIND] == KIND_REWIND:
         t_out = 0.0
     else:
@@ -40,7 +59,8 @@ def span_tensions_around(i, y, si, gp, ri):
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
 def check_state(y, ri, rp, si, gp, ro):
-    """Return (status, element index) for NaN, runaway, slack web, empty roll, dancer stop."""
+    """Return (status, element index) for NaN, runaway, empty roll, dancer stop. A slack
+    span (virtual tension < 0) runs on (physics-notes 10)."""
     total = 0.0
     for j in range(y.shape[0]):
         total += y[j]
@@ -53,8 +73,6 @@ def check_state(y, ri, rp, si, gp, ro):
         tension = y[si[k, SI_TENSION]]
         if tension > runaway:
             return STATUS_RUNAWAY_TENSION, k
-        if tension < 0.0:
-            return STATUS_SLACK, k
     speed_limit = gp[GP_SPEED_RUNAWAY]
     for i in range(ri.shape[0]):
         if abs(ro[i, RO_SPEED]) > speed_limit:
@@ -80,14 +98,15 @@ def web_on_both_sides(i, ri):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def record_roller_outputs(t, y, ri, rp, si, gp, ro, stuck, slip_mode):
+def record_roller_outputs(t, y, ri, rp, si, gp, ro, stuck, slip_mode, so):
     """Slip outputs at a save point: mode, slip velocity, traction capacity and margin,
     normal force, load-cell force, friction force and the band brake's meter.
 
     The regularized model has no modes; it is reported slipping (+-1) where its
-    |slip velocity| exceeds 3 v_s, the speed at which tanh reaches 0.995."""
+    |slip velocity| exceeds 3 v_s, the speed at which tanh reaches 0.995. The tensions are
+    those the right-hand side just evaluated at (t, y) left in ``so`` (what the roller feels)."""
     for i in range(ri.shape[0]):
-        t_in, t_out = span_tensions_around(i, y, si, gp, ri)
+        t_in, t_out = felt_tensions_around(i, so, gp, ri)
         model = ri[i, RI_SLIP_MODEL]
         if model == SLIP_WHITWORTH or model == SLIP_SFDR:
             # their web moves with the roller inside a step; the slip is the one their
@@ -131,7 +150,7 @@ def refresh_outputs(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck,
     general right-hand side once, not once per caller (the profile at t it evaluates is
     the one the caller has: the same function of the same t)."""
     line_rhs(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, slip_mode, ro, so)
-    record_roller_outputs(t, y, ri, rp, si, gp, ro, stuck, slip_mode)
+    record_roller_outputs(t, y, ri, rp, si, gp, ro, stuck, slip_mode, so)
 
 
 @numba.njit(cache=True, error_model="numpy")

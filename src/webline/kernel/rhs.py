@@ -32,6 +32,7 @@ from .layout import (
     RP_INV_ARC_MASS, RP_SHAFT_TORQUE, RP_TRIM_SETPOINT, RP_VISCOUS, RP_WOUND_COEF,
     SLIP_DWIVEDULA_PAGILLA, SLIP_REGULARIZED, SI_DANCER_DOWN, SI_DANCER_UP, SI_TENSION, SO_LENGTH, SO_LENGTH_RATE, SO_STRAIN,
     SP_EA, SP_INV_EA, SP_INV_LENGTH, SP_LENGTH,
+    SI_DAMPED, SO_SLACK, SO_TENSION, SP_RETARDATION,
 )
 from .equations.controls import (
     constant_current, feedforward_current, held_tension_current, speed_loop_current, trimmed_reference,
@@ -41,6 +42,7 @@ from .equations.roller import (
     angular_acceleration, inverse_inertia, radius_rate, set_speed_acceleration, shaft_torque,
 )
 from .equations.span import dancer_lengthening, span_strain, tension_rate, tension_rate_moving, upwind_flux
+from .equations.span import kelvin_voigt_tension, slack_length, span_tension
 from .profile import profile_speed_accel
 from .friction import running_friction, scheduled_loads
 from .slip import (
@@ -68,7 +70,7 @@ def slip_fluxes(y, ri, rp, si, sp, gp, ro, so, slip_mode):
         web_speed = 0.0
         if model == SLIP_DWIVEDULA_PAGILLA and slip_mode[i] != 0:
             web_speed = dwivedula_pagilla_web_speed(
-                i, ro[i, RO_SPEED], y[si[i - 1, SI_TENSION]], y[si[i, SI_TENSION]], rp)
+                i, ro[i, RO_SPEED], so[i - 1, SO_TENSION], so[i, SO_TENSION], rp)
         elif model == SLIP_REGULARIZED:
             web_speed = y[ri[i, RI_WEB_SPEED]]
         else:
@@ -152,8 +154,12 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
 
     # Span strains, lengths and length rates: a dancer lengthens both its spans by
     # arm * sin(gamma) (paper {9}, {10}; physics-notes 2 for the cos(gamma) in the rate).
+    # The state is the virtual tension z; the web carries max(z, 0) and its strain
+    # (physics-notes 10: a slack span's web is unstretched, and so is what leaves it).
     for k in range(n_s):
-        so[k, SO_STRAIN] = span_strain(y[si[k, SI_TENSION]], sp[k, SP_INV_EA])
+        tension = span_tension(y[si[k, SI_TENSION]])
+        so[k, SO_TENSION] = tension
+        so[k, SO_STRAIN] = span_strain(tension, sp[k, SP_INV_EA])
         length = sp[k, SP_LENGTH]
         rate = 0.0
         up = si[k, SI_DANCER_UP]
@@ -166,6 +172,7 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
                                               ro[down, RO_COS_GAMMA], y[ri[down, RI_GAMMA_RATE]])
         so[k, SO_LENGTH] = length
         so[k, SO_LENGTH_RATE] = rate
+        so[k, SO_SLACK] = slack_length(y[si[k, SI_TENSION]], sp[k, SP_INV_EA], length)
 
     # Web flux over each roller. Adhesion: the web moves with the roller surface and
     # carries over it the strain of the span it comes from (strain transport, the
@@ -192,14 +199,21 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
     if any_slip:
         slip_fluxes(y, ri, rp, si, sp, gp, ro, so, slip_mode)
 
-    # Span tensions, paper {5} / {9} / {10} in flux form (physics-notes 7).
+    # Span tensions, paper {5} / {9} / {10} in flux form (physics-notes 7), on the virtual
+    # tension z: its own strain z / EA in the (1 - e) L' term keeps the web inventory
+    # L (1 - z / EA) = L + S exact through slack (physics-notes 10).
     for k in range(n_s):
+        k_z = si[k, SI_TENSION]
+        strain = span_strain(y[k_z], sp[k, SP_INV_EA])
         if si[k, SI_DANCER_UP] >= 0 or si[k, SI_DANCER_DOWN] >= 0:
-            dy[si[k, SI_TENSION]] = tension_rate_moving(sp[k, SP_EA], ro[k, RO_FLUX], ro[k + 1, RO_FLUX],
-                                                        so[k, SO_STRAIN], so[k, SO_LENGTH_RATE], so[k, SO_LENGTH])
+            dy[k_z] = tension_rate_moving(sp[k, SP_EA], ro[k, RO_FLUX], ro[k + 1, RO_FLUX],
+                                          strain, so[k, SO_LENGTH_RATE], so[k, SO_LENGTH])
         else:
-            dy[si[k, SI_TENSION]] = tension_rate(sp[k, SP_EA], ro[k, RO_FLUX], ro[k + 1, RO_FLUX],
-                                                 so[k, SO_STRAIN], so[k, SO_LENGTH_RATE], sp[k, SP_INV_LENGTH])
+            dy[k_z] = tension_rate(sp[k, SP_EA], ro[k, RO_FLUX], ro[k + 1, RO_FLUX],
+                                   strain, so[k, SO_LENGTH_RATE], sp[k, SP_INV_LENGTH])
+        if si[k, SI_DAMPED] > 0:
+            # Kelvin-Voigt: the rollers feel z + d_r dz/dt, the span's own rate (physics-notes 10)
+            so[k, SO_TENSION] = kelvin_voigt_tension(y[k_z], dy[k_z], sp[k, SP_RETARDATION])
     dy[int(gp[GP_INFLOW])] = ro[0, RO_FLUX]
     dy[int(gp[GP_OUTFLOW])] = ro[n_r - 1, RO_FLUX]
 
@@ -209,9 +223,9 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
         kind = ri[i, RI_KIND]
         control = ri[i, RI_CONTROL]
         radius = ro[i, RO_RADIUS]
-        t_in = y[si[i - 1, SI_TENSION]] if i > 0 else gp[GP_ENTRY_TENSION]
+        t_in = so[i - 1, SO_TENSION] if i > 0 else gp[GP_ENTRY_TENSION]  # what the web carries, >= 0
         if i < n_s:
-            t_out = y[si[i, SI_TENSION]]
+            t_out = so[i, SO_TENSION]
         elif kind == KIND_REWIND:
             t_out = 0.0
         else:

@@ -54,7 +54,7 @@ from . import layout as K
 from .generate_rhs import Source, coulomb_rollers, emit_rhs, tensions_around
 
 #: Bump when the generator's output changes in a way the source hash would not show.
-GENERATOR_VERSION = 10
+GENERATOR_VERSION = 11  # 11: slack spans and Kelvin-Voigt spans (physics-notes 10)
 
 #: Stages 2 to 4 of RK4 as one copy of the right-hand side in a loop (True), or one copy
 #: per stage: the same numbers; the loop halves the kernel's source (and its compile).
@@ -82,7 +82,7 @@ GENERATED_RI_COLUMNS = frozenset({
     K.RI_TRIM_DANCER, K.RI_HAS_COULOMB, K.RI_SLIP_MODEL, K.RI_SLIDE, K.RI_ENERGY, K.RI_SFDR_TORQUE, K.RI_WEB_SPEED,
     K.RI_BAND_BRAKE, K.RI_VARIABLE_COF, K.RI_FRICTION_BRAKE,
 })
-GENERATED_SI_COLUMNS = frozenset({K.SI_TENSION, K.SI_DANCER_UP, K.SI_DANCER_DOWN})
+GENERATED_SI_COLUMNS = frozenset({K.SI_TENSION, K.SI_DANCER_UP, K.SI_DANCER_DOWN, K.SI_DAMPED})
 
 
 def _only(values, allowed) -> bool:
@@ -235,12 +235,13 @@ def generate_source(ri, si, gp, di, n_y) -> str:
     b(3, "if not changed:")
     b(4, "break")
     # check_state's conditions, without branches; any hit (or a non-finite state) is
-    # re-checked by the general check_state, which names the status and the element.
+    # re-checked by the general check_state, which names the status and the element
+    # (a slack span, tension < 0, is none: physics-notes 10).
     total = " + ".join(["0.0"] + [y(j) for j in range(n_y)])
     bad = []
     for k in range(si.shape[0]):
         tension = y(si[k, K.SI_TENSION])
-        bad += [f"({tension} > {src.gp(K.GP_TENSION_RUNAWAY)})", f"({tension} < 0.0)"]
+        bad += [f"({tension} > {src.gp(K.GP_TENSION_RUNAWAY)})"]
     for i in range(n_r):
         bad.append(f"(abs(V{i}) > {src.gp(K.GP_SPEED_RUNAWAY)})")
         if ri[i, K.RI_KIND] == K.KIND_UNWIND:
@@ -332,6 +333,7 @@ def generate_source(ri, si, gp, di, n_y) -> str:
              "from webline.kernel.equations.span import (",
              "    dancer_lengthening, span_strain, tension_rate, tension_rate_moving, upwind_flux,",
              ")",
+             "from webline.kernel.equations.span import kelvin_voigt_tension, span_tension",
              "from webline.kernel.friction import (",
              "    band_drag, bearing_friction, breakaway, has_dry_friction, in_window, window_level,",
              ")",

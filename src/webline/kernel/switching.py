@@ -21,6 +21,7 @@ from .layout import (
     SLIP_STICK_SLIP, SLIP_WHITWORTH, SO_LENGTH, SP_EA,
 )
 from .equations.modes import cone_exit, friction_mode, restick_speed, slip_ends
+from .equations.span import span_tension
 from .friction import breakaway_torque, dry_friction_acts
 from .slip import (
     capstan_kinetic, capstan_static, flux_held_by_capstan, sliding_friction_force, update_contact_limits,
@@ -236,9 +237,11 @@ def whitworth_projection(t, dt, y, ri, rp, si, sp, so, ro, slip_mode, events, ev
         t_out = y[k_out]
         limit = rp[i, RP_CAPSTAN_STATIC]
         new = 0
-        if t_out - t_in * limit > 0.0:  # {13}: web faster than roller
+        # the criteria on the tensions the web carries (a slack span's is 0, physics-notes 10);
+        # the redistribution below on the states, which keeps the inventory with slack too
+        if span_tension(t_out) - span_tension(t_in) * limit > 0.0:  # {13}: web faster than roller
             new = 1
-        elif t_out - t_in / limit < 0.0:  # {12}: web slower than roller
+        elif span_tension(t_out) - span_tension(t_in) / limit < 0.0:  # {12}: web slower than roller
             new = -1
         if new != slip_mode[i]:
             record_event(t, i, slip_mode[i], new, events, event_count)
@@ -250,10 +253,11 @@ def whitworth_projection(t, dt, y, ri, rp, si, sp, so, ro, slip_mode, events, ev
             y[k_in], y[k_out] = whitworth_redistribute(
                 t_in, t_out, length_in, so[i, SO_LENGTH], ea_in, sp[i, SP_EA], ratio)
             flux = length_in * (y[k_in] - t_in) / (ea_in * dt)
-            slip_velocity = flux / (1.0 - y[k_in] / ea_in)
+            slip_velocity = flux / (1.0 - span_tension(y[k_in]) / ea_in)
             k_slide = ri[i, RI_SLIDE]
             if k_slide >= 0:
-                friction_force = sliding_friction_force(i, y[k_in], y[k_out], slip_velocity, ri, rp, slip_mode)
+                friction_force = sliding_friction_force(i, span_tension(y[k_in]), span_tension(y[k_out]),
+                                                        slip_velocity, ri, rp, slip_mode)
                 y[k_slide] += abs(slip_velocity) * dt
                 y[ri[i, RI_ENERGY]] += abs(friction_force * slip_velocity) * dt
         ro[i, RO_SLIP_VELOCITY] = slip_velocity

@@ -25,6 +25,10 @@ class Web:
     roughness : float, optional
         RMS surface roughness Rq [m], used by air entrainment (physics-notes 4).
         ``None`` (the default): not given; ``0``: perfectly smooth.
+    retardation_time : float, optional
+        Kelvin-Voigt retardation time d_r [s] of the web material (its viscosity over its
+        modulus, eta / E): each span's tension is EA (e + d_r de/dt) (physics-notes 10);
+        0 (the default): purely elastic.
     """
 
     modulus: float = quantity("modulus")
@@ -32,12 +36,14 @@ class Web:
     thickness: float = quantity("length")
     density: float = quantity("density", 1390.0)
     roughness: float | None = quantity("length", None)
+    retardation_time: float = quantity("time", 0.0)
 
     def __post_init__(self) -> None:
         for name in ("modulus", "width", "thickness", "density"):
             _positive("web", name, getattr(self, name))
         if self.roughness is not None:
             _non_negative("web", "roughness", self.roughness)
+        _non_negative("web", "retardation_time", self.retardation_time)
 
     @property
     def EA(self) -> float:

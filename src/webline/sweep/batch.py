@@ -82,7 +82,7 @@ def figures_from_result(result) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             rf[i, RF_ONSET_TIME] = t
             rf[i, RF_ONSET_MODE] = new
     for k in range(n_s):
-        tension = result.states[:, compiled.si[k, SI_TENSION]]
+        tension = np.maximum(result.states[:, compiled.si[k, SI_TENSION]], 0.0)  # as reduce_traces: 0 while slack
         sf[k] = (tension.min(), tension.max(), tension[-1])
     outcome = np.array([STATUS_OK, result.statistics.steps, -1, len(result.time), result.statistics.slip_events],
                        dtype=np.float64)
