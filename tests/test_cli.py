@@ -224,15 +224,18 @@ def test_installed_command_reports_errors_without_traceback(tmp_path):
 
 
 def test_failed_run_writes_partial_results_and_one_error(runner, tmp_path):
-    """A run that fails (the pull roll 5 % slower: span 2 goes slack) exits 1 with one error naming
+    """A run that fails (the pull roll 50 % faster: span 2's strain runs past 5 %; a slower
+    pull roll would slacken it, which runs on: physics-notes 10) exits 1 with one error naming
     the span and the time, and leaves the results up to the failure, marked failed, on disk."""
-    _, scenario_path = write_case(tmp_path, LINE, edit(SCENARIO, "speed_ratio = 1.001", "speed_ratio = 0.95"))
+    _, scenario_path = write_case(tmp_path, LINE, edit(SCENARIO, "speed_ratio = 1.001", "speed_ratio = 1.5"))
     result = invoke(runner, "run", scenario_path, "-o", tmp_path / "out")
     assert_one_clear_error(result, "simulation stopped at t = ")
     assert "'span 2'" in result.stderr and "results up to the failure written to" in result.stderr
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
     assert summary["statistics"]["status"] == "failed"
-    assert summary["spans"]["span 2"]["tension [N]"]["final"] < summary["spans"]["span 2"]["tension [N]"]["max"]
+    ea = 4.8e9 * 0.1524 * 50.8e-6  # the file's web: E x 6 in x 2 mil
+    span_2 = summary["spans"]["span 2"]["tension [N]"]
+    assert span_2["final"] == span_2["max"] > 0.05 * ea > span_2["min"]  # the written rows reach the failure
 
 
 def test_check_fails_on_a_step_above_the_stability_limit(runner, tmp_path):

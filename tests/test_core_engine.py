@@ -159,10 +159,14 @@ def test_stability_estimate_matches_rk4_limit_of_the_idler_mode():
     times it does not."""
     R, J = 0.0381, 3.5e-3
     line = idler_section(Bearing(), radius=R, inertia=J)
+    # 1000 N: the growing RK4 oscillation runs away (5 % strain) before a span goes slack;
+    # from 90 N a slack span would soften the mode back into RK4's stable region and
+    # bound the oscillation (physics-notes 10: slack is modelled, not a failure)
+    tension = 1000.0
     base = dict(profile=SpeedProfile([(0.0, 0.0)]), duration=5.0, control=ideal_control(),
-                initial_tension=90.0, disturbances=[TorqueDisturbance(element="idler", torque=0.05)])
+                initial_tension=tension, disturbances=[TorqueDisturbance(element="idler", torque=0.05)])
     estimate = estimate_stable_step(compile_line(line, Scenario(**base)))
-    omega = math.sqrt(R**2 * (WEB.EA - 90.0) * (1 / 1.0 + 1 / 1.5) / J)
+    omega = math.sqrt(R**2 * (WEB.EA - tension) * (1 / 1.0 + 1 / 1.5) / J)
     assert estimate.max_dt == pytest.approx(2 * math.sqrt(2) / omega, rel=0.01)
     simulate(line, Scenario(**base, dt=0.9 * estimate.max_dt), check_stability=False)
     with pytest.raises(SimulationError) as failure:

@@ -299,6 +299,13 @@ OLD_COLUMNS = {
              FILM FLUX FRICTION_FORCE LOAD_X LOAD_Y MARGIN MU_EFF NORMAL_FORCE RADIUS SIN_GAMMA SLIP_MODE
              SLIP_VELOCITY SPEED SPEED_REF STUCK TORQUE TRI_C TRI_D WEB_SPEED WEB_SPEED_OUT""",
 }
+#: Fields added to those tables since, each through its declaration (the tables above stay
+#: the copies as they stood): table -> field -> (dimension, required).
+ADDED_FIELDS = {
+    "WebTable": {"retardation_time": ("time", False)},  # the Kelvin-Voigt web (issue 15, physics-notes 10)
+}
+#: Their defaults (dataclass -> field -> default), as ADDED_FIELDS.
+ADDED_DEFAULTS = {"Web": {"retardation_time": 0.0}}
 #: The kinds that existed then (the load-cell idler was added through the new path).
 OLD_KINDS = ("unwind", "idler", "dancer", "driven", "rewind", "span")
 
@@ -340,7 +347,7 @@ def test_derived_file_tables_equal_the_hand_written_ones(name):
     from webline.files import schema
 
     table = schema.ELEMENT_TABLES[name] if name in schema.ELEMENT_TABLES else getattr(schema, name)
-    assert _describe(table) == OLD_TABLES[name]
+    assert _describe(table) == {**OLD_TABLES[name], **ADDED_FIELDS.get(name, {})}
 
 
 def test_file_only_fields_are_the_same():
@@ -372,7 +379,7 @@ def test_declared_fields_keep_their_defaults(name):
             got[f.name] = "factory:" + type(f.default).__name__
         else:
             got[f.name] = f.default
-    assert got == OLD_DEFAULTS[name]
+    assert got == {**OLD_DEFAULTS[name], **ADDED_DEFAULTS.get(name, {})}
 
 
 def test_every_quantity_field_has_a_dimension_and_a_meaning():

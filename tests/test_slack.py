@@ -67,14 +67,17 @@ def estop():
     return simulate(estop_line(), estop_scenario())
 
 
-def inventory_error(result) -> float:
+def inventory_error(result, elastic: bool = False) -> float:
     """Largest violation of the web inventory (physics-notes 7, counting the slack of
     physics-notes 10): the unstretched web in the spans, ``sum L (1 - t / EA) + S``, from
     the result's own columns, changes by what the first roller paid out minus what the
-    last took up."""
+    last took up. ``elastic``: a Kelvin-Voigt web's strain is its elastic part (its
+    reported tension adds the damper's), so ``L (1 - e) + S`` with the span's strain."""
     c = result.compiled
-    held = sum(result.span_length(s) * (1 - result.tension(s) / c.line.span_EA(span)) + result.slack_length(s)
-               for s, span in zip(c.span_names, c.line.spans))
+    held = 0.0
+    for k, (s, span) in enumerate(zip(c.span_names, c.line.spans)):
+        strain = result.span_outputs[:, k, K.SO_STRAIN] if elastic else result.tension(s) / c.line.span_EA(span)
+        held = held + result.span_length(s) * (1 - strain) + result.slack_length(s)
     moved = (result.state(c.roller_names[0], "web paid out") - result.state(c.roller_names[-1], "web taken up"))
     return float(np.max(np.abs(held - held[0] - moved)))
 

@@ -103,8 +103,9 @@ def test_file_line_with_positions_is_bit_identical(monkeypatch):
 
 def test_a_failure_is_reported_identically(monkeypatch):
     """Above the stability limit the run diverges: same step, element and message."""
+    # 1000 N: it runs away before a span goes slack (test_core_engine's stability test says why)
     base = dict(profile=SpeedProfile([(0.0, 0.0)]), duration=1.0, control=ideal_control(),
-                initial_tension=90.0, disturbances=[TorqueDisturbance(element="idler", torque=0.05)])
+                initial_tension=1000.0, disturbances=[TorqueDisturbance(element="idler", torque=0.05)])
     line = idler_section(Bearing())
     limit = estimate_stable_step(compile_line(line, Scenario(**base))).max_dt
     general, specialised = both(monkeypatch, line, Scenario(**base, dt=1.1 * limit), check_stability=False)

@@ -305,7 +305,9 @@ def plot_tension_ratio(result: Result, path: str | Path) -> Path | None:
     for ax, name in zip(panels, names):
         index = line.roller_index(name)
         span_in, span_out = line.spans[index - 1].name, line.spans[index].name
-        ratio = frame[f"tension {span_out} [N]"].to_numpy() / frame[f"tension {span_in} [N]"].to_numpy()
+        t_out, t_in = frame[f"tension {span_out} [N]"].to_numpy(), frame[f"tension {span_in} [N]"].to_numpy()
+        # no ratio while the incoming span is slack (t_in = 0, physics-notes 10): a gap, not inf
+        ratio = np.divide(t_out, t_in, out=np.full_like(t_out, np.nan), where=t_in > 0.0)
         ax.plot(time, ratio, linewidth=1.2, label=f"t({span_out}) / t({span_in})")
         static, kinetic = result.capstan_limits(name)
         varies = bool(np.ptp(static) > 0 or np.ptp(kinetic) > 0)
