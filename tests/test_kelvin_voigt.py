@@ -145,3 +145,15 @@ def test_the_generated_kernel_runs_damped_spans_bit_identically(monkeypatch):
     scenario = Scenario(profile=SpeedProfile([(0.0, 0.0), (0.1, V)]), duration=0.3,
                         control=ideal_control(1.0, 1.002), initial_tension=80.0, dt=1e-4, output_interval=1e-3)
     assert_identical(*both(monkeypatch, line, scenario))
+
+
+def test_sweeps_and_calibration_reach_the_retardation_time_by_its_path():
+    """``web.retardation_time`` is a parameter path (sweeps, calibration, the command line),
+    read in the dimension its declaration gives (time)."""
+    from webline.files.schema import WebTable
+    from webline.paths import get_parameter, set_parameter
+    from webline.files.errors import field_dimension  # what webline.sweep.spec reads a web field in
+
+    line = set_parameter(draw_line(WEB), "web.retardation_time", 0.02)
+    assert get_parameter(line, "web.retardation_time") == 0.02
+    assert field_dimension(WebTable, ("retardation_time",)) == "time"
