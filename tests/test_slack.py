@@ -228,3 +228,21 @@ def test_a_stick_slip_idler_beside_a_slack_span_runs_on():
     assert np.all(np.isfinite(result.states))
     assert any(e["span"] == "span b" for e in result.slack_events())
     assert min(result.tension(s).min() for s in ("span a", "span b")) >= 0.0
+
+
+def test_an_ewl_estop_runs_to_the_end_with_slack_spans_and_an_exact_inventory():
+    """The EWL (unwind with dancer trim, idlers, lead S-wrap on its PI loop) stopped from
+    400 FPM in 50 ms, an e-stop: the rolls coast into their spans, several spans go slack
+    and take up again (before slack was modelled this run stopped at the first one); it
+    runs to the end, no tension is negative, the inventory holds to 1e-10 of the web moved."""
+    from webline.examples.ewl import ewl_line, ewl_startup_scenario
+
+    profile = SpeedProfile([(0.0, 0.0), (2.0, V), (3.0, V), (3.05, 0.0)])
+    result = simulate(ewl_line(), ewl_startup_scenario(duration=6.0, profile=profile, output_interval=1e-3))
+    assert result.statistics.status == "finished"
+    events = result.slack_events()
+    assert len({e["span"] for e in events}) >= 2
+    assert all(e["slack at [s]"] > 3.0 for e in events)  # only once the stop has begun
+    assert min(result.tension(s).min() for s in result.compiled.span_names) == 0.0
+    moved = float(np.max(np.abs(result.state(result.compiled.roller_names[0], "web paid out"))))
+    assert inventory_error(result) < 1e-10 * moved
