@@ -204,13 +204,17 @@ def test_the_generated_kernel_runs_slack_spans_bit_identically(monkeypatch):
 
 def test_the_adaptive_driver_locates_slack_and_taut_like_the_closed_form():
     """The adaptive driver (DOP853, rtol 1e-10) steps through the kink at the onset under
-    its error control; the located times agree with the closed form to the interpolation
-    bound plus a few rtol of the span's time scale."""
+    its error control (the crossing is a kink in the rate, not a mode: nothing to locate);
+    its samples are accurate enough that the located times meet the same interpolation
+    bounds as the fixed step's (measured: 8e-9 s and 4e-9 s), and the inventory is exact."""
     result = simulate(estop_line(), estop_scenario(), solver=Adaptive(rtol=1e-10, atol=1e-10))
     event = result.slack_events()[0]
-    assert event["slack at [s]"] == pytest.approx(EStop.slack_at, abs=1e-7)
-    assert event["taut at [s]"] == pytest.approx(EStop.taut_at, abs=1e-7)
-    assert inventory_error(result) < 1e-8
+    assert event["slack at [s]"] == pytest.approx(
+        EStop.slack_at, abs=interpolation_bound(EStop.omega * math.tan(EStop.omega * EStop.slack_at)))
+    bound = interpolation_bound(EStop.deceleration / (EStop.speed_at_slack * math.sqrt(1 - EStop.e0)))
+    assert event["taut at [s]"] == pytest.approx(EStop.taut_at, abs=bound)
+    moved = float(np.max(np.abs(result.state("roller A", "web paid out"))))
+    assert inventory_error(result) < 1e-10 * moved
 
 
 def test_a_stick_slip_idler_beside_a_slack_span_runs_on():
@@ -246,3 +250,24 @@ def test_an_ewl_estop_runs_to_the_end_with_slack_spans_and_an_exact_inventory():
     assert min(result.tension(s).min() for s in result.compiled.span_names) == 0.0
     moved = float(np.max(np.abs(result.state(result.compiled.roller_names[0], "web paid out"))))
     assert inventory_error(result) < 1e-10 * moved
+
+
+def test_webline_run_prints_the_slack_intervals_and_finishes(tmp_path):
+    """The command's summary: a pull roll 5 % slower slackens span 2 of the file case (the
+    run that used to fail); it finishes (exit 0) and prints each slack interval, the same
+    ones summary.json lists."""
+    from typer.testing import CliRunner
+
+    from file_cases import LINE, SCENARIO, edit, write_case
+    from webline.cli import app
+
+    _, scenario_path = write_case(tmp_path, LINE, edit(SCENARIO, "speed_ratio = 1.001", "speed_ratio = 0.95"))
+    done = CliRunner().invoke(app, ["run", str(scenario_path), "-o", str(tmp_path / "out"), "--no-plots"],
+                              catch_exceptions=False)
+    assert done.exit_code == 0, done.output
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    events = summary["slack"]["events"]
+    assert events and summary["statistics"]["status"] == "finished"
+    assert f"slack: {len(events)} slack interval(s)" in done.output
+    for event in events:
+        assert f"{event['span']} slack from {event['slack at [s]']:.4g} s" in done.output

@@ -205,7 +205,7 @@ def simulate_adaptive(line: Line, scenario: Scenario, *, rtol: float = 1e-8, ato
         For a slip model or feature it does not run (``whitworth``, ``sfdr``: see
         docs/integrators.md) or bad tolerances.
     SimulationError
-        When the integration fails (the fixed-step checks: NaN, runaway, slack web,
+        When the integration fails (the fixed-step checks: NaN, runaway,
         empty roll, dancer stop; or the solver's own failure; or a run whose time no
         longer advances: switches that accumulate, or a switching function that keeps
         re-triggering without a switch, the message naming the roller and the

@@ -37,7 +37,7 @@ class LineDefinitionError(WeblineError, ValueError):
 
 
 class SimulationError(WeblineError, RuntimeError):
-    """The integration stopped: NaN, divergence, a slack web or an empty unwind roll.
+    """The integration stopped: NaN, divergence, an empty unwind roll or a dancer on its stop.
 
     Parameters
     ----------

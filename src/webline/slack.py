@@ -11,14 +11,11 @@ of ``webline run``) lists these events.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from .kernel import layout as K
-
-if TYPE_CHECKING:
-    from .result import Result
 
 
 def _crossing(t0: float, t1: float, z0: float, z1: float) -> float:
@@ -28,8 +25,9 @@ def _crossing(t0: float, t1: float, z0: float, z1: float) -> float:
     return t0 + (t1 - t0) * z0 / (z0 - z1)
 
 
-def slack_events(result: Result) -> list[dict[str, Any]]:
-    """Each interval during which a span was slack, in time order per span.
+def slack_events(result) -> list[dict[str, Any]]:
+    """Each interval during which a span was slack, in time order per span, of a
+    :class:`~webline.result.Result` (not imported here: ``Result.slack_events`` calls this).
 
     Returns
     -------
@@ -64,7 +62,7 @@ def slack_events(result: Result) -> list[dict[str, Any]]:
     return events
 
 
-def slack_summary(result: Result) -> dict[str, Any]:
+def slack_summary(result) -> dict[str, Any]:
     """The ``"slack"`` block of ``summary.json``: the events and per span the time spent
     slack and the largest slack length."""
     events = slack_events(result)

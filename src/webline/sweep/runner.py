@@ -3,7 +3,7 @@
 :func:`run_chunk` is the unit of work every executor runs: build the chunk's
 scenarios, run them in the batched kernel, return one row of key figures per
 scenario (and the full traces of the scenarios in ``keep.traces``). A scenario whose
-parameters are invalid, or whose run fails (divergence, slack web, ...), gets
+parameters are invalid, or whose run fails (divergence, an empty roll, ...), gets
 ``status = "failed"`` and its message; the others are not affected.
 
 Executors (all give the same rows, since each scenario's numbers do not depend on
