@@ -16,7 +16,6 @@ v_C``, ``tau = L / v_C``, and the tension
 from __future__ import annotations
 
 import dataclasses
-import math
 
 import numpy as np
 import pytest
@@ -124,7 +123,7 @@ def test_a_line_file_gives_the_retardation_time(tmp_path):
     """``[web] retardation_time`` in a line file, in any time unit."""
     from pathlib import Path
 
-    from webline.files import load_line
+    from webline.files import FileFormatError, load_line
 
     source = (Path(__file__).resolve().parents[1] / "examples" / "ewl" / "line.toml").read_text()
     text = source.replace('density = "1390 kg/m^3"', 'density = "1390 kg/m^3"\nretardation_time = "50 ms"  # assumed: a test value')
@@ -132,19 +131,14 @@ def test_a_line_file_gives_the_retardation_time(tmp_path):
     path = tmp_path / "line.toml"
     path.write_text(text)
     assert load_line(path).web.retardation_time == pytest.approx(0.05)
-    path.write_text(source.replace('density = "1390 kg/m^3"', 'density = "1390 kg/m^3"\nretardation_time = "2 m"'))
-    with pytest.raises(Exception) as error:
-        load_line(path)
-    assert "retardation_time" in str(error.value)
+    for value, expected in (('"2 m"', "is a length, but this field is a time"), ('"-1 s"', ">= 0")):
+        path.write_text(source.replace('density = "1390 kg/m^3"', f'density = "1390 kg/m^3"\nretardation_time = {value}'))
+        with pytest.raises(FileFormatError) as error:
+            load_line(path)
+        assert str(error.value).startswith(f"{path}: web.retardation_time: ") and expected in str(error.value)
 
-
-def test_the_generated_kernel_runs_damped_spans_bit_identically(monkeypatch):
-    from test_specialised_kernel import assert_identical, both
-
-    line = dataclasses.replace(idler_section(), web=DAMPED_WEB)
-    scenario = Scenario(profile=SpeedProfile([(0.0, 0.0), (0.1, V)]), duration=0.3,
-                        control=ideal_control(1.0, 1.002), initial_tension=80.0, dt=1e-4, output_interval=1e-3)
-    assert_identical(*both(monkeypatch, line, scenario))
+# The generated kernel on a damped web: tests/test_specialised_kernel.py
+# (test_kelvin_voigt_spans_are_bit_identical).
 
 
 def test_sweeps_and_calibration_reach_the_retardation_time_by_its_path():

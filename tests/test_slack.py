@@ -195,11 +195,8 @@ def test_the_summary_lists_the_slack_events(estop, tmp_path):
     assert "slack span a [m]" in estop.columns()
 
 
-def test_the_generated_kernel_runs_slack_spans_bit_identically(monkeypatch):
-    """The e-stop on the general kernel and on the one generated for its topology."""
-    from test_specialised_kernel import assert_identical, both
-
-    assert_identical(*both(monkeypatch, estop_line(), estop_scenario(duration=0.22)))
+# The generated kernel on this e-stop: tests/test_specialised_kernel.py
+# (test_slack_spans_are_bit_identical).
 
 
 def test_the_adaptive_driver_locates_slack_and_taut_like_the_closed_form():

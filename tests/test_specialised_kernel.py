@@ -113,6 +113,23 @@ def test_a_failure_is_reported_identically(monkeypatch):
     assert_identical(general, specialised)
 
 
+def test_slack_spans_are_bit_identical(monkeypatch):
+    """An e-stop: a span goes slack and taut again (physics-notes 10, tests/test_slack.py)."""
+    from test_slack import estop_line, estop_scenario
+
+    assert_identical(*both(monkeypatch, estop_line(), estop_scenario(duration=0.22)))
+
+
+def test_kelvin_voigt_spans_are_bit_identical(monkeypatch):
+    """A damped web (physics-notes 10, tests/test_kelvin_voigt.py) through a start-up ramp."""
+    import dataclasses
+
+    line = dataclasses.replace(idler_section(), web=dataclasses.replace(WEB, retardation_time=0.05))
+    scenario = Scenario(profile=SpeedProfile([(0.0, 0.0), (0.1, 2.0)]), duration=0.3,
+                        control=ideal_control(1.0, 1.002), initial_tension=80.0, dt=1e-4, output_interval=1e-3)
+    assert_identical(*both(monkeypatch, line, scenario))
+
+
 def test_which_slip_models_use_the_generated_kernel():
     """stick_slip and dwivedula_pagilla with constant capstan limits are generated (a
     fast adhesion path, the general step while slipping); Whitworth, SFDR, regularized
