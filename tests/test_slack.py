@@ -195,6 +195,20 @@ def test_the_summary_lists_the_slack_events(estop, tmp_path):
     assert "slack span a [m]" in estop.columns()
 
 
+
+def test_the_slack_plot_is_written_only_when_a_span_went_slack(estop, tmp_path):
+    """slack.png beside the other plots when a span went slack; none for a taut run."""
+    from webline.plots import plot_result
+
+    from test_cli import assert_valid_png
+
+    written = plot_result(estop, tmp_path)
+    assert_valid_png(written["slack plot"])
+    taut = simulate(estop_line(), estop_scenario(duration=5e-4))  # before the onset at 1.08 ms
+    assert not taut.slack_events()
+    assert "slack plot" not in plot_result(taut, tmp_path) and not (tmp_path / "slack.png").exists()
+
+
 # The generated kernel on this e-stop: tests/test_specialised_kernel.py
 # (test_slack_spans_are_bit_identical).
 

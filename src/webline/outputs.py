@@ -10,6 +10,7 @@ Layout of an output folder (docs/outputs.md)::
                      events (span, time slack, time taut again, largest slack length)
     speeds.png, tensions.png, dancer.png, currents.png
     slip_velocity.png, slip_modes.png, tension_ratio.png   only when a roller slipped
+    slack.png        only when a span went slack
 
 The summary is computed from the very table written to ``result.parquet`` (the slip
 events from the result's event list, located to the step), so the two always agree.

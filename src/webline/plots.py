@@ -18,7 +18,7 @@ from .elements import Dancer, DrivenRoller, WoundRoll
 from .plot_style import figure as _figure_with_canvas
 from .plot_style import legend_outside, with_fonts
 from .result import Result
-from .units import DEG, FPM, LBF
+from .units import DEG, FPM, INCH, LBF
 
 #: Rollers drawn in colour in the speeds plot when none slipped: the largest deviations.
 HIGHLIGHTED_WHEN_NO_SLIP = 3
@@ -114,6 +114,17 @@ def plot_tensions(result: Result, path: str | Path) -> Path:
     spans = result.compiled.line.spans
     columns = [(f"tension {s.name} [N]", s.name) for s in spans]
     return _time_series(result, columns, LBF, "tension", "lbf", "N", "Tension of the spans", Path(path))
+
+
+@with_fonts
+def plot_slack(result: Result, path: str | Path) -> Path | None:
+    """Slack length [in] (SI on the right axis) of each span that went slack (physics-notes
+    10); None if none did."""
+    spans = [s.name for s in result.compiled.line.spans if result.slack_length(s.name).max() > 0.0]
+    if not spans:
+        return None
+    columns = [(f"slack {name} [m]", name) for name in spans]
+    return _time_series(result, columns, INCH, "slack", "in", "m", "Slack length of the spans", Path(path))
 
 
 @with_fonts
@@ -328,7 +339,8 @@ def plot_tension_ratio(result: Result, path: str | Path) -> Path | None:
 def plot_result(result: Result, folder: str | Path) -> dict[str, Path]:
     """Every plot of a run into ``folder``; returns the files written by short name.
 
-    The slip plots are written only when a roller slipped.
+    The slip plots are written only when a roller slipped, the slack plot only when a
+    span went slack.
     """
     folder = Path(folder)
     written = {
@@ -339,15 +351,18 @@ def plot_result(result: Result, folder: str | Path) -> dict[str, Path]:
         "slip velocity plot": plot_slip_velocity(result, folder / "slip_velocity.png"),
         "slip modes plot": plot_slip_modes(result, folder / "slip_modes.png"),
         "tension ratio plot": plot_tension_ratio(result, folder / "tension_ratio.png"),
+        "slack plot": plot_slack(result, folder / "slack.png"),
     }
     for name in SLIP_PLOTS:
         if written[name] is None:  # a run without slip: no slip plots, none left from an earlier run
             (folder / SLIP_PLOTS[name]).unlink(missing_ok=True)
+    if written["slack plot"] is None:  # likewise: a run without slack has no slack plot
+        (folder / "slack.png").unlink(missing_ok=True)
     return {name: path for name, path in written.items() if path is not None}
 
 
 __all__ = [
-    "draw_line", "plot_currents", "plot_dancers", "plot_result", "plot_slip_modes", "plot_slip_velocity",
+    "draw_line", "plot_currents", "plot_dancers", "plot_result", "plot_slack", "plot_slip_modes", "plot_slip_velocity",
     "plot_speeds", "plot_tension_ratio", "plot_tensions", "SLIP_PLOTS", "slip_window", "currents_figure",
     "speeds_figure", "HIGHLIGHTED_WHEN_NO_SLIP",
 ]
