@@ -151,3 +151,29 @@ def test_sweeps_and_calibration_reach_the_retardation_time_by_its_path():
     line = set_parameter(draw_line(WEB), "web.retardation_time", 0.02)
     assert get_parameter(line, "web.retardation_time") == 0.02
     assert field_dimension(WebTable, ("retardation_time",)) == "time"
+
+
+def test_the_stability_estimate_sees_the_damper():
+    """The dashpot makes the idler mode stiff: at rest, with the ends held, the idler's
+    surface speed obeys ``v'' + d_r omega^2 v' + omega^2 v = 0`` (the spans' rates
+    ``EA (1 - e) v / L`` into ``(J / R^2) v' = t_b - t_a``), ``omega^2 = R^2 (EA - t)
+    (1/L_a + 1/L_b) / J``. The largest RK4 step for its two roots, found here by a scan
+    of ``|1 + z + z^2/2 + z^3/6 + z^4/24| <= 1`` along them, is what the estimate (a
+    finite-difference Jacobian of the compiled right-hand side) finds, to the 1 % the
+    undamped test allows; and it is well below the undamped limit."""
+    from webline.compile import compile_line
+    from webline.stability import estimate_stable_step
+
+    radius, inertia, tension = 0.0381, 3.5e-3, 90.0
+    line = dataclasses.replace(idler_section(radius=radius, inertia=inertia), web=DAMPED_WEB)
+    scenario = Scenario(profile=SpeedProfile([(0.0, 0.0)]), duration=1.0, control=ideal_control(),
+                        initial_tension=tension)
+    omega2 = radius ** 2 * (WEB.EA - tension) * (1 / 1.0 + 1 / 1.5) / inertia
+    roots = np.roots([1.0, DAMPING * omega2, omega2])
+    steps = np.linspace(0.0, 4.0 / np.max(np.abs(roots)), 400_001)[1:]
+    z = steps[:, None] * roots[None, :]
+    unstable = np.any(np.abs(1 + z + z ** 2 / 2 + z ** 3 / 6 + z ** 4 / 24) > 1.0, axis=1)
+    expected = steps[np.argmax(unstable)] if unstable.any() else steps[-1]
+    estimate = estimate_stable_step(compile_line(line, scenario)).max_dt
+    assert estimate == pytest.approx(expected, rel=0.01)
+    assert estimate < 0.2 * 2 * np.sqrt(2) / np.sqrt(omega2)
