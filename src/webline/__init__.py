@@ -49,6 +49,7 @@ _PUBLIC = {
     "ModelOptions": "scenario",
     "StepAccuracyWarning": "stability",
     "linearize": "linear",  # webline.linear (docs/linear-models.md)
+    "LinearDancer": "elements",  # the linear dancer (kinds/linear_dancer.py)
 }
 
 __all__ = sorted(_PUBLIC)

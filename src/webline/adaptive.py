@@ -66,7 +66,7 @@ from .kernel import layout as K
 from .line import Line
 from .result import Result, RunStatistics
 from .scenario import Scenario
-from .run_failures import FAILURES as _FAILURES, failure_element as _failure_element
+from .run_failures import failure_element as _failure_element, failure_reason
 
 _METHODS = {"DOP853": DOP853, "RK45": RK45, "RK23": RK23, "Radau": Radau, "BDF": BDF, "LSODA": LSODA}
 
@@ -324,7 +324,7 @@ def simulate_adaptive(line: Line, scenario: Scenario, *, rtol: float = 1e-8, ato
                     element_name = _failure_element(compiled, int(status), int(element))
                     while row < n_rows and sample_times[row] < t_new:
                         save(sample_times[row], dense(sample_times[row]))
-                    fail(t_new, solver.y, f"{_FAILURES[int(status)]}; tighten rtol or check this element's "
+                    fail(t_new, solver.y, f"{failure_reason(compiled, int(status), int(element))}; tighten rtol or check this element's "
                          "parameters", element_name)
                 last = solver.status == "finished" and seg_end >= duration
                 while row < n_rows and (sample_times[row] < t_new or (last and sample_times[row] <= t_new)):

@@ -16,7 +16,7 @@ import numpy as np
 
 from .air import FOIL_BEARING_CONSTANT, combined_roughness
 from .control import ConstantCurrent, DancerTrim, IdealSpeed, ShaftTorque, SpeedLoop, TorqueControl
-from .elements import STANDARD_GRAVITY, Dancer, DrivenRoller, Rewind, Unwind, WoundRoll
+from .elements import STANDARD_GRAVITY, Dancer, DrivenRoller, LinearDancer, Rewind, Unwind, WoundRoll
 from .errors import LineDefinitionError
 from .kernel import layout as K
 from .kinds import CONTROLLERS, ROLLER_KINDS, SLIP_MODELS, controller_of, kind_of
@@ -87,6 +87,8 @@ def default_initial_tension(line: Line, scenario: Scenario) -> float:
     for roller in line.rollers:
         if isinstance(roller, Dancer):
             return roller.static_tension
+        if isinstance(roller, LinearDancer):
+            return max(_linear_dancer_static_tension(roller, scenario), 0.0)
     return scenario.exit_tension
 
 
@@ -141,6 +143,7 @@ def _load_rows(line: Line, scenario: Scenario) -> list[tuple[int, int, tuple[flo
         end = disturbance.end if math.isfinite(disturbance.end) else 1e300
         rows.append((line.roller_index(disturbance.element), K.LOAD_TORQUE,
                      (disturbance.torque, disturbance.start, end, disturbance.rate)))
+    rows += _pressure_rows(line, scenario)
     for i, roller in enumerate(line.rollers):
         if roller.friction_brake is not None:
             rows += [(i, K.LOAD_FRICTION_BRAKE, piece) for piece in roller.friction_brake.segments()]
@@ -330,11 +333,11 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
             )
             if isinstance(controller, DancerTrim):
                 dancer = line.element(controller.dancer)
-                if not isinstance(dancer, Dancer):
+                if not isinstance(dancer, (Dancer, LinearDancer)):
                     raise LineDefinitionError(
-                        roller.name, "control.dancer", "must name a dancer", controller.dancer
+                        roller.name, "control.dancer", "must name a dancer (pendulum or linear)", controller.dancer
                     )
-                ri[i, K.RI_TRIM_DANCER] = rollers.index(dancer)
+                ri[i, K.RI_TRIM_DANCER] = rollers.index(dancer)  # its position state: set with the dancer's
                 rp[i, K.RP_TRIM_KP] = controller.kp_trim
                 rp[i, K.RP_TRIM_KI] = controller.ki_trim
                 rp[i, K.RP_TRIM_SETPOINT] = controller.setpoint
@@ -382,6 +385,15 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
             rp[i, K.RP_ANGLE_LIMIT] = roller.angle_limit
             ri[i, K.RI_GAMMA] = new_state(roller.name, "arm angle", roller.initial_angle)
             ri[i, K.RI_GAMMA_RATE] = new_state(roller.name, "arm rate", 0.0)
+        if isinstance(roller, LinearDancer):
+            _compile_linear_dancer(i, roller, scenario, rp, ri, new_state)
+
+    # a dancer trim watches its dancer's arm angle or carriage position (kinds/controllers.py)
+    for i in range(n_r):
+        dancer = ri[i, K.RI_TRIM_DANCER]
+        if dancer >= 0:
+            watched = K.RI_CARRIAGE if ri[dancer, K.RI_KIND] == K.KIND_LINEAR_DANCER else K.RI_GAMMA
+            ri[i, K.RI_TRIM_POSITION] = ri[dancer, watched]
 
     for k, span in enumerate(spans):
         sp[k, K.SP_LENGTH] = span.length
@@ -389,8 +401,9 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
         sp[k, K.SP_INV_EA] = 1.0 / sp[k, K.SP_EA]
         sp[k, K.SP_INV_LENGTH] = 1.0 / span.length
         si[k, K.SI_TENSION] = new_state(span.name, "tension", tension0)
-        si[k, K.SI_DANCER_UP] = k if isinstance(rollers[k], Dancer) else -1
-        si[k, K.SI_DANCER_DOWN] = k + 1 if isinstance(rollers[k + 1], Dancer) else -1
+        si[k, K.SI_DANCER_UP] = k if isinstance(rollers[k], (Dancer, LinearDancer)) else -1
+        si[k, K.SI_DANCER_DOWN] = k + 1 if isinstance(rollers[k + 1], (Dancer, LinearDancer)) else -1
+        _check_carriage_travel(span, rollers[k], rollers[k + 1])
         for i in (k, k + 1):
             if isinstance(rollers[i], Dancer):
                 arm = rollers[i].moment_arm_out if i == k else rollers[i].moment_arm_in
@@ -445,3 +458,69 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
         knot_t=scenario.profile.knot_times, knot_v=scenario.profile.knot_speeds,
         di=di, df=df, y0=np.array(y0), state_names=names,
     )
+
+
+# --- the linear dancer (kinds/linear_dancer.py) ---------------------------------------
+
+def _linear_dancer_static_tension(dancer: LinearDancer, scenario: Scenario) -> float:
+    """The tension the carriage holds at rest at its initial position, with the actuator at
+    its force at t = 0 (the scenario's pressure profile, if it has one)."""
+    pressures = scenario.pressures.get(dancer.name)
+    pressure = None if pressures is None or dancer.bore is None else pressures.pressure_at(0.0)
+    load = (dancer.actuator_force(pressure) + dancer.gravity_force(STANDARD_GRAVITY)
+            - dancer.spring * dancer.initial_position)
+    return load / (dancer.guide_in_rate + dancer.guide_out_rate)
+
+
+def _compile_linear_dancer(i, dancer: LinearDancer, scenario: Scenario, rp, ri, new_state) -> None:
+    """The carriage's columns and states: m x'' = F - (guide_in t_in + guide_out t_out) - c x' - k x + m g_x."""
+    rp[i, K.RP_GUIDE_IN] = dancer.guide_in_rate
+    rp[i, K.RP_GUIDE_OUT] = dancer.guide_out_rate
+    rp[i, K.RP_CARRIAGE_MASS] = dancer.carriage_mass
+    rp[i, K.RP_CARRIAGE_DAMPING] = dancer.damping
+    rp[i, K.RP_CARRIAGE_SPRING] = dancer.spring
+    if dancer.name in scenario.pressures:
+        # the cap-side pressure follows the scenario's profile: load rows (_pressure_rows);
+        # the back pressure on the annulus stays constant
+        rp[i, K.RP_ACTUATOR_FORCE] = -dancer.back_pressure * dancer.annulus_area
+    else:
+        rp[i, K.RP_ACTUATOR_FORCE] = dancer.actuator_force()
+    rp[i, K.RP_CARRIAGE_GRAVITY] = dancer.gravity_force(STANDARD_GRAVITY)
+    rp[i, K.RP_TRAVEL_MIN] = dancer.travel_min
+    rp[i, K.RP_TRAVEL_MAX] = dancer.travel_max
+    ri[i, K.RI_CARRIAGE] = new_state(dancer.name, "carriage position", dancer.initial_position)
+    ri[i, K.RI_CARRIAGE_RATE] = new_state(dancer.name, "carriage speed", 0.0)
+
+
+def _pressure_rows(line: Line, scenario: Scenario) -> list[tuple[int, int, tuple[float, float, float, float]]]:
+    """A linear dancer's pressure profile as load rows of its actuator force: each linear
+    piece of p(t) times the cylinders' piston area (F = n p A_bore, kinds/linear_dancer.py)."""
+    rows = []
+    for name, pressures in scenario.pressures.items():
+        dancer = line.element(name)  # unknown names raise with suggestions
+        if not isinstance(dancer, LinearDancer):
+            raise LineDefinitionError(name, "pressure", "a pressure profile needs a linear dancer with a cylinder",
+                                      dancer.kind)
+        if dancer.bore is None:
+            raise LineDefinitionError(name, "bore", "a pressure profile needs the cylinder's bore (this dancer's "
+                                      "actuator is given as a force)")
+        area = dancer.piston_area
+        i = line.roller_index(name)
+        rows += [(i, K.LOAD_ACTUATOR_FORCE, (p0 * area, start, end, rate * area))
+                 for p0, start, end, rate in pressures.segments()]
+    return rows
+
+
+def _check_carriage_travel(span, *rollers) -> None:
+    """A span beside a linear dancer must keep a positive length at both of its stops."""
+    for roller, guide in ((rollers[0], "guide_out_rate"), (rollers[1], "guide_in_rate")):
+        if not isinstance(roller, LinearDancer):
+            continue
+        rate = getattr(roller, guide)
+        shortest = min(span.length + rate * roller.travel_min, span.length + rate * roller.travel_max)
+        if shortest <= 0.0:
+            raise LineDefinitionError(
+                span.name, "length",
+                f"is too short for linear dancer '{roller.name}': at one of its stops the span would vanish; "
+                "lengthen the span or narrow travel_min / travel_max", span.length)
+

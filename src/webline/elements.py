@@ -19,6 +19,7 @@ from .kinds import KINDS
 from .kinds.dancer import Dancer
 from .kinds.driven import DrivenRoller
 from .kinds.idler import Idler
+from .kinds.linear_dancer import LinearDancer
 from .kinds.load_cell import LoadCellIdler
 from .kinds.parts import FOREVER, BandBrake, Bearing, FrictionBrake, Motor, Schedule
 from .kinds.rewind import Rewind
@@ -37,5 +38,5 @@ ELEMENT_KINDS = {kind.name: kind.element for kind in KINDS}
 __all__ = [
     "BandBrake", "Bearing", "Dancer", "DrivenRoller", "ELEMENT_KINDS", "FOREVER", "FrictionBrake", "Idler",
     "LoadCellIdler", "Motor", "ROLLER_KINDS", "Rewind", "Roller", "STANDARD_GRAVITY", "Schedule", "Span",
-    "Unwind", "Web", "WoundRoll",
+    "Unwind", "Web", "WoundRoll", "LinearDancer",
 ]

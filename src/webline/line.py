@@ -6,7 +6,7 @@ import difflib
 from dataclasses import dataclass, field
 from typing import Mapping, Sequence
 
-from .elements import ELEMENT_KINDS, Dancer, Rewind, Roller, Span, Unwind, Web
+from .elements import ELEMENT_KINDS, Dancer, LinearDancer, Rewind, Roller, Span, Unwind, Web
 from .errors import LineDefinitionError
 from .guards import check_line
 
@@ -79,7 +79,7 @@ class Line:
                 raise LineDefinitionError(roller.name, "kind", "an unwind must be the first roller")
             if isinstance(roller, Rewind) and position != len(rollers) - 1:
                 raise LineDefinitionError(roller.name, "kind", "a rewind must be the last roller")
-            if isinstance(roller, Dancer) and position in (0, len(rollers) - 1):
+            if isinstance(roller, (Dancer, LinearDancer)) and position in (0, len(rollers) - 1):
                 raise LineDefinitionError(roller.name, "kind", "a dancer needs spans on both sides")
             has_both_spans = 0 < position < len(rollers) - 1
             if has_both_spans and roller.wrap is None:

@@ -23,6 +23,16 @@ FAILURES = {
     K.STATUS_CORE_REACHED: "the unwind roll ran down to its core",
     K.STATUS_DANCER_STOP: "the dancer arm reached its mechanical stop (angle_limit)",
 }
+#: A linear dancer's carriage at its stop (the same status, named for the kind: kinds/linear_dancer.py).
+CARRIAGE_STOP = "the linear dancer's carriage reached a stop of its guide (travel_min or travel_max)"
+
+
+def failure_reason(compiled: CompiledLine, status: int, index: int) -> str:
+    """:data:`FAILURES` of ``status``, named for the kind of roller ``index`` where that matters
+    (a linear dancer's carriage at its stop)."""
+    if status == K.STATUS_DANCER_STOP and compiled.ri[index, K.RI_KIND] == K.KIND_LINEAR_DANCER:
+        return CARRIAGE_STOP
+    return FAILURES[status]
 
 
 def failure_element(compiled: CompiledLine, status: int, index: int) -> str:
@@ -67,4 +77,5 @@ def failure_message(compiled: CompiledLine, status: int, step: int, element_inde
     else:
         hint = (f"check the controller set points, the profile and this element's parameters; "
                 f"if the run oscillated before failing, {step_hint}")
-    return f"simulation stopped at t = {t_fail:.6g} s at '{element}': {FAILURES[status]}; {hint}"
+    reason = failure_reason(compiled, status, element_index)
+    return f"simulation stopped at t = {t_fail:.6g} s at '{element}': {reason}; {hint}"

@@ -18,6 +18,7 @@ import difflib
 from .control import Controller
 from .errors import LineDefinitionError
 from .guards import check_scenario
+from .kinds.linear_dancer import PressureProfile
 from .profile import SpeedProfile
 
 
@@ -243,6 +244,10 @@ class Scenario:
     physical_constants : PhysicalConstants, optional
         The constants at once (instead of ``air_viscosity``); read back as
         ``scenario.constants``.
+    pressures : mapping of linear dancer name to PressureProfile
+        The cap-side pressure of a linear dancer's cylinder over the run (replacing the
+        element's constant ``pressure``); a profile may be given as its (time [s],
+        pressure [Pa]) points.
 
     Attributes
     ----------
@@ -269,6 +274,7 @@ class Scenario:
     air_viscosity: float = 1.81e-5
     name: str = "scenario"
     sources: Mapping[str, str] = field(default_factory=dict, compare=False)
+    pressures: Mapping[str, PressureProfile] = field(default_factory=dict)
     model_options: InitVar[ModelOptions | None] = None
     physical_constants: InitVar[PhysicalConstants | None] = None
     #: The model options (derived from the fields above; ``dataclasses.replace`` of one
@@ -284,6 +290,8 @@ class Scenario:
                                                             "physical_constants"))
         object.__setattr__(self, "disturbances", tuple(self.disturbances))
         object.__setattr__(self, "control", dict(self.control))
+        object.__setattr__(self, "pressures", {name: _pressure_profile(name, value)
+                                               for name, value in dict(self.pressures).items()})
         if not (math.isfinite(self.duration) and self.duration > 0):
             raise LineDefinitionError("scenario", "duration", "must be a positive time [s]", self.duration)
         if not (math.isfinite(self.exit_tension) and self.exit_tension >= 0):
@@ -334,3 +342,13 @@ class Scenario:
         from .report.notebook import scenario_html
 
         return scenario_html(self)
+
+
+def _pressure_profile(name: str, value) -> PressureProfile:
+    """A linear dancer's pressure profile, from a :class:`PressureProfile` or its points."""
+    if isinstance(value, PressureProfile):
+        return value
+    try:
+        return PressureProfile(points=value)
+    except LineDefinitionError as error:
+        raise LineDefinitionError(f"scenario pressure '{name}'", error.field, error.expected, error.value) from None

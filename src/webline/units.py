@@ -167,6 +167,9 @@ DIMENSIONS: dict[str, Dimension] = {d.name: d for d in (
     Dimension("angular speed", "rad/s", "1 / [time]", "'20 rad/s' or '200 rpm'"),
     Dimension("force per speed", "N s/m", "[force] * [time] / [length]", "'2000 N s/m' or '10 lbf/fpm'"),
     Dimension("viscosity", "Pa s", "[force] * [time] / [length] ** 2", "'1.81e-5 Pa s' or '0.0181 cP'"),
+    # a linear dancer's cylinder pressure and carriage spring (kinds/linear_dancer.py)
+    Dimension("pressure", "Pa", "[force] / [length] ** 2", "'4 bar', '60 psi' or 4e5"),
+    Dimension("stiffness", "N/m", "[force] / [length]", "'5000 N/m' or '30 lbf/in'"),
 )}
 
 

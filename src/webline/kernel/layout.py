@@ -23,8 +23,8 @@ LAYOUT_HASH = _kinds.layout_hash(_DERIVED)
 
 # --- span integer columns (si) -----------------------------------------------
 SI_TENSION = 0  # state index of the tension
-SI_DANCER_UP = 1  # roller index of the upstream roller if it is a dancer, else -1
-SI_DANCER_DOWN = 2  # roller index of the downstream roller if it is a dancer, else -1
+SI_DANCER_UP = 1  # roller index of the upstream roller if it is a dancer (pendulum or linear), else -1
+SI_DANCER_DOWN = 2  # roller index of the downstream roller if it is a dancer (pendulum or linear), else -1
 N_SI = 3
 
 # --- span float columns (sp) -------------------------------------------------
@@ -55,6 +55,7 @@ N_GP = 10
 LOAD_TORQUE = 0  # an applied torque (a disturbance), signed [N m]
 LOAD_FRICTION_BRAKE = 1  # a friction brake's Coulomb torque level, >= 0 [N m]
 LOAD_BAND_WEIGHT = 2  # a band brake's hanging weight, >= 0 [N]
+LOAD_ACTUATOR_FORCE = 3  # a linear dancer's actuator force from a pressure profile, along +x [N]
 DI_ROLLER = 0
 DI_KIND = 1  # LOAD_* code
 N_DI = 2

@@ -19,6 +19,7 @@ from .layout import (
     STATUS_RUNAWAY_TENSION, STATUS_SLACK,
 )
 from .friction import band_brake_meter
+from .layout import KIND_LINEAR_DANCER, RI_CARRIAGE, RP_TRAVEL_MAX, RP_TRAVEL_MIN  # the linear dancer's stops
 from .rhs import line_rhs
 from .slip import capstan_static, sliding_friction_force, web_force_on_roller
 
@@ -63,6 +64,8 @@ def check_state(y, ri, rp, si, gp, ro):
         if kind == KIND_UNWIND and y[ri[i, RI_RADIUS]] <= rp[i, RP_CORE_RADIUS]:
             return STATUS_CORE_REACHED, i
         if kind == KIND_DANCER and abs(y[ri[i, RI_GAMMA]]) >= rp[i, RP_ANGLE_LIMIT]:
+            return STATUS_DANCER_STOP, i
+        if kind == KIND_LINEAR_DANCER and not rp[i, RP_TRAVEL_MIN] < y[ri[i, RI_CARRIAGE]] < rp[i, RP_TRAVEL_MAX]:
             return STATUS_DANCER_STOP, i
     return STATUS_OK, -1
 

@@ -22,7 +22,7 @@ from .layout import (
     GP_ANY_SLIP, GP_ENTRY_TENSION, GP_EXIT_STRAIN, GP_EXIT_TENSION, GP_INFLOW, GP_OUTFLOW, GP_ROUNDING, GP_WOUND_STRAIN,
     KIND_DANCER, KIND_REWIND, KIND_UNWIND,
     RI_CONTROL, RI_GAMMA, RI_GAMMA_RATE, RI_KIND, RI_OMEGA, RI_RADIUS, RI_SPEED_INT,
-    RI_ENERGY, RI_SLIDE, RI_SLIP_MODEL, RI_TRIM_DANCER, RI_TRIM_INT, RI_WEB_SPEED,
+    RI_ENERGY, RI_SLIDE, RI_SLIP_MODEL, RI_TRIM_INT, RI_WEB_SPEED,
     RO_COS_GAMMA, RO_CURRENT, RO_RADIUS, RO_SIN_GAMMA, RO_SPEED, RO_SPEED_REF, RO_STUCK,
     RO_BAND_WEIGHT, RO_BRAKE_TORQUE, RO_FLUX, RO_TORQUE, RO_WEB_SPEED, RO_WEB_SPEED_OUT,
     RP_ARM_IN, RP_ARM_INERTIA, RP_ARM_OUT, RP_CORE_RADIUS, RP_CURRENT_LIMIT,
@@ -42,6 +42,13 @@ from .equations.roller import (
 )
 from .equations.span import dancer_lengthening, span_strain, tension_rate, tension_rate_moving, upwind_flux
 from .profile import profile_speed_accel
+# the linear dancer (kinds/linear_dancer.py)
+from .actuator import scheduled_actuator_force
+from .equations.dancer import carriage_acceleration, carriage_lengthening
+from .layout import (
+    KIND_LINEAR_DANCER, RI_CARRIAGE, RI_CARRIAGE_RATE, RI_TRIM_POSITION, RO_ACTUATOR, RP_ACTUATOR_FORCE,
+    RP_CARRIAGE_DAMPING, RP_CARRIAGE_GRAVITY, RP_CARRIAGE_MASS, RP_CARRIAGE_SPRING, RP_GUIDE_IN, RP_GUIDE_OUT,
+)
 from .friction import running_friction, scheduled_loads
 from .slip import (
     dwivedula_pagilla_web_speed, flux_held_by_capstan, sliding_friction_force, solve_slip_fluxes,
@@ -157,11 +164,17 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
         length = sp[k, SP_LENGTH]
         rate = 0.0
         up = si[k, SI_DANCER_UP]
-        if up >= 0:
+        if up >= 0 and ri[up, RI_KIND] == KIND_LINEAR_DANCER:  # a carriage: by guide_out x
+            length, rate = carriage_lengthening(length, rate, rp[up, RP_GUIDE_OUT], y[ri[up, RI_CARRIAGE]],
+                                                y[ri[up, RI_CARRIAGE_RATE]])
+        elif up >= 0:
             length, rate = dancer_lengthening(length, rate, rp[up, RP_ARM_OUT], ro[up, RO_SIN_GAMMA],
                                               ro[up, RO_COS_GAMMA], y[ri[up, RI_GAMMA_RATE]])
         down = si[k, SI_DANCER_DOWN]
-        if down >= 0:
+        if down >= 0 and ri[down, RI_KIND] == KIND_LINEAR_DANCER:
+            length, rate = carriage_lengthening(length, rate, rp[down, RP_GUIDE_IN], y[ri[down, RI_CARRIAGE]],
+                                                y[ri[down, RI_CARRIAGE_RATE]])
+        elif down >= 0:
             length, rate = dancer_lengthening(length, rate, rp[down, RP_ARM_IN], ro[down, RO_SIN_GAMMA],
                                               ro[down, RO_COS_GAMMA], y[ri[down, RI_GAMMA_RATE]])
         so[k, SO_LENGTH] = length
@@ -254,8 +267,8 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
             if control == CTRL_SPEED_PI or control == CTRL_DANCER_TRIM:
                 reference = rp[i, RP_SPEED_RATIO] * v_line
                 if control == CTRL_DANCER_TRIM:
-                    dancer = ri[i, RI_TRIM_DANCER]
-                    angle_error = rp[i, RP_TRIM_SETPOINT] - y[ri[dancer, RI_GAMMA]]
+                    # the watched dancer's arm angle or carriage position (compile.py)
+                    angle_error = rp[i, RP_TRIM_SETPOINT] - y[ri[i, RI_TRIM_POSITION]]
                     k_trim = ri[i, RI_TRIM_INT]
                     reference = trimmed_reference(reference, rp[i, RP_TRIM_KP], angle_error, y[k_trim])
                     dy[k_trim] = rp[i, RP_TRIM_KI] * angle_error
@@ -310,6 +323,19 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
                 gamma, gamma_rate, t_in, t_out, ro[i, RO_SIN_GAMMA], ro[i, RO_COS_GAMMA], rp[i, RP_PIVOT_DAMPING],
                 rp[i, RP_SPRING], rp[i, RP_LOADING], rp[i, RP_ARM_IN], rp[i, RP_ARM_OUT], rp[i, RP_GRAVITY],
                 rp[i, RP_ARM_INERTIA])
+        elif kind == KIND_LINEAR_DANCER:
+            # The carriage: m x'' = F - (guide_in t_in + guide_out t_out) - c x' - k x + m g_x
+            # (kinds/linear_dancer.py; each tension's force is its span's dL/dx, physics-notes 2).
+            actuator = rp[i, RP_ACTUATOR_FORCE]
+            if has_loads:
+                actuator += scheduled_actuator_force(i, t, di, df)
+            ro[i, RO_ACTUATOR] = actuator
+            carriage_speed = y[ri[i, RI_CARRIAGE_RATE]]
+            dy[ri[i, RI_CARRIAGE]] = carriage_speed
+            dy[ri[i, RI_CARRIAGE_RATE]] = carriage_acceleration(
+                y[ri[i, RI_CARRIAGE]], carriage_speed, t_in, t_out, actuator, rp[i, RP_CARRIAGE_DAMPING],
+                rp[i, RP_CARRIAGE_SPRING], rp[i, RP_GUIDE_IN], rp[i, RP_GUIDE_OUT], rp[i, RP_CARRIAGE_GRAVITY],
+                rp[i, RP_CARRIAGE_MASS])
 
 
 @numba.njit(cache=True, error_model="numpy")

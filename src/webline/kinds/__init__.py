@@ -24,6 +24,7 @@ from . import slip_models as _slip_models
 from .dancer import DANCER, Dancer
 from .driven import DRIVEN, DrivenRoller
 from .idler import IDLER, Idler
+from .linear_dancer import LINEAR_DANCER, LinearDancer
 from .load_cell import LOAD_CELL, LoadCellIdler
 from .parts import BAND_BRAKE, BEARING, FOREVER, FRICTION_BRAKE, MOTOR, BandBrake, Bearing, FrictionBrake, Motor, Schedule
 from .rewind import REWIND, Rewind
@@ -34,7 +35,7 @@ from .unwind import UNWIND, Unwind
 from .web import Web
 
 #: Every element kind, in the order files and messages list them.
-KINDS: tuple[Kind, ...] = (UNWIND, IDLER, DANCER, DRIVEN, REWIND, SPAN, LOAD_CELL)
+KINDS: tuple[Kind, ...] = (UNWIND, IDLER, DANCER, DRIVEN, REWIND, SPAN, LOAD_CELL, LINEAR_DANCER)
 #: The kinds by name (``kind = "idler"``).
 BY_NAME: dict[str, Kind] = {kind.name: kind for kind in KINDS}
 #: The roller kinds by name (all but the span).
@@ -130,4 +131,5 @@ __all__ = [
     "REWIND", "ROLLER_KINDS", "ResultColumn", "Rewind", "Roller", "Row", "SHAFT", "SLIP_MODELS", "SPAN",
     "Schedule", "SlipModel", "Slot", "Span", "UNWIND", "Unwind", "WOUND", "Web", "WoundRoll", "codes",
     "columns", "controller_of", "field_dimension", "fields_of", "kind_of", "layout", "layout_hash",
+    "LINEAR_DANCER", "LinearDancer",
 ]

@@ -30,11 +30,12 @@ DANCER_TRIM = Controller(
     ri=_SPEED_PI[:1] + slots(
         ("RI_TRIM_INT", "state index of the dancer-trim integrator, else -1"),
         ("RI_TRIM_DANCER", "roller index of the dancer the trim watches, else -1"),
+        ("RI_TRIM_POSITION", "state index of the watched position: a dancer's arm angle or a linear dancer's carriage"),
     ),
     rp=_SPEED_PI[1:] + slots(
-        ("RP_TRIM_KP", "dancer trim [m/s per rad]"),
-        ("RP_TRIM_KI", "dancer trim [m/s per rad s]"),
-        ("RP_TRIM_SETPOINT", "dancer angle set point [rad]"),
+        ("RP_TRIM_KP", "dancer trim [m/s per rad], linear dancer [m/s per m]"),
+        ("RP_TRIM_KI", "dancer trim [m/s per rad s], linear dancer [m/s per m s]"),
+        ("RP_TRIM_SETPOINT", "dancer angle set point [rad], linear dancer position set point [m]"),
     ),
     states=("speed loop integrator", "dancer trim integrator"), motor_fields=("torque_constant",))
 

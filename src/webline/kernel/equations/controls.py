@@ -8,7 +8,8 @@ from ..jit import numba
 
 @numba.njit(cache=True, error_model="numpy")
 def trimmed_reference(reference, trim_kp, angle_error, trim_integral):
-    """A dancer-trim loop adds ``K_p (gamma_set - gamma) + integral`` to the speed reference."""
+    """A dancer-trim loop adds ``K_p (gamma_set - gamma) + integral`` to the speed reference
+    (a linear dancer's: ``K_p (x_set - x) + integral``, the carriage position x)."""
     return reference + (trim_kp * angle_error + trim_integral)
 
 
