@@ -75,11 +75,12 @@ class DancerTrim:
     Parameters
     ----------
     dancer : str
-        Name of the dancer whose angle is watched.
+        Name of the dancer whose angle is watched (of a linear dancer: its carriage
+        position; then the gains are per m, the set point in m).
     kp_trim : float
-        [m/s per rad].
+        [m/s per rad] ([m/s per m] for a linear dancer).
     ki_trim : float
-        [m/s per rad s].
+        [m/s per rad s] ([m/s per m s] for a linear dancer).
     kp, ki : float
         Inner speed-loop gains [A per m/s], [A per m].
     setpoint : float

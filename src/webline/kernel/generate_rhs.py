@@ -105,10 +105,16 @@ def emit_rhs(src: Source, ind: int, ri, si, gp, disturbed, y, dy, t, v, a, tag):
         e(f"LR{k}{tag} = 0.0")
         if up >= 0 or down >= 0:
             e(f"L{k}{tag} = {src.sp(k, K.SP_LENGTH)}")
-        if up >= 0:
+        if up >= 0 and ri[up, K.RI_KIND] == K.KIND_LINEAR_DANCER:  # a carriage: by guide_out x
+            e(f"L{k}{tag}, LR{k}{tag} = carriage_lengthening(L{k}{tag}, LR{k}{tag}, {src.rp(up, K.RP_GUIDE_OUT)}, "
+              f"{y(ri[up, K.RI_CARRIAGE])}, {y(ri[up, K.RI_CARRIAGE_RATE])})")
+        elif up >= 0:
             e(f"L{k}{tag}, LR{k}{tag} = dancer_lengthening(L{k}{tag}, LR{k}{tag}, {src.rp(up, K.RP_ARM_OUT)}, "
               f"SG{up}{tag}, CG{up}{tag}, {y(ri[up, K.RI_GAMMA_RATE])})")
-        if down >= 0:
+        if down >= 0 and ri[down, K.RI_KIND] == K.KIND_LINEAR_DANCER:
+            e(f"L{k}{tag}, LR{k}{tag} = carriage_lengthening(L{k}{tag}, LR{k}{tag}, {src.rp(down, K.RP_GUIDE_IN)}, "
+              f"{y(ri[down, K.RI_CARRIAGE])}, {y(ri[down, K.RI_CARRIAGE_RATE])})")
+        elif down >= 0:
             e(f"L{k}{tag}, LR{k}{tag} = dancer_lengthening(L{k}{tag}, LR{k}{tag}, {src.rp(down, K.RP_ARM_IN)}, "
               f"SG{down}{tag}, CG{down}{tag}, {y(ri[down, K.RI_GAMMA_RATE])})")
 
@@ -162,7 +168,7 @@ def emit_rhs(src: Source, ind: int, ri, si, gp, disturbed, y, dy, t, v, a, tag):
             e("            applied += level")
             e(f"        elif di[d, {K.DI_KIND}] == {K.LOAD_FRICTION_BRAKE}:")
             e(f"            {brake} += level")
-            e("        else:")
+            e(f"        elif di[d, {K.DI_KIND}] == {K.LOAD_BAND_WEIGHT}:  # (not a linear dancer's actuator rows)")
             e(f"            {band} += level")
             e(f"{torque} += applied")
 
@@ -198,9 +204,9 @@ def emit_rhs(src: Source, ind: int, ri, si, gp, disturbed, y, dy, t, v, a, tag):
             if control in (K.CTRL_SPEED_PI, K.CTRL_DANCER_TRIM):
                 e(f"ref = {src.rp(i, K.RP_SPEED_RATIO)} * {v}")
                 if control == K.CTRL_DANCER_TRIM:
-                    dancer = ri[i, K.RI_TRIM_DANCER]
                     k_trim = ri[i, K.RI_TRIM_INT]
-                    e(f"angle_error = {src.rp(i, K.RP_TRIM_SETPOINT)} - {y(ri[dancer, K.RI_GAMMA])}")
+                    # the watched dancer's arm angle or carriage position (compile.py)
+                    e(f"angle_error = {src.rp(i, K.RP_TRIM_SETPOINT)} - {y(ri[i, K.RI_TRIM_POSITION])}")
                     e(f"ref = trimmed_reference(ref, {src.rp(i, K.RP_TRIM_KP)}, angle_error, {y(k_trim)})")
                     put(k_trim, f"{src.rp(i, K.RP_TRIM_KI)} * angle_error")
                 e(f"error = ref - {speed}")
@@ -243,4 +249,17 @@ def emit_rhs(src: Source, ind: int, ri, si, gp, disturbed, y, dy, t, v, a, tag):
                                                   K.RP_ARM_OUT, K.RP_GRAVITY, K.RP_ARM_INERTIA))
             put(ri[i, K.RI_GAMMA_RATE],
                 f"arm_acceleration({gamma}, {gamma_rate}, {t_in}, {t_out}, SG{i}{tag}, CG{i}{tag}, {arm})")
+        elif kind == K.KIND_LINEAR_DANCER:
+            # the carriage (kinds/linear_dancer.py), as rhs.py: the actuator's constant force plus
+            # its pressure profile's rows (kernel/actuator.py), then m x'' = F - ...
+            position, speed = y(ri[i, K.RI_CARRIAGE]), y(ri[i, K.RI_CARRIAGE_RATE])
+            force = f"AF{i}{tag}"
+            e(f"{force} = {src.rp(i, K.RP_ACTUATOR_FORCE)}")
+            if i in disturbed:
+                e(f"{force} += scheduled_actuator_force({i}, {t}, di, df)")
+            put(ri[i, K.RI_CARRIAGE], speed)
+            carriage = ", ".join(src.rp(i, c) for c in (K.RP_CARRIAGE_DAMPING, K.RP_CARRIAGE_SPRING, K.RP_GUIDE_IN,
+                                                       K.RP_GUIDE_OUT, K.RP_CARRIAGE_GRAVITY, K.RP_CARRIAGE_MASS))
+            put(ri[i, K.RI_CARRIAGE_RATE],
+                f"carriage_acceleration({position}, {speed}, {t_in}, {t_out}, {force}, {carriage})")
     return written

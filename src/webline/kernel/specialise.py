@@ -54,7 +54,7 @@ from . import layout as K
 from .generate_rhs import Source, coulomb_rollers, emit_rhs, tensions_around
 
 #: Bump when the generator's output changes in a way the source hash would not show.
-GENERATOR_VERSION = 10
+GENERATOR_VERSION = 11
 
 #: Stages 2 to 4 of RK4 as one copy of the right-hand side in a loop (True), or one copy
 #: per stage: the same numbers; the loop halves the kernel's source (and its compile).
@@ -71,16 +71,18 @@ _loaded: dict[str, object] = {}
 #: code (a kind, controller, slip model or load added to the layout later) is refused by
 #: :func:`specialisable` until the generator learns it: it would otherwise run as the
 #: nearest branch the generator has, silently.
-GENERATED_KINDS = frozenset({K.KIND_UNWIND, K.KIND_IDLER, K.KIND_DANCER, K.KIND_DRIVEN, K.KIND_REWIND})
+GENERATED_KINDS = frozenset({K.KIND_UNWIND, K.KIND_IDLER, K.KIND_DANCER, K.KIND_DRIVEN, K.KIND_REWIND,
+                             K.KIND_LINEAR_DANCER})
 GENERATED_CONTROLS = frozenset({K.CTRL_NONE, K.CTRL_SPEED_PI, K.CTRL_IDEAL, K.CTRL_DANCER_TRIM, K.CTRL_TORQUE,
                                 K.CTRL_CURRENT, K.CTRL_SHAFT_TORQUE})
 GENERATED_SLIP_MODELS = frozenset({K.SLIP_NONE, K.SLIP_STICK_SLIP, K.SLIP_DWIVEDULA_PAGILLA})
-GENERATED_LOADS = frozenset({K.LOAD_TORQUE, K.LOAD_FRICTION_BRAKE, K.LOAD_BAND_WEIGHT})
+GENERATED_LOADS = frozenset({K.LOAD_TORQUE, K.LOAD_FRICTION_BRAKE, K.LOAD_BAND_WEIGHT, K.LOAD_ACTUATOR_FORCE})
 #: Roller columns the generator reads (or whose non-default values it refuses below).
 GENERATED_RI_COLUMNS = frozenset({
     K.RI_KIND, K.RI_CONTROL, K.RI_OMEGA, K.RI_RADIUS, K.RI_SPEED_INT, K.RI_TRIM_INT, K.RI_GAMMA, K.RI_GAMMA_RATE,
     K.RI_TRIM_DANCER, K.RI_HAS_COULOMB, K.RI_SLIP_MODEL, K.RI_SLIDE, K.RI_ENERGY, K.RI_SFDR_TORQUE, K.RI_WEB_SPEED,
     K.RI_BAND_BRAKE, K.RI_VARIABLE_COF, K.RI_FRICTION_BRAKE,
+    K.RI_CARRIAGE, K.RI_CARRIAGE_RATE, K.RI_TRIM_POSITION,  # the linear dancer
 })
 GENERATED_SI_COLUMNS = frozenset({K.SI_TENSION, K.SI_DANCER_UP, K.SI_DANCER_DOWN})
 
@@ -247,6 +249,9 @@ def generate_source(ri, si, gp, di, n_y) -> str:
             bad.append(f"({y(ri[i, K.RI_RADIUS])} <= {src.rp(i, K.RP_CORE_RADIUS)})")
         if ri[i, K.RI_KIND] == K.KIND_DANCER:
             bad.append(f"(abs({y(ri[i, K.RI_GAMMA])}) >= {src.rp(i, K.RP_ANGLE_LIMIT)})")
+        if ri[i, K.RI_KIND] == K.KIND_LINEAR_DANCER:  # a carriage at a stop of its guide
+            position = y(ri[i, K.RI_CARRIAGE])
+            bad += [f"({position} <= {src.rp(i, K.RP_TRAVEL_MIN)})", f"({position} >= {src.rp(i, K.RP_TRAVEL_MAX)})"]
     b(2, f"total = {total}")
     b(2, "bad = " + " | ".join(bad))
     b(2, "status = STATUS_OK")
@@ -324,7 +329,8 @@ def generate_source(ri, si, gp, di, n_y) -> str:
              "from webline.kernel.equations.controls import (",
              "    constant_current, feedforward_current, held_tension_current, speed_loop_current, trimmed_reference,",
              ")",
-             "from webline.kernel.equations.dancer import arm_acceleration",
+             "from webline.kernel.actuator import scheduled_actuator_force",
+             "from webline.kernel.equations.dancer import arm_acceleration, carriage_acceleration, carriage_lengthening",
              "from webline.kernel.equations.modes import cone_exit, friction_mode",
              "from webline.kernel.equations.roller import (",
              "    angular_acceleration, inverse_inertia, radius_rate, set_speed_acceleration, shaft_torque,",
