@@ -241,7 +241,133 @@ def test_the_generated_kernel_is_bit_identical(monkeypatch):
     """The trimmed unwind with a pressure profile (load rows) on both kernels
     (tests/test_specialised_kernel.py's comparison)."""
     from test_specialised_kernel import assert_identical, both
+    from webline.compile import compile_line
+    from webline.kernel.specialise import specialisable
 
     dancer = carriage(force=None, bore=BORE, pressure=2 * BAR, initial_position=0.01)
     scenario = trim_scenario(1.0, pressures={"dancer": [(0.2, 2 * BAR), (0.5, 2.5 * BAR)]}, output_interval=1e-3)
+    compiled = compile_line(trimmed_unwind_line(dancer), scenario)
+    assert specialisable(compiled.ri, compiled.si, compiled.gp, compiled.di, len(compiled.y0))  # not refused
     assert_identical(*both(monkeypatch, trimmed_unwind_line(dancer), scenario))
+
+
+# --- files: the line table, geometry from positions, the scenario's pressure profile ---------
+
+LINE_FILE = """
+name = "linear dancer between two still rollers"
+[web]  # the shared test web of conftest (2 mil x 6 in PET)
+modulus = "4.8 GPa"
+width = "6 in"
+thickness = "2 mil"
+density = "1390 kg/m^3"
+
+[[element]]
+kind = "driven"
+name = "A"
+radius = "50 mm"            # assumed, as conftest's ideal rollers
+inertia = "0.01 kg m^2"     # assumed
+position = [0.0, 0.0]
+wrap_side = "cw"
+
+[[element]]
+kind = "linear_dancer"
+name = "dancer"
+radius = "38.1 mm"          # assumed: a 3 in roller, as the EWL's idlers
+inertia = "0.0035 kg m^2"   # assumed: as the EWL's idlers
+carriage_mass = "5 kg"      # assumed: carriage, roller, piston and rod
+damping = "850 N s/m"       # assumed: damping ratio about 0.7 on the two spans
+bore = "32 mm"              # assumed: the smallest ISO 15552 cylinder
+rod = "12 mm"               # ISO 15552: the 32 mm bore's rod
+pressure = "2 bar"          # assumed: regulated shop air, 80 N of tension
+guide_angle = "{guide_angle}"   # +x pointing down (or tilted)
+travel_min = "-40 mm"       # assumed: an 80 mm stroke about mid-travel
+travel_max = "40 mm"
+position = [{dancer_x}, -1.0]
+wrap_side = "under"
+
+[[element]]
+kind = "driven"
+name = "C"
+radius = "50 mm"
+inertia = "0.01 kg m^2"
+position = [{c_x}, 0.0]
+wrap_side = "cw"
+"""
+
+SCENARIO_FILE = """
+duration = "0.1 s"
+[profile]
+points = [["0 s", "0 m/s"]]
+[control.A]
+type = "ideal"
+[control.C]
+type = "ideal"
+[pressure."dancer"]
+points = [["0 s", "2 bar"], ["0.05 s", "2.5 bar"]]   # assumed: a regulator step to 2.5 bar
+"""
+
+
+def _line_data(guide_angle="-90 deg", dancer_x=0.1038, c_x=0.2076):
+    import tomllib
+    return tomllib.loads(LINE_FILE.format(guide_angle=guide_angle, dancer_x=dancer_x, c_x=c_x))
+
+
+def test_positions_give_the_spans_and_the_guide_projections():
+    """Rollers placed so that both spans run vertically, 1 m long (the dancer's centre
+    R_A + R_dancer to the right of A's, C's as far again): a guide pointing down gives
+    dL/dx = g . d_in = -g . d_out = 1 on both spans, a guide tilted 30 deg cos(30 deg)."""
+    from webline.files.load import line_from_data
+
+    radius_a, radius_d = 0.05, 0.0381
+    dancer_x, c_x = radius_a + radius_d, 2 * (radius_a + radius_d)
+    line = line_from_data(_line_data("-90 deg", dancer_x, c_x), "line.toml").line
+    dancer = line.element("dancer")
+    assert dancer.guide_in_rate == pytest.approx(1.0, abs=1e-12)
+    assert dancer.guide_out_rate == pytest.approx(1.0, abs=1e-12)
+    assert dancer.wrap == pytest.approx(math.pi, abs=1e-12)
+    assert [s.length for s in line.spans] == pytest.approx([1.0, 1.0], abs=1e-12)
+    assert dancer.actuator_force() == pytest.approx(2e5 * math.pi * 0.032**2 / 4, rel=1e-12)
+    tilted = line_from_data(_line_data("-60 deg", dancer_x, c_x), "line.toml").line.element("dancer")
+    assert tilted.guide_in_rate == pytest.approx(math.cos(math.radians(30.0)), abs=1e-12)
+    assert tilted.guide_out_rate == pytest.approx(math.cos(math.radians(30.0)), abs=1e-12)
+    # the weight along a guide tilted 30 deg off the vertical: m g cos(30 deg)
+    assert tilted.gravity_force(STANDARD_GRAVITY) == pytest.approx(5.0 * STANDARD_GRAVITY * math.cos(math.radians(30)))
+
+
+def test_a_scenario_file_gives_the_pressure_profile(tmp_path):
+    import tomllib
+    from webline.files.load import scenario_from_data
+
+    line_path = tmp_path / "line.toml"
+    line_path.write_text(LINE_FILE.format(guide_angle="-90 deg", dancer_x=0.0881, c_x=0.1762))
+    data = tomllib.loads(SCENARIO_FILE)
+    data["line"] = "line.toml"
+    scenario = scenario_from_data(data, tmp_path / "scenario.toml", tmp_path).scenario
+    profile = scenario.pressures["dancer"]
+    assert profile.pressure_at(0.0) == 2e5
+    assert profile.pressure_at(0.025) == pytest.approx(2.25e5, rel=1e-15)
+    assert profile.pressure_at(1.0) == 2.5e5
+
+
+def test_file_errors_name_the_file_and_the_field(tmp_path):
+    import tomllib
+    from webline.files.errors import FileFormatError
+    from webline.files.load import line_from_data, scenario_from_data
+
+    data = _line_data("-90 deg", 0.0881, 0.1762)
+    del data["element"][1]["guide_angle"]
+    with pytest.raises(FileFormatError, match=r"line.toml.*missing 'guide_angle'"):
+        line_from_data(data, "line.toml")
+    data = _line_data("-90 deg", 0.0881, 0.1762)
+    data["element"][1]["pressure"] = "2 m"
+    with pytest.raises(FileFormatError, match=r"line.toml.*pressure"):
+        line_from_data(data, "line.toml")
+    (tmp_path / "line.toml").write_text(LINE_FILE.format(guide_angle="-90 deg", dancer_x=0.0881, c_x=0.1762))
+    scenario = tomllib.loads(SCENARIO_FILE.replace('"2 bar"], ["0.05 s"', '"-2 bar"], ["0.05 s"'))
+    scenario["line"] = "line.toml"
+    with pytest.raises(FileFormatError, match=r"scenario.toml.*pressure.*points"):
+        scenario_from_data(scenario, tmp_path / "scenario.toml", tmp_path)
+    scenario = tomllib.loads(SCENARIO_FILE.replace('[pressure."dancer"]', '[pressure."dancr"]'))
+    scenario["line"] = "line.toml"
+    with pytest.raises(FileFormatError, match=r"scenario.toml.*dancr"):
+        scenario_from_data(scenario, tmp_path / "scenario.toml", tmp_path)

@@ -16,6 +16,7 @@ field path:
 
 from __future__ import annotations
 
+import math
 import re
 import tomllib
 from dataclasses import dataclass, field
@@ -30,6 +31,7 @@ from ..errors import LineDefinitionError
 from ..geometry import SENSES, Circle, GeometryError, Layout, solve_layout
 from ..guards import check_line_file
 from ..kinds import BY_NAME, KINDS, fields_of
+from ..kinds.linear_dancer import PressureProfile
 from ..line import Line
 from ..profile import SpeedProfile
 from ..scenario import STICK_SLIP_TORQUES, Scenario, TorqueDisturbance
@@ -38,6 +40,7 @@ from .schema import (
     CONTROLLER_TABLES, ELEMENT_TABLES, FILE_ONLY_FIELDS, DancerTable, LineFileTable, RollerTable,
     ScenarioFileTable, SpanTable, Table, WebTable,
 )
+from .schema import LinearDancerTable  # the linear dancer's guide from positions
 
 #: Each kind's dataclass, and how messages name one (webline.kinds).
 _DATACLASSES = {kind.name: kind.element for kind in KINDS}
@@ -366,6 +369,8 @@ def _place(tables: list[tuple[str, Table, dict]], file: str) -> tuple[list, Layo
                                                   f"is {table.arm_length:.6g} m, but the pivot is {arm.arm_length:.6g} m "
                                                   "from the roller's position; remove arm_length or correct it")])
                 geometry.update(arm_length=arm.arm_length, arm_in=arm.arm_in, arm_out=arm.arm_out)
+            if isinstance(table, LinearDancerTable):
+                geometry.update(_guide_projections(table, label, file, layout.angles_in[i], layout.angles_out[i]))
             roller_index += 1
         for name in geometry:
             if name != "arm_length" and getattr(table, name) is not None:
@@ -373,6 +378,16 @@ def _place(tables: list[tuple[str, Table, dict]], file: str) -> tuple[list, Layo
                                               "remove it (or give no positions)")])
         placed.append((label, table, raw, geometry))
     return placed, layout
+
+
+def _guide_projections(table, label: str, file: str, angle_in: float, angle_out: float) -> dict[str, float]:
+    """A linear dancer placed by position: dL/dx of its spans, the guide's direction g
+    projected on their directions of travel, ``g . d_in`` and ``-g . d_out`` (moving the
+    roller by dx moves both tangent points with it; kinds/linear_dancer.py)."""
+    if table.guide_angle is None:
+        raise FileFormatError(file, [(label, "missing 'guide_angle' (e.g. '-90 deg', the carriage's +x pointing "
+                                      "down): with roller positions it gives how the carriage lengthens its spans")])
+    return {"guide_in": math.cos(table.guide_angle - angle_in), "guide_out": -math.cos(table.guide_angle - angle_out)}
 
 
 def _element(table: Table, raw: dict, file: str, label: str, geometry: dict[str, float]):
@@ -490,6 +505,20 @@ def scenario_from_data(
         raw = data["disturbance"][index - 1]
         disturbances.append(_build(TorqueDisturbance, _kwargs(item), file, path, raw))
 
+    pressures = {}
+    for name, item in (table.pressure or {}).items():  # linear dancers' pressure profiles
+        path = join_path("pressure", [name])
+        _check_name(line, name, file, path)
+        if line.element(name).kind != "linear_dancer":
+            raise FileFormatError(file, [(path, f"'{name}' is {_KIND_NAMES[line.element(name).kind]}: a pressure "
+                                          "profile drives the cylinder of a linear dancer")])
+        kwargs = {"points": tuple(tuple(point) for point in item.points)} if item.points is not None else {}
+        try:
+            pressures[name] = PressureProfile(**kwargs)
+        except LineDefinitionError as error:
+            error.field = _index_from_core(error.field)  # the core counts points from 0, files from 1
+            raise FileFormatError(file, [_core_problem(error, path, data["pressure"][name])]) from None
+
     table, data = _grouped_tables(table, data, file)
     slip_settings = _slip_settings(table, data, line, file)
 
@@ -500,6 +529,8 @@ def scenario_from_data(
         settings["duration"] = duration
     settings.update(profile=profile, control=control, disturbances=disturbances,
                     name=table.name or Path(file).stem, sources=sources)
+    if pressures:
+        settings["pressures"] = pressures
     scenario = _build(Scenario, settings, file, "", data)
     loaded = LoadedScenario(line=loaded_line, scenario=scenario, file=file, sources=sources)
     check_compiles(loaded)

@@ -25,6 +25,7 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, BeforeValidator, ConfigDict, StrictBool, StrictStr, ValidationInfo, create_model, model_validator
 
 from ..kinds import KINDS, BandBrake, Bearing, Field, FrictionBrake, Kind, Motor, Roller, Web, fields_of
+from ..kinds.linear_dancer import PressureProfile
 from ..units import to_si
 
 
@@ -163,6 +164,14 @@ UnwindTable = ELEMENT_TABLES["unwind"]
 RewindTable = ELEMENT_TABLES["rewind"]
 DancerTable = ELEMENT_TABLES["dancer"]
 SpanTable = ELEMENT_TABLES["span"]
+LinearDancerTable = ELEMENT_TABLES["linear_dancer"]
+#: A scenario's ``[pressure."<linear dancer>"]``: its cylinder's pressure profile (kinds/linear_dancer.py).
+PressureTable = derive_table(
+    PressureProfile, Table, "PressureTable",
+    "``[pressure.\"<linear dancer>\"]``: the cap-side pressure of a linear dancer's cylinder over the run\n"
+    "(:class:`webline.kinds.linear_dancer.PressureProfile`): ``points`` = [[\"0 s\", \"2 bar\"], [\"5 s\", \"2.5 bar\"]],\n"
+    "piecewise linear, two points at one time a step; it replaces the element's ``pressure``.",
+    skip=("rate", "start", "end"))
 
 #: Fields that only exist in files (placement, alternatives); not passed to the dataclasses.
 FILE_ONLY_FIELDS = frozenset({"kind", "type", "sources", *_PLACEMENT}
@@ -342,6 +351,7 @@ class ScenarioFileTable(Table):
     profile: ProfileTable
     control: dict[str, dict[str, Any]] | None = None
     disturbance: list[DisturbanceTable] | None = None
+    pressure: dict[str, PressureTable] | None = None  # linear dancers' pressure profiles
 
 
 __all__ = [
@@ -350,5 +360,5 @@ __all__ = [
     "DrivenTable", "ELEMENT_TABLES", "FILE_ONLY_FIELDS", "IdealSpeedTable", "IdlerTable",
     "LineFileTable", "MotorTable", "ProfileTable", "Q", "RewindTable", "RollerTable",
     "ScenarioFileTable", "SpanTable", "SpeedLoopTable", "Table", "TorqueTable", "UnwindTable",
-    "WebTable",
+    "WebTable", "LinearDancerTable", "PressureTable",
 ]
