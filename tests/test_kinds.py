@@ -432,20 +432,32 @@ def test_declared_dimensions_cover_the_sweep_fallbacks():
 
 # -- the kernel layout ----------------------------------------------------------------
 
+#: Columns and codes declared since (issue 15), beside the hand-written ones above: the
+#: linear dancer (kinds/linear_dancer.py) and the dancer trim's watched position.
+ADDED_COLUMNS = {
+    "RI": "CARRIAGE CARRIAGE_RATE TRIM_POSITION",
+    "RP": """GUIDE_IN GUIDE_OUT CARRIAGE_MASS CARRIAGE_DAMPING CARRIAGE_SPRING ACTUATOR_FORCE CARRIAGE_GRAVITY
+             TRAVEL_MIN TRAVEL_MAX""",
+    "RO": "ACTUATOR",
+}
+ADDED_CODES = {"KIND_LINEAR_DANCER": 5}
+
+
 def test_the_derived_layout_has_the_hand_written_columns_and_codes():
-    """Same column names per array, numbered 0..N-1 without gaps, and the same codes."""
+    """Same column names per array (and those added since), numbered 0..N-1 without gaps,
+    and the same codes."""
     from webline.kernel import layout as K
 
     numbers = kinds.columns()
     for array, names in OLD_COLUMNS.items():
-        expected = {f"{array}_{n}" for n in names.split()}
+        expected = {f"{array}_{n}" for n in (names + " " + ADDED_COLUMNS.get(array, "")).split()}
         got = {n for n in numbers if n.startswith(f"{array}_")}
         assert got == expected, array
         assert sorted(numbers[n] for n in got) == list(range(len(expected)))
         assert numbers[f"N_{array}"] == getattr(K, f"N_{array}") == len(expected)
         for name in expected:
             assert getattr(K, name) == numbers[name] and type(getattr(K, name)) is int
-    assert kinds.codes() == OLD_CODES
+    assert kinds.codes() == {**OLD_CODES, **ADDED_CODES}
     assert {name: getattr(K, name) for name in OLD_CODES} == OLD_CODES
 
 

@@ -15,6 +15,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .air import FOIL_BEARING_CONSTANT, combined_roughness
+from .compile_linear_dancer import (
+    check_carriage_travel, compile_linear_dancer, linear_dancer_static_tension, pressure_rows,
+)
 from .control import ConstantCurrent, DancerTrim, IdealSpeed, ShaftTorque, SpeedLoop, TorqueControl
 from .elements import STANDARD_GRAVITY, Dancer, DrivenRoller, LinearDancer, Rewind, Unwind, WoundRoll
 from .errors import LineDefinitionError
@@ -88,7 +91,7 @@ def default_initial_tension(line: Line, scenario: Scenario) -> float:
         if isinstance(roller, Dancer):
             return roller.static_tension
         if isinstance(roller, LinearDancer):
-            return max(_linear_dancer_static_tension(roller, scenario), 0.0)
+            return max(linear_dancer_static_tension(roller, scenario), 0.0)
     return scenario.exit_tension
 
 
@@ -143,7 +146,7 @@ def _load_rows(line: Line, scenario: Scenario) -> list[tuple[int, int, tuple[flo
         end = disturbance.end if math.isfinite(disturbance.end) else 1e300
         rows.append((line.roller_index(disturbance.element), K.LOAD_TORQUE,
                      (disturbance.torque, disturbance.start, end, disturbance.rate)))
-    rows += _pressure_rows(line, scenario)
+    rows += pressure_rows(line, scenario)
     for i, roller in enumerate(line.rollers):
         if roller.friction_brake is not None:
             rows += [(i, K.LOAD_FRICTION_BRAKE, piece) for piece in roller.friction_brake.segments()]
@@ -337,7 +340,7 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
                     raise LineDefinitionError(
                         roller.name, "control.dancer", "must name a dancer (pendulum or linear)", controller.dancer
                     )
-                ri[i, K.RI_TRIM_DANCER] = rollers.index(dancer)  # its position state: set with the dancer's
+                ri[i, K.RI_TRIM_DANCER] = rollers.index(dancer)  # its watched state: RI_TRIM_POSITION, below
                 rp[i, K.RP_TRIM_KP] = controller.kp_trim
                 rp[i, K.RP_TRIM_KI] = controller.ki_trim
                 rp[i, K.RP_TRIM_SETPOINT] = controller.setpoint
@@ -386,7 +389,7 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
             ri[i, K.RI_GAMMA] = new_state(roller.name, "arm angle", roller.initial_angle)
             ri[i, K.RI_GAMMA_RATE] = new_state(roller.name, "arm rate", 0.0)
         if isinstance(roller, LinearDancer):
-            _compile_linear_dancer(i, roller, scenario, rp, ri, new_state)
+            compile_linear_dancer(i, roller, scenario, rp, ri, new_state)
 
     # a dancer trim watches its dancer's arm angle or carriage position (kinds/controllers.py)
     for i in range(n_r):
@@ -403,7 +406,7 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
         si[k, K.SI_TENSION] = new_state(span.name, "tension", tension0)
         si[k, K.SI_DANCER_UP] = k if isinstance(rollers[k], (Dancer, LinearDancer)) else -1
         si[k, K.SI_DANCER_DOWN] = k + 1 if isinstance(rollers[k + 1], (Dancer, LinearDancer)) else -1
-        _check_carriage_travel(span, rollers[k], rollers[k + 1])
+        check_carriage_travel(span, rollers[k], rollers[k + 1])
         for i in (k, k + 1):
             if isinstance(rollers[i], Dancer):
                 arm = rollers[i].moment_arm_out if i == k else rollers[i].moment_arm_in
@@ -458,69 +461,3 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
         knot_t=scenario.profile.knot_times, knot_v=scenario.profile.knot_speeds,
         di=di, df=df, y0=np.array(y0), state_names=names,
     )
-
-
-# --- the linear dancer (kinds/linear_dancer.py) ---------------------------------------
-
-def _linear_dancer_static_tension(dancer: LinearDancer, scenario: Scenario) -> float:
-    """The tension the carriage holds at rest at its initial position, with the actuator at
-    its force at t = 0 (the scenario's pressure profile, if it has one)."""
-    pressures = scenario.pressures.get(dancer.name)
-    pressure = None if pressures is None or dancer.bore is None else pressures.pressure_at(0.0)
-    load = (dancer.actuator_force(pressure) + dancer.gravity_force(STANDARD_GRAVITY)
-            - dancer.spring * dancer.initial_position)
-    return load / (dancer.guide_in_rate + dancer.guide_out_rate)
-
-
-def _compile_linear_dancer(i, dancer: LinearDancer, scenario: Scenario, rp, ri, new_state) -> None:
-    """The carriage's columns and states: m x'' = F - (guide_in t_in + guide_out t_out) - c x' - k x + m g_x."""
-    rp[i, K.RP_GUIDE_IN] = dancer.guide_in_rate
-    rp[i, K.RP_GUIDE_OUT] = dancer.guide_out_rate
-    rp[i, K.RP_CARRIAGE_MASS] = dancer.carriage_mass
-    rp[i, K.RP_CARRIAGE_DAMPING] = dancer.damping
-    rp[i, K.RP_CARRIAGE_SPRING] = dancer.spring
-    if dancer.name in scenario.pressures:
-        # the cap-side pressure follows the scenario's profile: load rows (_pressure_rows);
-        # the back pressure on the annulus stays constant
-        rp[i, K.RP_ACTUATOR_FORCE] = -dancer.back_pressure * dancer.annulus_area
-    else:
-        rp[i, K.RP_ACTUATOR_FORCE] = dancer.actuator_force()
-    rp[i, K.RP_CARRIAGE_GRAVITY] = dancer.gravity_force(STANDARD_GRAVITY)
-    rp[i, K.RP_TRAVEL_MIN] = dancer.travel_min
-    rp[i, K.RP_TRAVEL_MAX] = dancer.travel_max
-    ri[i, K.RI_CARRIAGE] = new_state(dancer.name, "carriage position", dancer.initial_position)
-    ri[i, K.RI_CARRIAGE_RATE] = new_state(dancer.name, "carriage speed", 0.0)
-
-
-def _pressure_rows(line: Line, scenario: Scenario) -> list[tuple[int, int, tuple[float, float, float, float]]]:
-    """A linear dancer's pressure profile as load rows of its actuator force: each linear
-    piece of p(t) times the cylinders' piston area (F = n p A_bore, kinds/linear_dancer.py)."""
-    rows = []
-    for name, pressures in scenario.pressures.items():
-        dancer = line.element(name)  # unknown names raise with suggestions
-        if not isinstance(dancer, LinearDancer):
-            raise LineDefinitionError(name, "pressure", "a pressure profile needs a linear dancer with a cylinder",
-                                      dancer.kind)
-        if dancer.bore is None:
-            raise LineDefinitionError(name, "bore", "a pressure profile needs the cylinder's bore (this dancer's "
-                                      "actuator is given as a force)")
-        area = dancer.piston_area
-        i = line.roller_index(name)
-        rows += [(i, K.LOAD_ACTUATOR_FORCE, (p0 * area, start, end, rate * area))
-                 for p0, start, end, rate in pressures.segments()]
-    return rows
-
-
-def _check_carriage_travel(span, *rollers) -> None:
-    """A span beside a linear dancer must keep a positive length at both of its stops."""
-    for roller, guide in ((rollers[0], "guide_out_rate"), (rollers[1], "guide_in_rate")):
-        if not isinstance(roller, LinearDancer):
-            continue
-        rate = getattr(roller, guide)
-        shortest = min(span.length + rate * roller.travel_min, span.length + rate * roller.travel_max)
-        if shortest <= 0.0:
-            raise LineDefinitionError(
-                span.name, "length",
-                f"is too short for linear dancer '{roller.name}': at one of its stops the span would vanish; "
-                "lengthen the span or narrow travel_min / travel_max", span.length)
-
