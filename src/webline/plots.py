@@ -14,7 +14,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from .drawing import draw_line
-from .elements import Dancer, DrivenRoller, WoundRoll
+from .elements import Dancer, DrivenRoller, LinearDancer, WoundRoll
 from .plot_style import figure as _figure_with_canvas
 from .plot_style import legend_outside, with_fonts
 from .result import Result
@@ -124,6 +124,17 @@ def plot_dancers(result: Result, path: str | Path) -> Path | None:
         return None
     columns = [(f"angle {d.name} [rad]", d.name) for d in dancers]
     return _time_series(result, columns, DEG, "angle", "deg", "rad", "Angle of the dancer arm", Path(path))
+
+
+@with_fonts
+def plot_carriages(result: Result, path: str | Path) -> Path | None:
+    """Linear dancers' carriage positions [mm] (m on the right axis); None if the line has none."""
+    carriages = [r for r in result.compiled.line.rollers if isinstance(r, LinearDancer)]
+    if not carriages:
+        return None
+    columns = [(f"position {d.name} [m]", d.name) for d in carriages]
+    return _time_series(result, columns, 1e-3, "position", "mm", "m", "Position of the linear dancer's carriage",
+                        Path(path))
 
 
 def currents_figure(result: Result):
@@ -333,6 +344,7 @@ def plot_result(result: Result, folder: str | Path) -> dict[str, Path]:
         "speeds plot": plot_speeds(result, folder / "speeds.png"),
         "tensions plot": plot_tensions(result, folder / "tensions.png"),
         "dancer plot": plot_dancers(result, folder / "dancer.png"),
+        "carriage plot": plot_carriages(result, folder / "carriage.png"),  # linear dancers
         "currents plot": plot_currents(result, folder / "currents.png"),
         "slip velocity plot": plot_slip_velocity(result, folder / "slip_velocity.png"),
         "slip modes plot": plot_slip_modes(result, folder / "slip_modes.png"),
@@ -345,7 +357,7 @@ def plot_result(result: Result, folder: str | Path) -> dict[str, Path]:
 
 
 __all__ = [
-    "draw_line", "plot_currents", "plot_dancers", "plot_result", "plot_slip_modes", "plot_slip_velocity",
+    "draw_line", "plot_carriages", "plot_currents", "plot_dancers", "plot_result", "plot_slip_modes", "plot_slip_velocity",
     "plot_speeds", "plot_tension_ratio", "plot_tensions", "SLIP_PLOTS", "slip_window", "currents_figure",
     "speeds_figure", "HIGHLIGHTED_WHEN_NO_SLIP",
 ]

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..elements import Dancer, DrivenRoller, WoundRoll
+from ..elements import Dancer, DrivenRoller, LinearDancer, WoundRoll
 from ..result import Result
 from ..units import DEG
 from .display import DisplayUnits, Unit
@@ -93,6 +93,10 @@ def run_figures(result: Result, units: DisplayUnits) -> list[tuple[str, object, 
     if dancers:
         add("dancer", _figure(result, "Angle of the dancer arm", "angle", Unit("deg", DEG), Unit("rad", 1.0),
                               [(d.name, result.dancer_angle(d.name)) for d in dancers]))
+    carriages = [r for r in line.rollers if isinstance(r, LinearDancer)]
+    if carriages:
+        add("carriage", _figure(result, "Position of the linear dancer's carriage", "position", Unit("mm", 1e-3),
+                                Unit("m", 1.0), [(d.name, result.state(d.name, "carriage position")) for d in carriages]))
     columns = result.to_pandas()
     motors = [r for r in line.rollers if isinstance(r, (WoundRoll, DrivenRoller))
               and f"current {r.name} [A]" in columns]
