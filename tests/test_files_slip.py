@@ -109,7 +109,7 @@ def test_roller_slip_inputs_load(tmp_path):
 
 
 @pytest.mark.parametrize("python_class, table, file_only", [
-    (Scenario, ScenarioFileTable, {"disturbances": "disturbance"}),
+    (Scenario, ScenarioFileTable, {"disturbances": "disturbance", "pressures": "pressure"}),
     (TorqueDisturbance, DisturbanceTable, {}),
     (Roller, RollerTable, {}),
     (Idler, IdlerTable, {}),

@@ -371,3 +371,16 @@ def test_file_errors_name_the_file_and_the_field(tmp_path):
     scenario["line"] = "line.toml"
     with pytest.raises(FileFormatError, match=r"scenario.toml.*dancr"):
         scenario_from_data(scenario, tmp_path / "scenario.toml", tmp_path)
+
+
+def test_every_field_is_reachable_from_files():
+    """Each field of LinearDancer and of PressureProfile (but the Schedule window fields a
+    pressure profile does not take) has a file field (as tests/test_files_slip.py for the others)."""
+    import dataclasses
+
+    from webline.files.schema import LinearDancerTable, PressureTable
+    from webline.kinds.linear_dancer import PressureProfile
+
+    assert {f.name for f in dataclasses.fields(LinearDancer)} <= set(LinearDancerTable.model_fields)
+    assert {f.name for f in dataclasses.fields(PressureProfile)} - {"rate", "start", "end"} <= set(
+        PressureTable.model_fields)
