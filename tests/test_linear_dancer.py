@@ -384,3 +384,30 @@ def test_every_field_is_reachable_from_files():
     assert {f.name for f in dataclasses.fields(LinearDancer)} <= set(LinearDancerTable.model_fields)
     assert {f.name for f in dataclasses.fields(PressureProfile)} - {"rate", "start", "end"} <= set(
         PressureTable.model_fields)
+
+
+def test_sweep_paths_reach_the_carriage_and_its_cylinder():
+    """A sweep or a calibration varies the dancer by path: 'dancer.pressure' (its declared
+    dimension is a pressure) changes the force F = p A, so the static tension F / 2."""
+    from webline.kinds import field_dimension
+    from webline.paths import get_parameter, set_parameter
+
+    line = held_section(carriage(force=None, bore=BORE, pressure=2 * BAR))
+    assert get_parameter(line, "dancer.pressure") == 2 * BAR
+    changed = set_parameter(line, "dancer.pressure", 2.5 * BAR).element("dancer")
+    assert changed.static_tension(STANDARD_GRAVITY) == pytest.approx(PISTON * 2.5 * BAR / 2.0, rel=1e-15)
+    assert field_dimension(LinearDancer, ("pressure",)) == "pressure"
+    assert field_dimension(LinearDancer, ("spring",)) == "stiffness"
+
+
+def test_the_adaptive_integrator_finds_the_same_balance_and_stops():
+    """The event-located adaptive driver (docs/integrators.md) runs the same equations: the
+    carriage settles at t = F / 2 (tolerance 1e-8 of the tension: the driver's rtol is 1e-10,
+    and 2 s of decay leave far less), and a carriage driven past its stop ends the run with
+    the same message."""
+    from webline import Adaptive
+
+    result = simulate(held_section(carriage()), at_rest(2.0, 80.0), Adaptive(rtol=1e-10, atol=1e-12))
+    assert result.tension("a")[-1] == pytest.approx(100.0, rel=1e-8)
+    with pytest.raises(SimulationError, match=r"carriage reached a stop of its guide"):
+        simulate(held_section(carriage(force=2000.0, travel_max=0.01)), at_rest(1.0, 100.0), Adaptive())
