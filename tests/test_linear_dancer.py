@@ -105,12 +105,12 @@ def test_small_oscillation_frequency_on_the_two_spans():
     2 N below its balance: it oscillates at omega^2 = (2 K + k) / m with K = dt/dx of
     one span. The model's span keeps L (1 - e) at rest, so t(x) = EA (1 - L (1 - e0) /
     (L + x)) and K = EA L (1 - e0) / (L + x_e)^2 at the balance x_e; with EA / L alone
-    the frequency is 0.3 % higher. By symmetry the roller never turns. The frequency
+    the frequency is 0.13 % higher. By symmetry the roller never turns. The frequency
     is measured from the upward zero crossings of x - x_e over 20 periods. Tolerance
-    2e-5: the amplitude (5e-5 m) changes K by about 1e-4 over a swing, which shifts
-    the frequency at second order only, and RK4's phase error at omega dt ~ 0.02 is
-    ~1e-9; the crossing times are interpolated linearly between samples 1/600 of a
-    period apart."""
+    1e-7 (measured: 1e-10): the amplitude (5e-5 m, 5e-5 of L) shifts the frequency at
+    second order only (~1e-9), RK4's phase error at omega dt = 0.0105 is ~(omega dt)^4 / 120
+    = 1e-10, and the crossing times are interpolated linearly between samples 1/600 of
+    a period apart."""
     mass, spring, force, t0, length = 5.0, 5000.0, 200.0, 99.0, 1.0
     dancer = carriage(damping=0.0, spring=spring, carriage_mass=mass, force=force)
     x_e = brentq(lambda x: 2.0 * EA * (1.0 - length * (1.0 - t0 / EA) / (length + x)) + spring * x - force,
@@ -127,7 +127,7 @@ def test_small_oscillation_frequency_on_the_two_spans():
     measured = 2.0 * math.pi * (len(crossings) - 1) / (crossings[-1] - crossings[0])
     assert len(crossings) >= 20
     assert np.max(np.abs(result.speed("dancer"))) == 0.0  # the symmetric case: the roller stays still
-    assert measured == pytest.approx(omega, rel=2e-5)
+    assert measured == pytest.approx(omega, rel=1e-7)
 
 
 def test_web_inventory_holds_while_the_carriage_moves():
