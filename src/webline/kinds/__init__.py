@@ -2,7 +2,7 @@
 derived from them.
 
 One module per element kind (:mod:`.unwind`, :mod:`.idler`, :mod:`.dancer`,
-:mod:`.driven`, :mod:`.rewind`, :mod:`.span`) holds its dataclass and its
+:mod:`.driven`, :mod:`.rewind`, :mod:`.span`, :mod:`.load_cell`, :mod:`.linear_dancer`) holds its dataclass and its
 :class:`~webline.kinds.spec.Kind` declaration; the parts rollers share are in
 :mod:`.roller` and :mod:`.parts`; the controls and the slip models are declared as one
 family each (:mod:`.controllers`, :mod:`.slip_models`). This registry lists them once;
