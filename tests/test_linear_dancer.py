@@ -282,15 +282,15 @@ pressure = "2 bar"          # assumed: regulated shop air, 80 N of tension
 guide_angle = "{guide_angle}"   # +x pointing down (or tilted)
 travel_min = "-40 mm"       # assumed: an 80 mm stroke about mid-travel
 travel_max = "40 mm"
-position = [{dancer_x}, -1.0]
+position = [{dancer_x}, -1.0]   # 1 m below A and C (the test's layout)
 wrap_side = "under"
 
 [[element]]
 kind = "driven"
 name = "C"
-radius = "50 mm"
-inertia = "0.01 kg m^2"
-position = [{c_x}, 0.0]
+radius = "50 mm"            # assumed, as A
+inertia = "0.01 kg m^2"     # assumed, as A
+position = [{c_x}, 0.0]     # both spans vertical (the test's layout)
 wrap_side = "cw"
 """
 
