@@ -15,8 +15,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .air import FOIL_BEARING_CONSTANT, combined_roughness
+from .compile_linear_dancer import (
+    check_carriage_travel, compile_linear_dancer, linear_dancer_static_tension, pressure_rows,
+)
 from .control import ConstantCurrent, DancerTrim, IdealSpeed, ShaftTorque, SpeedLoop, TorqueControl
-from .elements import STANDARD_GRAVITY, Dancer, DrivenRoller, Rewind, Unwind, WoundRoll
+from .elements import STANDARD_GRAVITY, Dancer, DrivenRoller, LinearDancer, Rewind, Unwind, WoundRoll
 from .errors import LineDefinitionError
 from .kernel import layout as K
 from .kinds import CONTROLLERS, ROLLER_KINDS, SLIP_MODELS, controller_of, kind_of
@@ -87,6 +90,8 @@ def default_initial_tension(line: Line, scenario: Scenario) -> float:
     for roller in line.rollers:
         if isinstance(roller, Dancer):
             return roller.static_tension
+        if isinstance(roller, LinearDancer):
+            return max(linear_dancer_static_tension(roller, scenario), 0.0)
     return scenario.exit_tension
 
 
@@ -141,6 +146,7 @@ def _load_rows(line: Line, scenario: Scenario) -> list[tuple[int, int, tuple[flo
         end = disturbance.end if math.isfinite(disturbance.end) else 1e300
         rows.append((line.roller_index(disturbance.element), K.LOAD_TORQUE,
                      (disturbance.torque, disturbance.start, end, disturbance.rate)))
+    rows += pressure_rows(line, scenario)
     for i, roller in enumerate(line.rollers):
         if roller.friction_brake is not None:
             rows += [(i, K.LOAD_FRICTION_BRAKE, piece) for piece in roller.friction_brake.segments()]
@@ -352,11 +358,11 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
             )
             if isinstance(controller, DancerTrim):
                 dancer = line.element(controller.dancer)
-                if not isinstance(dancer, Dancer):
+                if not isinstance(dancer, (Dancer, LinearDancer)):
                     raise LineDefinitionError(
-                        roller.name, "control.dancer", "must name a dancer", controller.dancer
+                        roller.name, "control.dancer", "must name a dancer (pendulum or linear)", controller.dancer
                     )
-                ri[i, K.RI_TRIM_DANCER] = rollers.index(dancer)
+                ri[i, K.RI_TRIM_DANCER] = rollers.index(dancer)  # its watched state: RI_TRIM_POSITION, below
                 rp[i, K.RP_TRIM_KP] = controller.kp_trim
                 rp[i, K.RP_TRIM_KI] = controller.ki_trim
                 rp[i, K.RP_TRIM_SETPOINT] = controller.setpoint
@@ -404,6 +410,15 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
             rp[i, K.RP_ANGLE_LIMIT] = roller.angle_limit
             ri[i, K.RI_GAMMA] = new_state(roller.name, "arm angle", roller.initial_angle)
             ri[i, K.RI_GAMMA_RATE] = new_state(roller.name, "arm rate", 0.0)
+        if isinstance(roller, LinearDancer):
+            compile_linear_dancer(i, roller, scenario, rp, ri, new_state)
+
+    # a dancer trim watches its dancer's arm angle or carriage position (kinds/controllers.py)
+    for i in range(n_r):
+        dancer = ri[i, K.RI_TRIM_DANCER]
+        if dancer >= 0:
+            watched = K.RI_CARRIAGE if ri[dancer, K.RI_KIND] == K.KIND_LINEAR_DANCER else K.RI_GAMMA
+            ri[i, K.RI_TRIM_POSITION] = ri[dancer, watched]
 
     for k, span in enumerate(spans):
         sp[k, K.SP_LENGTH] = span.length
@@ -411,8 +426,9 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
         sp[k, K.SP_INV_EA] = 1.0 / sp[k, K.SP_EA]
         sp[k, K.SP_INV_LENGTH] = 1.0 / span.length
         si[k, K.SI_TENSION] = new_state(span.name, "tension", tension0)
-        si[k, K.SI_DANCER_UP] = k if isinstance(rollers[k], Dancer) else -1
-        si[k, K.SI_DANCER_DOWN] = k + 1 if isinstance(rollers[k + 1], Dancer) else -1
+        si[k, K.SI_DANCER_UP] = k if isinstance(rollers[k], (Dancer, LinearDancer)) else -1
+        si[k, K.SI_DANCER_DOWN] = k + 1 if isinstance(rollers[k + 1], (Dancer, LinearDancer)) else -1
+        check_carriage_travel(span, rollers[k], rollers[k + 1])
         _compile_span_damping(k, line, sp, si)
         for i in (k, k + 1):
             if isinstance(rollers[i], Dancer):
