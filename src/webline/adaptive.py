@@ -126,6 +126,11 @@ def _slip_model_name(code: int) -> str:
 def check_adaptive_support(compiled: CompiledLine) -> None:
     """Raise :class:`LineDefinitionError` for features the adaptive integrator does not run."""
     names = compiled.roller_names
+    nips = np.nonzero((compiled.ri[:, K.RI_KIND] == K.KIND_NIP) & (compiled.ri[:, K.RI_SLIP_MODEL] != K.SLIP_NONE))[0]
+    if len(nips):  # the nip's grip is in the fixed-step switching only (kernel/switching.py)
+        raise LineDefinitionError(
+            names[int(nips[0])], "adaptive", "a slipping nip is not supported by simulate_adaptive yet (its grip "
+            "g mu N is not in the located switching functions); use simulate() (docs/integrators.md)")
     for i, code in enumerate(compiled.ri[:, K.RI_SLIP_MODEL]):
         if code in _SUPPORTED_CODES:
             continue

@@ -20,6 +20,7 @@ from .elements import STANDARD_GRAVITY, Dancer, DrivenRoller, Rewind, Unwind, Wo
 from .errors import LineDefinitionError
 from .kernel import layout as K
 from .kinds import CONTROLLERS, ROLLER_KINDS, SLIP_MODELS, controller_of, kind_of
+from .kinds.nip import NipRoller
 from .line import Line
 from .scenario import Scenario
 
@@ -101,7 +102,7 @@ def _controller_for(roller, scenario: Scenario):
     controller = scenario.control.get(roller.name)
     motorised = bool(kind_of(roller).controllers)  # the kinds that may be given a control
     if controller is None:
-        if motorised:
+        if motorised and "none" not in kind_of(roller).controllers:  # a nip may run undriven
             raise LineDefinitionError(
                 roller.name, "control",
                 "a driven roller needs a controller in the scenario "
@@ -244,6 +245,34 @@ def _compile_contact(i, roller, n_r, line, scenario, slip_codes, ri, rp, new_sta
             ri[i, K.RI_VARIABLE_COF] = 1
 
 
+# -- the nip (kinds/nip.py, physics-notes 10) ---------------------------------------------
+#: The slip models a nip runs: its grip enters the stick/slip cone and constraint only.
+NIP_SLIP_MODELS = ("none", "stick_slip")
+
+
+def _compile_nip(i, roller: NipRoller, ri, rp) -> None:
+    """The nip pair as one body on the first roll's shaft (inertia and bearings reflected,
+    kinds/nip.py) and its grip G = g mu N, which widens the static cone and offsets the
+    kinetic constraint (kernel/slip.py). Its models: adhesion and stick_slip."""
+    model = next(name for name, slip in SLIP_MODELS.items() if slip.code == ri[i, K.RI_SLIP_MODEL])
+    if model not in NIP_SLIP_MODELS:
+        raise LineDefinitionError(
+            roller.name, "slip model",
+            f"'{model}' is not available on a nip: only 'stick_slip' (or 'none', adhesion) carries the nip's grip "
+            f"g mu N in its slip limits; set slip_models[{roller.name!r}] = 'stick_slip' in the scenario", model)
+    motor = roller.motor
+    bearing = roller.reflected_bearing
+    rp[i, K.RP_INERTIA] = roller.total_inertia
+    rp[i, K.RP_INV_INERTIA] = 1.0 / rp[i, K.RP_INERTIA]
+    rp[i, K.RP_VISCOUS] = bearing.viscous + (motor.damping if motor is not None else 0.0)
+    rp[i, K.RP_COULOMB] = bearing.coulomb
+    rp[i, K.RP_STATIC] = bearing.breakaway
+    if bearing.breakaway > 0.0:
+        ri[i, K.RI_HAS_COULOMB] = 1
+    rp[i, K.RP_NIP_GRIP_STATIC] = roller.grip_static
+    rp[i, K.RP_NIP_GRIP_KINETIC] = roller.grip_kinetic
+
+
 def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
     """Build the kernel's arrays and the initial state (line at rest or at v_line(0))."""
     for name in scenario.control:
@@ -352,6 +381,8 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
             ri[i, K.RI_CONTROL] = K.CTRL_NONE
 
         _compile_contact(i, roller, n_r, line, scenario, slip_codes, ri, rp, new_state)
+        if isinstance(roller, NipRoller):
+            _compile_nip(i, roller, ri, rp)
         if ri[i, K.RI_WEB_SPEED] >= 0:
             y0[ri[i, K.RI_WEB_SPEED]] = ratio * v_line0
         ri[i, K.RI_BAND_BRAKE] = 0

@@ -54,7 +54,7 @@ from . import layout as K
 from .generate_rhs import Source, coulomb_rollers, emit_rhs, tensions_around
 
 #: Bump when the generator's output changes in a way the source hash would not show.
-GENERATOR_VERSION = 10
+GENERATOR_VERSION = 11
 
 #: Stages 2 to 4 of RK4 as one copy of the right-hand side in a loop (True), or one copy
 #: per stage: the same numbers; the loop halves the kernel's source (and its compile).
@@ -71,7 +71,8 @@ _loaded: dict[str, object] = {}
 #: code (a kind, controller, slip model or load added to the layout later) is refused by
 #: :func:`specialisable` until the generator learns it: it would otherwise run as the
 #: nearest branch the generator has, silently.
-GENERATED_KINDS = frozenset({K.KIND_UNWIND, K.KIND_IDLER, K.KIND_DANCER, K.KIND_DRIVEN, K.KIND_REWIND})
+GENERATED_KINDS = frozenset({K.KIND_UNWIND, K.KIND_IDLER, K.KIND_DANCER, K.KIND_DRIVEN, K.KIND_REWIND,
+                             K.KIND_NIP})  # a nip's shaft is a roller's; its grip is in the slip test below
 GENERATED_CONTROLS = frozenset({K.CTRL_NONE, K.CTRL_SPEED_PI, K.CTRL_IDEAL, K.CTRL_DANCER_TRIM, K.CTRL_TORQUE,
                                 K.CTRL_CURRENT, K.CTRL_SHAFT_TORQUE})
 GENERATED_SLIP_MODELS = frozenset({K.SLIP_NONE, K.SLIP_STICK_SLIP, K.SLIP_DWIVEDULA_PAGILLA})
@@ -205,7 +206,11 @@ def generate_source(ri, si, gp, di, n_y) -> str:
         for i in slip_rollers:
             t_in, t_out = tensions_around(src, i, ri, si, y)
             limit = src.rp(i, K.RP_CAPSTAN_STATIC)
-            enter.append(f"cone_exit({t_in}, {t_out}, {limit}) != 0")
+            if ri[i, K.RI_KIND] == K.KIND_NIP:  # the cone widened by the nip's grip (physics-notes 10)
+                grip = src.rp(i, K.RP_NIP_GRIP_STATIC)
+                enter.append(f"cone_exit_with_grip({t_in}, {t_out}, {limit}, {grip}) != 0")
+            else:
+                enter.append(f"cone_exit({t_in}, {t_out}, {limit}) != 0")
         b(2, "if slipping or " + " or ".join(enter) + ":")
         store_state(3)
         b(3, "status, element, row, v0, a0 = general_step(")
@@ -325,7 +330,7 @@ def generate_source(ri, si, gp, di, n_y) -> str:
              "    constant_current, feedforward_current, held_tension_current, speed_loop_current, trimmed_reference,",
              ")",
              "from webline.kernel.equations.dancer import arm_acceleration",
-             "from webline.kernel.equations.modes import cone_exit, friction_mode",
+             "from webline.kernel.equations.modes import cone_exit, cone_exit_with_grip, friction_mode",
              "from webline.kernel.equations.roller import (",
              "    angular_acceleration, inverse_inertia, radius_rate, set_speed_acceleration, shaft_torque,",
              ")",

@@ -17,10 +17,11 @@ from .jit import numba
 from .layout import (
     CTRL_IDEAL, GP_ENTRY_TENSION, GP_EXIT_TENSION, GP_INFLOW, GP_OUTFLOW, RI_CONTROL, RI_ENERGY, RI_HAS_COULOMB,
     RI_SLIDE, RI_OMEGA, RI_SLIP_MODEL, RI_VARIABLE_COF, RO_CAPSTAN_NOW_KINETIC, SLIP_DWIVEDULA_PAGILLA, RO_RADIUS,
-    RO_SLIP_MODE, RO_SLIP_VELOCITY, RO_SPEED, RO_TORQUE, RO_WEB_SPEED, RP_CAPSTAN_STATIC, SI_TENSION, SLIP_SFDR,
+    RO_SLIP_MODE, RO_SLIP_VELOCITY, RO_SPEED, RO_TORQUE, RO_WEB_SPEED, RP_CAPSTAN_STATIC, RP_NIP_GRIP_KINETIC,
+    RP_NIP_GRIP_STATIC, SI_TENSION, SLIP_SFDR,
     SLIP_STICK_SLIP, SLIP_WHITWORTH, SO_LENGTH, SP_EA,
 )
-from .equations.modes import cone_exit, friction_mode, restick_speed, slip_ends
+from .equations.modes import cone_exit_with_grip, friction_mode, restick_speed, slip_ends
 from .friction import breakaway_torque, dry_friction_acts
 from .slip import (
     capstan_kinetic, capstan_static, flux_held_by_capstan, sliding_friction_force, update_contact_limits,
@@ -85,6 +86,19 @@ def kinetic_ratio(j, ri, rp, ro, slip_mode):
     return k if slip_mode[j] > 0 else 1.0 / k
 
 
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def kinetic_offset(j, ri, rp, ro, slip_mode):
+    """The nip's part of slipping roller j's constraint ``t_out = ratio t_in + offset``
+    (physics-notes 10): the slack side's tension times the capstan plus the nip's pull
+    G_k = g mu_k N, so ``+G_k`` when the tension rises across the roller (slack side
+    upstream: ``t_out = k t_in + G_k``) and ``-G_k / k`` when it falls (slack side
+    downstream: ``t_in = k t_out + G_k``). 0 on a roller without a nip."""
+    grip = rp[j, RP_NIP_GRIP_KINETIC]
+    if slip_mode[j] > 0:
+        return grip
+    return -grip / capstan_kinetic(j, ri, rp, ro)
+
+
 @numba.njit(cache=True, error_model="numpy")
 def project_slipping_run(first, last, y, ri, rp, si, sp, gp, so, ro, slip_mode):
     """Put the spans around slipping rollers ``first..last`` on their kinetic capstan
@@ -104,7 +118,7 @@ def project_slipping_run(first, last, y, ri, rp, si, sp, gp, so, ro, slip_mode):
         if first == 0:
             tension = gp[GP_ENTRY_TENSION]
             for j in range(first, last + 1):  # roller j and the span after it
-                tension *= kinetic_ratio(j, ri, rp, ro, slip_mode)
+                tension = tension * kinetic_ratio(j, ri, rp, ro, slip_mode) + kinetic_offset(j, ri, rp, ro, slip_mode)
                 k_t = si[j, SI_TENSION]
                 released += so[j, SO_LENGTH] * (tension - y[k_t]) / sp[j, SP_EA]
                 y[k_t] = tension
@@ -112,27 +126,37 @@ def project_slipping_run(first, last, y, ri, rp, si, sp, gp, so, ro, slip_mode):
         else:
             tension = gp[GP_EXIT_TENSION]
             for j in range(last, first - 1, -1):  # roller j and the span before it
-                tension /= kinetic_ratio(j, ri, rp, ro, slip_mode)
+                tension = (tension - kinetic_offset(j, ri, rp, ro, slip_mode)) / kinetic_ratio(j, ri, rp, ro, slip_mode)
                 k_t = si[j - 1, SI_TENSION]
                 released += so[j - 1, SO_LENGTH] * (tension - y[k_t]) / sp[j - 1, SP_EA]
                 y[k_t] = tension
             y[int(gp[GP_OUTFLOW])] += released
         return
+    # t_j = factor_j t_{first-1} + offset_j along the run (offsets: nips, physics-notes 10;
+    # 0.0 elsewhere, which leaves the numbers of rollers without a nip as they were)
     factor = 1.0
+    offset = 0.0
     elongation = 0.0
     weight = 0.0
+    shift = 0.0
     for j in range(first - 1, last + 1):
         if j >= first:
-            factor *= kinetic_ratio(j, ri, rp, ro, slip_mode)
+            ratio = kinetic_ratio(j, ri, rp, ro, slip_mode)
+            factor *= ratio
+            offset = offset * ratio + kinetic_offset(j, ri, rp, ro, slip_mode)
         compliance = so[j, SO_LENGTH] / sp[j, SP_EA]
         elongation += y[si[j, SI_TENSION]] * compliance
         weight += factor * compliance
-    base = elongation / weight
+        shift += offset * compliance
+    base = (elongation - shift) / weight
     factor = 1.0
+    offset = 0.0
     for j in range(first - 1, last + 1):
         if j >= first:
-            factor *= kinetic_ratio(j, ri, rp, ro, slip_mode)
-        y[si[j, SI_TENSION]] = base * factor
+            ratio = kinetic_ratio(j, ri, rp, ro, slip_mode)
+            factor *= ratio
+            offset = offset * ratio + kinetic_offset(j, ri, rp, ro, slip_mode)
+        y[si[j, SI_TENSION]] = base * factor + offset
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -170,7 +194,8 @@ def update_stick_slip_modes(t, y, ri, rp, si, sp, gp, so, ro, slip_mode, events,
                 ro[i, RO_SLIP_MODE] = 2.0  # the limit moved: put the run back on it
                 project = True
         if mode == 0:
-            new = cone_exit(t_in, t_out, capstan_static(i, ri, rp, ro))
+            # the static cone, widened by a nip's grip g mu_s N (0 elsewhere; physics-notes 10)
+            new = cone_exit_with_grip(t_in, t_out, capstan_static(i, ri, rp, ro), rp[i, RP_NIP_GRIP_STATIC])
             if new != 0:
                 slip_mode[i] = new
                 record_event(t, i, 0, new, events, event_count)

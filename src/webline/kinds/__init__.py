@@ -25,6 +25,7 @@ from .dancer import DANCER, Dancer
 from .driven import DRIVEN, DrivenRoller
 from .idler import IDLER, Idler
 from .load_cell import LOAD_CELL, LoadCellIdler
+from .nip import NIP, NipRoller
 from .parts import BAND_BRAKE, BEARING, FOREVER, FRICTION_BRAKE, MOTOR, BandBrake, Bearing, FrictionBrake, Motor, Schedule
 from .rewind import REWIND, Rewind
 from .roller import AIR, CONTACT, LOAD, SHAFT, WOUND, Roller, WoundRoll
@@ -34,7 +35,7 @@ from .unwind import UNWIND, Unwind
 from .web import Web
 
 #: Every element kind, in the order files and messages list them.
-KINDS: tuple[Kind, ...] = (UNWIND, IDLER, DANCER, DRIVEN, REWIND, SPAN, LOAD_CELL)
+KINDS: tuple[Kind, ...] = (UNWIND, IDLER, DANCER, DRIVEN, REWIND, SPAN, LOAD_CELL, NIP)
 #: The kinds by name (``kind = "idler"``).
 BY_NAME: dict[str, Kind] = {kind.name: kind for kind in KINDS}
 #: The roller kinds by name (all but the span).
@@ -126,7 +127,7 @@ def field_dimension(cls: type, path: tuple[str, ...]) -> str | None:
 __all__ = [
     "AIR", "BAND_BRAKE", "BEARING", "BY_NAME", "BandBrake", "Bearing", "CONTACT", "CONTROLLERS", "Controller",
     "DANCER", "DRIVEN", "Dancer", "DrivenRoller", "FOREVER", "FRICTION_BRAKE", "Field", "FrictionBrake", "IDLER",
-    "Idler", "KINDS", "Kind", "LOAD", "LOAD_CELL", "LoadCellIdler", "MOTOR", "Motor", "PARTS", "Part",
+    "Idler", "KINDS", "Kind", "LOAD", "LOAD_CELL", "LoadCellIdler", "MOTOR", "Motor", "NIP", "NipRoller", "PARTS", "Part",
     "REWIND", "ROLLER_KINDS", "ResultColumn", "Rewind", "Roller", "Row", "SHAFT", "SLIP_MODELS", "SPAN",
     "Schedule", "SlipModel", "Slot", "Span", "UNWIND", "Unwind", "WOUND", "Web", "WoundRoll", "codes",
     "columns", "controller_of", "field_dimension", "fields_of", "kind_of", "layout", "layout_hash",

@@ -43,6 +43,20 @@ def cone_exit(t_in, t_out, limit):
 
 
 @numba.njit(cache=True, error_model="numpy")
+def cone_exit_with_grip(t_in, t_out, limit, grip):
+    """:func:`cone_exit` of a roller that also grips the web in a nip (physics-notes 10):
+    it holds ``|t_out - t_in| <= grip + t_slack (limit - 1)``, i.e. the cone
+    ``(t_in - grip) / limit <= t_out <= limit t_in + grip``, the slack side being the
+    upstream span when the tension rises across it and the downstream one when it falls
+    (``grip = g mu_s N``; 0 on a roller without a nip, where this is :func:`cone_exit`)."""
+    if t_out > limit * t_in + grip:
+        return 1
+    if t_out * limit + grip < t_in:
+        return -1
+    return 0
+
+
+@numba.njit(cache=True, error_model="numpy")
 def slip_ends(mode, slip_velocity, at_switch):
     """Slip -> stick: the slip velocity has reached zero or crossed it against the mode.
 
