@@ -7,7 +7,9 @@ parasitic-torque experiment, ``webline check``) ask of a roller without simulati
 - the **bearing torque** ``M(omega) + B omega`` (physics-notes 5): Coulomb, or the
   Stribeck curve, plus the viscous part;
 - the **air film** and the friction it leaves (physics-notes 4), from :mod:`webline.air`;
-- the **rotational inertia** of a roller as the engine sees it at t = 0.
+- the **rotational inertia** of a roller as the engine sees it at t = 0;
+- a **nip's capacity** ``R (G_s + t_low (e^{mu theta} - 1))`` with its grip
+  ``G_s = g mu N`` (physics-notes 10, :mod:`webline.kinds.nip`).
 
 The engine keeps its own compiled form of these (``webline.kernel.slip``,
 ``webline.kernel.friction``): numba cannot call these functions on the kernel's arrays.
@@ -22,6 +24,7 @@ import numpy as np
 
 from .air import AIR_VISCOSITY, effective_friction, film_height, traction_fraction
 from .elements import Bearing, DrivenRoller, WoundRoll
+from .kinds.nip import NipRoller
 
 
 def capacity_factor(cof, wrap):
@@ -55,6 +58,31 @@ def traction_capacity(radius, tension_low, cof, wrap):
         Wrap angle theta [rad].
     """
     return np.multiply(np.multiply(radius, tension_low), capacity_factor(cof, wrap))
+
+
+def nip_capacity(radius, tension_low, cof, wrap, grip):
+    """Largest torque a nip transmits without the web slipping through it [N m]:
+    ``R (G_s + t_low (e^{mu theta} - 1))`` (physics-notes 10).
+
+    The nip's grip ``G_s = g mu N`` (g = 2 when both roll faces grip the web, 1 when the
+    second roll rides free; :attr:`webline.kinds.nip.NipRoller.grip_static`) plus the
+    capstan of the wrap on the first roll with the slack-side tension (0 wrap: the web
+    passes straight through). ``grip = 0`` is :func:`traction_capacity`.
+
+    Parameters
+    ----------
+    radius : float or array_like
+        First roll's radius R [m].
+    tension_low : float or array_like
+        The slack-side tension t_low [N].
+    cof : float or array_like
+        First roll's static COF mu [-].
+    wrap : float or array_like
+        Wrap on the first roll theta [rad].
+    grip : float or array_like
+        The nip's grip G_s [N].
+    """
+    return np.add(traction_capacity(radius, tension_low, cof, wrap), np.multiply(radius, grip))
 
 
 def bearing_torque(bearing: Bearing, omega: float, *, at_rest: str = "coulomb") -> float:
@@ -99,8 +127,8 @@ def roll_inertia(line, roller) -> float:
         wound = 0.5 * math.pi * line.web.density * line.web.width * (roller.radius**4 - roller.core_radius**4)
         motor = roller.motor.reflected_inertia if roller.motor is not None else 0.0
         return roller.core_inertia + motor + wound
-    if isinstance(roller, DrivenRoller):
-        return roller.total_inertia
+    if isinstance(roller, (DrivenRoller, NipRoller)):
+        return roller.total_inertia  # a nip: both rolls and the motor, on the first roll's shaft
     return roller.inertia
 
 
@@ -179,5 +207,5 @@ def viscous_coefficient_for_critical_speed(speed, radius, tension, cof, wrap, co
 
 
 __all__ = ["AIR_VISCOSITY", "air_film", "bearing_torque", "capacity_factor", "critical_speed_from_bearing",
-           "effective_friction", "roll_inertia", "traction_capacity", "traction_fraction",
+           "effective_friction", "nip_capacity", "roll_inertia", "traction_capacity", "traction_fraction",
            "viscous_coefficient_for_critical_speed"]

@@ -18,20 +18,25 @@ from .results import LineAudit, PointAudit, RollerAudit
 from .walk import _LineArrays
 
 #: Roller kinds the audit checks for slip (the rollers the web alone must turn).
-AUDITED_KINDS = ("idler", "dancer")
+AUDITED_KINDS = ("idler", "dancer", "nip")  # a nip without a motor (one with a motor is driven)
 
 #: Speeds scanned for the critical speed with air entrainment [m/s], log-spaced:
 #: 1 mm/s to 100 km/s covers any line (1 m/s is 197 FPM).
 _SCAN_SPEEDS = np.geomspace(1e-3, 1e5, 1201)
 
 
-def _margin_branches(radius, factor, tension_in, drag):
+def _margin_branches(radius, factor, tension_in, drag, grip=0.0):
     """The two affine branches whose minimum is ``capacity - |drag|`` [N m].
 
     drag >= 0: slack side incoming, ``R f t_in - drag``; drag < 0: slack side outgoing
-    (``t_out = t_in + drag / R``), ``R f t_in + (1 + f) drag``.
+    (``t_out = t_in + drag / R``), ``R f t_in + (1 + f) drag``. A nip adds its grip
+    ``R G_s`` to both (``grip`` = G_s [N], physics-notes 10; pass 0 for the slopes).
     """
-    return radius * factor * tension_in - drag, radius * factor * tension_in + (1.0 + factor) * drag
+    a = radius * factor * tension_in - drag
+    b = radius * factor * tension_in + (1.0 + factor) * drag
+    if np.any(grip):
+        return a + radius * grip, b + radius * grip
+    return a, b
 
 
 def _superlevel_interval(c0a, c1a, c0b, c1b) -> tuple[float, float]:
@@ -181,19 +186,24 @@ class _Auditor:
                     speeds[key] = float(speed_for_film_height(multiple * sigma, roller.radius,
                                                               side_tension / arrays.width,
                                                               air_viscosity=arrays.air_viscosity))
-            if isinstance(roller, DrivenRoller) and not (math.isnan(t_low[i]) or math.isnan(arrays.cof[i])):
+            grip = float(arrays.grip[i])
+            nip = dict(nip_grip=grip) if roller.kind == "nip" else {}
+            driven = isinstance(roller, DrivenRoller) or arrays.is_driven_nip(i)
+            if driven and not (math.isnan(t_low[i]) or math.isnan(arrays.cof[i])):
                 # A driven roller's motor turns it; what its contact must carry is the tension
                 # step between its two sides, R (t_out - t_in) (the web on a massless arc,
                 # physics-notes 4): the steady (or accelerating) tensions the walk gives on
                 # either side, or the section boundary's beyond an end roller.
                 transmitted = float(roller.radius * (t_out[i] - t_in[i]))
                 capacity = float(roller.radius * max(t_low[i], 0.0) * factor[i])
+                if nip:  # the nip's grip G_s = g mu_s N on top of the wrap's capstan (physics-notes 10)
+                    capacity += float(roller.radius * grip)
                 safety = capacity / abs(transmitted) if transmitted != 0 else math.inf
                 status = "slack" if t_low[i] <= 0 else ("ok" if safety >= 1.0 else "slips")
                 audits.append(RollerAudit(status=status, capacity_factor=float(factor[i]),
                                           traction_capacity=capacity,
                                           **base, **film, **{**empty, "drag": transmitted, "safety_factor": safety},
-                                          **speeds))
+                                          **speeds, **nip))
                 continue
             if not arrays.audited[i]:
                 status = "boundary" if i in (0, n - 1) and roller.kind in AUDITED_KINDS else "driven"
@@ -202,8 +212,10 @@ class _Auditor:
                 cap_factor = _optional(factor[i])
                 if not math.isnan(t_low[i]) and cap_factor is not None:
                     capacity = float(roller.radius * max(t_low[i], 0.0) * factor[i])
+                    if nip:
+                        capacity += float(roller.radius * grip)
                 audits.append(RollerAudit(status=status, capacity_factor=cap_factor, traction_capacity=capacity,
-                                          **base, **film, **empty, **speeds))
+                                          **base, **film, **empty, **speeds, **nip))
                 continue
             if math.isnan(arrays.cof[i]):
                 audits.append(RollerAudit(status="no cof", capacity_factor=None, traction_capacity=None,
@@ -211,11 +223,13 @@ class _Auditor:
                 continue
 
             capacity = float(roller.radius * max(t_low[i], 0.0) * factor[i])
+            if nip:
+                capacity += float(roller.radius * grip)
             safety = capacity / abs(drag[i]) if drag[i] != 0 else math.inf
             status = "slack" if t_low[i] <= 0 else ("ok" if safety >= 1.0 else "slips")
             f_full = math.expm1(arrays.cof[i] * arrays.wrap[i])
             critical_bearing = self._critical_speed_bearing(
-                roller.radius, f_full, t_in_at_zero[i], t_in_per_speed[i], drag_at_zero[i], drag_per_speed[i])
+                roller.radius, f_full, t_in_at_zero[i], t_in_per_speed[i], drag_at_zero[i], drag_per_speed[i], grip)
             critical_air = None
             if assessed:
                 critical_air = self._critical_speed_air(
@@ -227,15 +241,15 @@ class _Auditor:
                 drag_viscous=float(viscous[i]), drag_coulomb=float(coulomb[i]), drag_inertia=float(inertia[i]),
                 applied_torque=float(applied[i]), drag=float(drag[i]), safety_factor=float(safety),
                 critical_speed_bearing=critical_bearing, critical_speed_air=critical_air,
-                max_acceleration=max_accel, max_deceleration=max_decel, **base, **film, **speeds))
+                max_acceleration=max_accel, max_deceleration=max_decel, **base, **film, **speeds, **nip))
         return PointAudit(speed=float(speed), acceleration=float(acceleration),
                           reference_tension=None if reference is None else float(reference),
                           span_tensions=tuple(float(t) for t in spans), rollers=tuple(audits))
 
     @staticmethod
-    def _critical_speed_bearing(radius, factor, t0, t1, d0, d1) -> float:
+    def _critical_speed_bearing(radius, factor, t0, t1, d0, d1, grip=0.0) -> float:
         """Lowest v > 0 with ``capacity < |drag|``, full mu: exact on the affine branches."""
-        a0, b0 = _margin_branches(radius, factor, t0, d0)
+        a0, b0 = _margin_branches(radius, factor, t0, d0, grip)
         a1, b1 = _margin_branches(radius, factor, t1, d1)
         lo, hi = _superlevel_interval(a0, a1, b0, b1)
         if math.isnan(lo) or lo > 0:
@@ -277,7 +291,7 @@ class _Auditor:
         d0 = drag - drag_slope * acceleration
 
         def interval(factor):
-            a0, b0 = _margin_branches(radius, factor, t0, d0)
+            a0, b0 = _margin_branches(radius, factor, t0, d0, arrays.grip[i])
             a1, b1 = _margin_branches(radius, factor, t_in_slope, drag_slope)
             return _superlevel_interval(a0, a1, b0, b1)
 

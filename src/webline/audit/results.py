@@ -66,6 +66,9 @@ class RollerAudit:
     max_deceleration : float or None
         Largest line deceleration [m/s^2, as a positive number] without slip; negative
         if the roller slips unless the line accelerates.
+    nip_grip : float or None
+        A nip's grip ``G_s = g mu_s N`` [N] (physics-notes 10), included in its traction
+        capacity ``R (G_s + t_low (e^{mu theta} - 1))``; None on other rollers.
     """
 
     number: int
@@ -96,6 +99,7 @@ class RollerAudit:
     traction_lost_speed: float | None
     max_acceleration: float | None
     max_deceleration: float | None
+    nip_grip: float | None = None
 
     @property
     def audited(self) -> bool:

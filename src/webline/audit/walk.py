@@ -12,6 +12,7 @@ import numpy as np
 from ..air import combined_roughness, effective_friction
 from ..elements import Dancer, Idler
 from ..errors import LineDefinitionError
+from ..kinds.nip import NipRoller
 from ..line import Line
 from ..steady import air_film, capacity_factor
 
@@ -53,7 +54,29 @@ class _LineArrays:
         self.viscous = np.array([r.bearing.viscous for r in self.rollers])
         self.coulomb = np.array([r.bearing.coulomb for r in self.rollers])
         self.breakaway = np.array([r.bearing.breakaway for r in self.rollers])
+        self.grip = np.zeros(n)  # a nip's G_s = g mu_s N [N], 0 elsewhere (physics-notes 10)
+        for i, r in enumerate(self.rollers):
+            if isinstance(r, NipRoller):
+                self._nip(i, r, n)
         self.segments = self._segments()
+
+    def _nip(self, i: int, nip: NipRoller, n: int) -> None:
+        """A nip: its grip; no air film (the nip presses the air out); a nip without a motor
+        is an undriven pair the web must turn (audited like an idler, with both rolls'
+        inertia and bearings reflected onto the first roll, kinds/nip.py); one with a motor
+        is driven, and isolates two tension zones."""
+        self.grip[i] = nip.grip_static
+        self.roughness[i] = np.nan
+        self.cof[i] = nip.cof
+        if nip.motor is None and 0 < i < n - 1:
+            bearing = nip.reflected_bearing
+            self.audited[i] = True
+            self.inertia[i] = nip.total_inertia
+            self.viscous[i], self.coulomb[i], self.breakaway[i] = bearing.viscous, bearing.coulomb, bearing.breakaway
+
+    def is_driven_nip(self, i: int) -> bool:
+        """A nip with a motor: audited as a driven roller, on the tension step it holds."""
+        return isinstance(self.rollers[i], NipRoller) and self.rollers[i].motor is not None
 
     def _segments(self) -> list[_Segment]:
         segments, first = [], 0
