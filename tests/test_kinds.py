@@ -402,9 +402,10 @@ def test_allowed_controllers_equal_the_hand_written_ones():
 
     for name, kind in kinds.ROLLER_KINDS.items():
         allowed = [kinds.CONTROLLERS[c].class_name for c in kind.controllers]
-        assert allowed == OLD_ALLOWED.get(name, []), name
+        if name in OLD_KINDS:  # kinds added since (the nip) have no hand-written copy
+            assert allowed == OLD_ALLOWED.get(name, []), name
         for class_name in allowed:
-            assert hasattr(control, class_name)
+            assert class_name == "" or hasattr(control, class_name)  # "": "none", undriven
     for class_name, needed in OLD_MOTOR_FIELDS_NEEDED.items():
         instance = object.__new__(getattr(control, class_name))
         assert kinds.controller_of(instance).motor_fields == needed
@@ -437,15 +438,19 @@ def test_the_derived_layout_has_the_hand_written_columns_and_codes():
     from webline.kernel import layout as K
 
     numbers = kinds.columns()
+    # kinds added since (the nip) bring their own columns and code, numbered after the old ones
+    added = [kind for kind in kinds.KINDS if kind.name not in OLD_KINDS and kind.code not in OLD_CODES.values()]
+    added_columns = {s.name for kind in added for s in kind.ri + kind.rp + kind.ro}
     for array, names in OLD_COLUMNS.items():
         expected = {f"{array}_{n}" for n in names.split()}
+        new = {n for n in added_columns if n.startswith(f"{array}_")}
         got = {n for n in numbers if n.startswith(f"{array}_")}
-        assert got == expected, array
-        assert sorted(numbers[n] for n in got) == list(range(len(expected)))
-        assert numbers[f"N_{array}"] == getattr(K, f"N_{array}") == len(expected)
+        assert got == expected | new, array
+        assert sorted(numbers[n] for n in got) == list(range(len(expected) + len(new)))
+        assert numbers[f"N_{array}"] == getattr(K, f"N_{array}") == len(expected) + len(new)
         for name in expected:
             assert getattr(K, name) == numbers[name] and type(getattr(K, name)) is int
-    assert kinds.codes() == OLD_CODES
+    assert kinds.codes() == {**OLD_CODES, **{kind.kernel: kind.code for kind in added}}
     assert {name: getattr(K, name) for name in OLD_CODES} == OLD_CODES
 
 
