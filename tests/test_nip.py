@@ -187,6 +187,60 @@ def test_a_nip_too_weak_for_the_draw_slips_steadily_on_its_kinetic_limit():
     assert result.slip_velocity("nip")[-1] == pytest.approx(web_speed - 1.001 * V, rel=1e-6)
 
 
+# -- a nip force that follows a profile --------------------------------------------------------
+
+#: The two zones settle under N = 300 N (5 s, ten time constants), then N falls at 50 N/s.
+FORCE_PROFILE = ((0.0, 300.0), (5.0, 300.0), (10.0, 50.0))
+
+
+@pytest.fixture(scope="module")
+def opening_nip():
+    roller = nip(None, nip_force_points=FORCE_PROFILE)
+    return simulate(zone_line(roller), scenario(ideal(1.001, 1.004), duration=9.0, output_interval=1e-3))
+
+
+def test_a_falling_nip_force_lets_the_web_slip_at_the_capacity_formula(opening_nip):
+    """The 111 N the nip holds between the zones meets its capacity g mu_s N(t) + t_a (e^{mu
+    theta} - 1) as N falls: slip starts there, in the direction the tension rises (+1). The
+    onset lies in the output interval (1 ms, ten steps) after the last sample before it, so
+    that sample's excess of the difference over the capacity is below 0 by at most one
+    interval's change of it (0.03 N: 3e-4 of the difference)."""
+    result = opening_nip
+    events = result.slip_events()
+    assert events and events[0]["roller"] == "nip" and events[0]["to"] == 1
+    force = np.interp(result.time, *zip(*FORCE_PROFILE))
+    t_a, t_b = result.tension("span a"), result.tension("span b")
+    excess = (t_b - t_a) - (2 * MU_S * force + t_a * math.expm1(MU_S * THETA))  # <= 0 while it holds
+    assert result.columns()["nip force nip [N]"] == pytest.approx(force, rel=1e-12)
+    last = int(np.searchsorted(result.time, events[0]["time [s]"])) - 1  # the last sample before the onset
+    one_interval = abs(excess[last] - excess[last - 1])
+    assert np.all(excess[:last + 1] <= 0.0)
+    assert excess[last] >= -1.01 * one_interval
+    assert one_interval < 1e-3 * (t_b[last] - t_a[last])
+
+
+def test_a_slipping_nip_follows_its_falling_force_with_the_dn_dt_term(opening_nip):
+    """In slip the flux holds t_b = e^{mu_k theta} t_a + 2 mu_k N(t) through the whole fall of
+    N: the constraint's offset moves at 2 mu_k dN/dt, which the flux equation carries
+    (physics-notes 4 with the nip's dN/dt term). Without it the constraint would drift by
+    the whole change of the offset (up to 2 mu_k x 150 N = 75 N here); it holds to 1e-6 N."""
+    result = opening_nip
+    slipping = result.slip_mode("nip") == 1
+    assert slipping.sum() > 1000 and np.all(slipping[np.argmax(slipping):])  # slips for good once it starts
+    force = np.interp(result.time, *zip(*FORCE_PROFILE))
+    t_a, t_b = result.tension("span a"), result.tension("span b")
+    residual = t_b - (math.exp(MU_K * THETA) * t_a + 2 * MU_K * force)
+    assert np.max(np.abs(residual[slipping])) < 1e-6
+    assert np.ptp(force[slipping]) > 50.0  # N really moved while it slipped
+
+
+def test_a_nip_force_profile_needs_spans_on_both_sides():
+    line = Line(web=WEB, elements=[nip(None, nip_force_points=FORCE_PROFILE), Span(name="span a", length=LENGTH),
+                                   ideal_roller("roller C")])
+    with pytest.raises(LineDefinitionError, match="nip_force_points"):
+        simulate(line, scenario({"nip": IdealSpeed(), "roller C": IdealSpeed()}, duration=0.01))
+
+
 def test_the_generated_kernel_runs_a_slipping_nip_bit_for_bit(monkeypatch):
     """The per-topology kernel (its fast path a roller's adhesion, the nip's widened cone
     deciding when the general step takes over) against the general kernel."""
@@ -230,6 +284,10 @@ def test_the_audit_turns_an_undriven_nip_with_the_web():
     assert row.drag == pytest.approx(drag, rel=1e-12)
     assert row.tension_out - row.tension_in == pytest.approx(drag / RADIUS, rel=1e-9)
     assert row.traction_capacity == pytest.approx(RADIUS * capacity(40.0, T0), rel=1e-14)
+    # paper {18} generalised with the grip: R (G_s + t_a f) = (B_eq v / R + M_eq) at v_crit
+    b_eq, m_eq = 1e-4 + b2 * ratio**2, 0.02 + m2 * ratio
+    v_crit = RADIUS * (RADIUS * capacity(40.0, T0) - m_eq) / b_eq
+    assert row.critical_speed_bearing == pytest.approx(v_crit, rel=1e-9)
     worst = {name: audited for name, _, audited, _ in result.worst_cases()}
     assert worst["nip"].safety_factor == pytest.approx(RADIUS * capacity(40.0, T0) / drag, rel=1e-12)
 
@@ -276,6 +334,12 @@ def test_bad_nip_fields_name_the_field():
         nip(10.0, second_roll="free", second_inertia=0.01)
     with pytest.raises(LineDefinitionError, match="cof"):
         NipRoller(name="nip", radius=RADIUS, inertia=0.01, nip_force=10.0)
+    with pytest.raises(LineDefinitionError, match="nip_force"):
+        nip(None)
+    with pytest.raises(LineDefinitionError, match="cannot be combined"):
+        nip(10.0, nip_force_points=((0.0, 10.0),))
+    with pytest.raises(LineDefinitionError, match=r"nip_force_points\[1\]"):
+        nip(None, nip_force_points=((1.0, 10.0), (0.5, 20.0)))
 
 
 LINE = """\

@@ -148,6 +148,8 @@ def _load_rows(line: Line, scenario: Scenario) -> list[tuple[int, int, tuple[flo
         band = getattr(roller, "band_brake", None)
         if band is not None:
             rows += [(i, K.LOAD_BAND_WEIGHT, piece) for piece in band.segments()]
+        if isinstance(roller, NipRoller) and roller.nip_force_points is not None:
+            rows += [(i, K.LOAD_NIP_FORCE, piece) for piece in roller.force_segments()]
     return rows
 
 
@@ -271,6 +273,14 @@ def _compile_nip(i, roller: NipRoller, ri, rp) -> None:
         ri[i, K.RI_HAS_COULOMB] = 1
     rp[i, K.RP_NIP_GRIP_STATIC] = roller.grip_static
     rp[i, K.RP_NIP_GRIP_KINETIC] = roller.grip_kinetic
+    rp[i, K.RP_NIP_COF_STATIC] = roller.cof_sum_static
+    rp[i, K.RP_NIP_COF_KINETIC] = roller.cof_sum_kinetic
+    if roller.nip_force_points is not None:
+        if not 0 < i < ri.shape[0] - 1:
+            raise LineDefinitionError(
+                roller.name, "nip_force_points", "a nip whose force follows a profile needs spans on both sides "
+                "(not the first or last roller of a section); give a constant nip_force there")
+        ri[i, K.RI_NIP_PROFILE] = 1  # N(t) from its load rows (_load_rows), each step (kernel/slip.py)
 
 
 def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
@@ -446,6 +456,7 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
     gp[K.GP_INFLOW] = new_state(rollers[0].name, "web paid out", 0.0)
     gp[K.GP_OUTFLOW] = new_state(rollers[-1].name, "web taken up", 0.0)
     gp[K.GP_ANY_SLIP] = float(np.any(ri[:, K.RI_SLIP_MODEL] != K.SLIP_NONE))
+    gp[K.GP_NIP_PROFILE] = float(np.any(ri[:, K.RI_NIP_PROFILE] == 1))
     held = ri[:, K.RI_SLIP_MODEL] == K.SLIP_STICK_SLIP
     if n_r > 1 and bool(np.all(held)):
         raise LineDefinitionError(

@@ -19,7 +19,7 @@ from .jit import numba
 
 from . import load_window
 from .layout import (
-    DF_END, DF_RATE, DF_START, DF_TORQUE, DI_KIND, DI_ROLLER, LOAD_FRICTION_BRAKE, LOAD_TORQUE,
+    DF_END, DF_RATE, DF_START, DF_TORQUE, DI_KIND, DI_ROLLER, LOAD_BAND_WEIGHT, LOAD_FRICTION_BRAKE, LOAD_TORQUE,
     RI_BAND_BRAKE, RI_FRICTION_BRAKE, RO_BAND_WEIGHT, RO_BRAKE_TORQUE,
     RP_BRAKE_CAPSTAN, RP_COULOMB, RP_RADIUS, RP_STATIC, RP_STRIBECK_SPEED,
 )
@@ -46,7 +46,7 @@ def scheduled_loads(i, t, di, df):
                 applied += level
             elif kind == LOAD_FRICTION_BRAKE:
                 brake_torque += level
-            else:
+            elif kind == LOAD_BAND_WEIGHT:  # (a nip's force rows are read by slip.nip_forces_now)
                 band_weight += level
     return applied, brake_torque, band_weight
 

@@ -47,7 +47,8 @@ GP_ENTRY_TENSION = 8  # tension of the web upstream of the first roller, pulling
 #                       section boundary's (the wound-in tension) for a driven first roller, 0 for an unwind
 GP_EXIT_STRAIN = 9  # strain of the web downstream of the last roller, exit tension / EA: what enters
 #                     the last span when the web runs backwards (physics-notes 9)
-N_GP = 10
+GP_NIP_PROFILE = 10  # 1.0 if a nip's force follows a profile (kinds/nip.py)
+N_GP = 11
 
 # --- scheduled roller loads: one row per linear piece (di, df) ------------------
 # Applied torque disturbances, and the profiles of brake levels: inside [start, end)
@@ -55,6 +56,7 @@ N_GP = 10
 LOAD_TORQUE = 0  # an applied torque (a disturbance), signed [N m]
 LOAD_FRICTION_BRAKE = 1  # a friction brake's Coulomb torque level, >= 0 [N m]
 LOAD_BAND_WEIGHT = 2  # a band brake's hanging weight, >= 0 [N]
+LOAD_NIP_FORCE = 3  # a nip's force N(t), > 0 [N] (kinds/nip.py)
 DI_ROLLER = 0
 DI_KIND = 1  # LOAD_* code
 N_DI = 2

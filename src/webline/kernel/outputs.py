@@ -14,14 +14,13 @@ from .layout import (
     GP_ENTRY_TENSION, GP_EXIT_TENSION, GP_SPEED_RUNAWAY, GP_TENSION_RUNAWAY, KIND_DANCER, KIND_REWIND, KIND_UNWIND,
     RI_GAMMA, RI_KIND, RI_OMEGA, RI_RADIUS, RI_SLIP_MODEL, RI_WEB_SPEED, RO_BRAKE_METER, RP_REG_SPEED, RO_CAPACITY,
     RO_FRICTION_FORCE, RO_LOAD_X, RO_LOAD_Y, RO_MARGIN, RO_NORMAL_FORCE, RO_RADIUS, RO_SLIP_MODE, RO_SLIP_VELOCITY,
-    RO_SPEED, RO_TORQUE, RO_WEB_SPEED, RP_ANGLE_LIMIT, RP_CORE_RADIUS, RP_MU_STATIC, RP_NIP_GRIP_STATIC, SI_TENSION,
-    SLIP_SFDR,
+    RO_SPEED, RO_TORQUE, RO_WEB_SPEED, RP_ANGLE_LIMIT, RP_CORE_RADIUS, RP_MU_STATIC, SI_TENSION, SLIP_SFDR,
     SLIP_WHITWORTH, STATUS_CORE_REACHED, STATUS_DANCER_STOP, STATUS_NOT_FINITE, STATUS_OK, STATUS_RUNAWAY_SPEED,
     STATUS_RUNAWAY_TENSION, STATUS_SLACK,
 )
 from .friction import band_brake_meter
 from .rhs import line_rhs
-from .slip import capstan_static, sliding_friction_force, web_force_on_roller
+from .slip import capstan_static, nip_grip_static, sliding_friction_force, web_force_on_roller
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
@@ -111,7 +110,7 @@ def record_roller_outputs(t, y, ri, rp, si, gp, ro, stuck, slip_mode):
         if rp[i, RP_MU_STATIC] > 0.0 and web_on_both_sides(i, ri):
             # capstan: the tight side can exceed the slack side by t_low (e^{mu theta} - 1)
             capacity = radius * min(t_in, t_out) * (capstan_static(i, ri, rp, ro) - 1.0)
-            capacity += radius * rp[i, RP_NIP_GRIP_STATIC]  # a nip's grip g mu_s N (physics-notes 10), else 0
+            capacity += radius * nip_grip_static(i, ri, rp, ro)  # a nip's grip g mu_s N (physics-notes 10), else 0
             ro[i, RO_CAPACITY] = capacity
             ro[i, RO_MARGIN] = capacity - radius * abs(t_out - t_in)
         else:

@@ -19,7 +19,8 @@ from .jit import numba
 
 from .layout import (
     CTRL_CURRENT, CTRL_DANCER_TRIM, CTRL_IDEAL, CTRL_NONE, CTRL_SHAFT_TORQUE, CTRL_SPEED_PI, CTRL_TORQUE,
-    GP_ANY_SLIP, GP_ENTRY_TENSION, GP_EXIT_STRAIN, GP_EXIT_TENSION, GP_INFLOW, GP_OUTFLOW, GP_ROUNDING, GP_WOUND_STRAIN,
+    GP_ANY_SLIP, GP_ENTRY_TENSION, GP_EXIT_STRAIN, GP_EXIT_TENSION, GP_INFLOW, GP_NIP_PROFILE, GP_OUTFLOW, GP_ROUNDING,
+    GP_WOUND_STRAIN,
     KIND_DANCER, KIND_REWIND, KIND_UNWIND,
     RI_CONTROL, RI_GAMMA, RI_GAMMA_RATE, RI_KIND, RI_OMEGA, RI_RADIUS, RI_SPEED_INT,
     RI_ENERGY, RI_SLIDE, RI_SLIP_MODEL, RI_TRIM_DANCER, RI_TRIM_INT, RI_WEB_SPEED,
@@ -44,7 +45,7 @@ from .equations.span import dancer_lengthening, span_strain, tension_rate, tensi
 from .profile import profile_speed_accel
 from .friction import running_friction, scheduled_loads
 from .slip import (
-    dwivedula_pagilla_web_speed, flux_held_by_capstan, sliding_friction_force, solve_slip_fluxes,
+    dwivedula_pagilla_web_speed, flux_held_by_capstan, nip_forces_now, sliding_friction_force, solve_slip_fluxes,
     strains_beside,
 )
 
@@ -189,6 +190,8 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
         ro[i, RO_WEB_SPEED_OUT] = speed
         strain_up = strain_down
     any_slip = gp[GP_ANY_SLIP] != 0.0
+    if gp[GP_NIP_PROFILE] != 0.0:
+        nip_forces_now(t, ri, di, df, ro)  # a nip's force profile: N(t), dN/dt (kinds/nip.py)
     if any_slip:
         slip_fluxes(y, ri, rp, si, sp, gp, ro, so, slip_mode)
 

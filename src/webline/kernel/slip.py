@@ -21,7 +21,11 @@ import math
 from .jit import numba
 
 from .contact import TRACTION_LOST_AT  # film height, in roughnesses, where traction is gone
+from .friction import in_window, window_level
 from .layout import (
+    DF_END, DF_RATE, DF_START, DF_TORQUE, DI_KIND, DI_ROLLER, LOAD_NIP_FORCE,
+    RI_NIP_PROFILE, RO_NIP_FORCE, RO_NIP_FORCE_RATE, RP_NIP_COF_KINETIC, RP_NIP_COF_STATIC,
+    RP_NIP_GRIP_KINETIC, RP_NIP_GRIP_STATIC,
     GP_EXIT_STRAIN, GP_WOUND_STRAIN, KIND_REWIND, RI_KIND,
     RO_CAPSTAN_NOW_KINETIC, RO_CAPSTAN_NOW_STATIC, RO_FILM, RO_FLUX, RO_MU_EFF, RO_SPEED,
     RO_TRI_C, RO_TRI_D, RO_WEB_SPEED, RI_SFDR_TORQUE, RI_SLIP_MODEL, RI_VARIABLE_COF,
@@ -47,6 +51,51 @@ def capstan_kinetic(i, ri, rp, ro):
     if ri[i, RI_VARIABLE_COF] != 0:
         return ro[i, RO_CAPSTAN_NOW_KINETIC]
     return rp[i, RP_CAPSTAN_KINETIC]
+
+
+# -- the nip (physics-notes 10, kinds/nip.py) -------------------------------------------
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def nip_grip_static(i, ri, rp, ro):
+    """G_s = g mu_s N of roller i now [N]: a nip's static grip (its force may follow a
+    profile), 0 on every other roller."""
+    if ri[i, RI_NIP_PROFILE] == 1:
+        return rp[i, RP_NIP_COF_STATIC] * ro[i, RO_NIP_FORCE]
+    return rp[i, RP_NIP_GRIP_STATIC]
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def nip_grip_kinetic(i, ri, rp, ro):
+    """G_k = g mu_k N now [N], the nip's pull on the web sliding through it; 0 elsewhere."""
+    if ri[i, RI_NIP_PROFILE] == 1:
+        return rp[i, RP_NIP_COF_KINETIC] * ro[i, RO_NIP_FORCE]
+    return rp[i, RP_NIP_GRIP_KINETIC]
+
+
+@numba.njit(cache=True, error_model="numpy")
+def nip_forces_now(t, ri, di, df, ro):
+    """N(t) and dN/dt of every nip whose force follows a profile, from its load rows
+    (pieces ``force + rate (t - start)`` in ``[start, end)``, as a brake's level)."""
+    for i in range(ri.shape[0]):
+        if ri[i, RI_NIP_PROFILE] == 1:
+            ro[i, RO_NIP_FORCE] = 0.0
+            ro[i, RO_NIP_FORCE_RATE] = 0.0
+    for d in range(di.shape[0]):
+        if di[d, DI_KIND] == LOAD_NIP_FORCE and in_window(t, df[d, DF_START], df[d, DF_END]):
+            i = di[d, DI_ROLLER]
+            ro[i, RO_NIP_FORCE] += window_level(t, df[d, DF_START], df[d, DF_TORQUE], df[d, DF_RATE])
+            ro[i, RO_NIP_FORCE_RATE] += df[d, DF_RATE]
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def nip_offset_rate(i, ri, rp, ro, slip_mode, k):
+    """d/dt of the offset c of a slipping nip's constraint ``t_out = a t_in + c``
+    (``c = G_k`` slip+, ``-G_k / k`` slip-; switching.kinetic_offset): ``g mu_k dN/dt``
+    (or ``-g mu_k dN/dt / k``) while its force follows a profile, else 0."""
+    if ri[i, RI_NIP_PROFILE] != 1:
+        return 0.0
+    rate = rp[i, RP_NIP_COF_KINETIC] * ro[i, RO_NIP_FORCE_RATE]
+    return rate if slip_mode[i] > 0 else -rate / k
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
@@ -239,6 +288,10 @@ def solve_slip_fluxes(ri, rp, sp, ro, so, slip_mode):
             diag = -(inv_lb + k_eff * inv_la)
             upper = inv_lb
             rhs = -rate_b + rate_a
+            if ri[i, RI_NIP_PROFILE] == 1 and b < n_s:
+                # a nip's force profile moves its constraint's offset c: de_b/dt = k' de_a/dt + c'/EA_b
+                # (compile_line keeps profiled nips off the section's ends)
+                rhs += nip_offset_rate(i, ri, rp, ro, slip_mode, k if slip_mode[i] > 0 else 1.0 / k) / sp[b, SP_EA]
             if i == first:
                 if a >= 0:
                     rhs -= lower * ro[i - 1, RO_FLUX]  # adhering upstream neighbour

@@ -17,15 +17,14 @@ from .jit import numba
 from .layout import (
     CTRL_IDEAL, GP_ENTRY_TENSION, GP_EXIT_TENSION, GP_INFLOW, GP_OUTFLOW, RI_CONTROL, RI_ENERGY, RI_HAS_COULOMB,
     RI_SLIDE, RI_OMEGA, RI_SLIP_MODEL, RI_VARIABLE_COF, RO_CAPSTAN_NOW_KINETIC, SLIP_DWIVEDULA_PAGILLA, RO_RADIUS,
-    RO_SLIP_MODE, RO_SLIP_VELOCITY, RO_SPEED, RO_TORQUE, RO_WEB_SPEED, RP_CAPSTAN_STATIC, RP_NIP_GRIP_KINETIC,
-    RP_NIP_GRIP_STATIC, SI_TENSION, SLIP_SFDR,
+    RO_SLIP_MODE, RO_SLIP_VELOCITY, RO_SPEED, RO_TORQUE, RO_WEB_SPEED, RP_CAPSTAN_STATIC, SI_TENSION, SLIP_SFDR,
     SLIP_STICK_SLIP, SLIP_WHITWORTH, SO_LENGTH, SP_EA,
 )
 from .equations.modes import cone_exit_with_grip, friction_mode, restick_speed, slip_ends
 from .friction import breakaway_torque, dry_friction_acts
 from .slip import (
-    capstan_kinetic, capstan_static, flux_held_by_capstan, sliding_friction_force, update_contact_limits,
-    whitworth_redistribute,
+    capstan_kinetic, capstan_static, flux_held_by_capstan, nip_grip_kinetic, nip_grip_static, sliding_friction_force,
+    update_contact_limits, whitworth_redistribute,
 )
 from .outputs import span_tensions_around
 
@@ -93,7 +92,7 @@ def kinetic_offset(j, ri, rp, ro, slip_mode):
     G_k = g mu_k N, so ``+G_k`` when the tension rises across the roller (slack side
     upstream: ``t_out = k t_in + G_k``) and ``-G_k / k`` when it falls (slack side
     downstream: ``t_in = k t_out + G_k``). 0 on a roller without a nip."""
-    grip = rp[j, RP_NIP_GRIP_KINETIC]
+    grip = nip_grip_kinetic(j, ri, rp, ro)
     if slip_mode[j] > 0:
         return grip
     return -grip / capstan_kinetic(j, ri, rp, ro)
@@ -195,7 +194,7 @@ def update_stick_slip_modes(t, y, ri, rp, si, sp, gp, so, ro, slip_mode, events,
                 project = True
         if mode == 0:
             # the static cone, widened by a nip's grip g mu_s N (0 elsewhere; physics-notes 10)
-            new = cone_exit_with_grip(t_in, t_out, capstan_static(i, ri, rp, ro), rp[i, RP_NIP_GRIP_STATIC])
+            new = cone_exit_with_grip(t_in, t_out, capstan_static(i, ri, rp, ro), nip_grip_static(i, ri, rp, ro))
             if new != 0:
                 slip_mode[i] = new
                 record_event(t, i, 0, new, events, event_count)

@@ -34,9 +34,9 @@ from dataclasses import dataclass
 
 from ..errors import LineDefinitionError
 from .checks import _non_negative, _positive
-from .parts import Bearing, Motor
+from .parts import FOREVER, Bearing, Motor, Schedule
 from .roller import Roller, roller_parts
-from .spec import Kind, part, quantity, slots, text
+from .spec import Kind, ResultColumn, part, profile, quantity, slots, text
 
 #: The second roll's kinematics (``second_roll``): the grip factor g of each.
 SECOND_ROLL_GRIP = {"together": 2, "free": 1}
@@ -56,8 +56,12 @@ class NipRoller(Roller):
     motor : Motor, optional
         The drive of the pair, on the first roll's shaft. An undriven nip (no control in
         the scenario) needs none, nor does an ideal speed or a shaft torque.
-    nip_force : float
-        Force N pressing the two rolls together [N].
+    nip_force : float, optional
+        Force N pressing the two rolls together [N], constant.
+    nip_force_points : sequence of (time, force), optional
+        Instead of ``nip_force``: N(t) piecewise linear through the points [s, N], the
+        first force before the first time and the last after the last (as a speed
+        profile); two points at one time make a step.
     second_roll : str
         ``"together"``: the two rolls turn at one surface speed (geared, or driven in
         step), both faces grip the web, grip ``(mu1 + mu2) N``; ``"free"``: a light
@@ -79,7 +83,8 @@ class NipRoller(Roller):
 
     inertia: float = quantity("inertia")
     motor: Motor | None = part(Motor)
-    nip_force: float = quantity("force")
+    nip_force: float | None = quantity("force", None)
+    nip_force_points: tuple[tuple[float, float], ...] | None = profile("force")
     second_roll: str = text("together")
     second_radius: float | None = quantity("length", None)
     second_inertia: float = quantity("inertia", 0.0)
@@ -98,7 +103,7 @@ class NipRoller(Roller):
         else:
             super().__post_init__()
         _positive(self.name, "inertia", self.inertia)
-        _positive(self.name, "nip_force", self.nip_force)
+        self._check_force()
         if self.motor is not None and not isinstance(self.motor, Motor):
             raise LineDefinitionError(self.name, "motor", "must be a Motor", self.motor)
         if self.second_roll not in SECOND_ROLL_GRIP:
@@ -136,6 +141,53 @@ class NipRoller(Roller):
             raise LineDefinitionError(self.name, "cof_decay_speed", "is not supported on a nip (its grip uses "
                                       "constant static and kinetic COFs); leave it out")
 
+    def _check_force(self) -> None:
+        if self.nip_force_points is None:
+            if self.nip_force is None:
+                raise LineDefinitionError(self.name, "nip_force", "must be given (or nip_force_points, a profile "
+                                          "of (time, force) pairs)")
+            _positive(self.name, "nip_force", self.nip_force)
+            return
+        if self.nip_force is not None:
+            raise LineDefinitionError(self.name, "nip_force", "cannot be combined with nip_force_points "
+                                      "(give one form)")
+        try:
+            points = tuple((float(t), float(f)) for t, f in self.nip_force_points)
+        except (TypeError, ValueError):
+            raise LineDefinitionError(self.name, "nip_force_points", "must be pairs (time, force)",
+                                      self.nip_force_points) from None
+        if not points:
+            raise LineDefinitionError(self.name, "nip_force_points", "must hold at least one (time, force) pair")
+        for k, (t, f) in enumerate(points):
+            if not (math.isfinite(t) and t >= 0):
+                raise LineDefinitionError(self.name, f"nip_force_points[{k}]", "time must be a finite number >= 0 s", t)
+            if not (math.isfinite(f) and f > 0):
+                raise LineDefinitionError(self.name, f"nip_force_points[{k}]", "force must be a finite number > 0 N "
+                                          "(a nip that opens is not modelled)", f)
+            if k and t < points[k - 1][0]:
+                raise LineDefinitionError(self.name, f"nip_force_points[{k}]",
+                                          f"times must not decrease (previous {points[k - 1][0]} s)", t)
+        object.__setattr__(self, "nip_force_points", points)
+
+    # -- the nip force ------------------------------------------------------------
+    @property
+    def lowest_force(self) -> float:
+        """N, or the lowest N of the profile [N]: the steady analyses' worst case."""
+        if self.nip_force_points is None:
+            return self.nip_force
+        return min(f for _, f in self.nip_force_points)
+
+    def force_segments(self) -> list[tuple[float, float, float, float]]:
+        """N(t) as linear pieces ``(force at start [N], start, end [s], rate [N/s])``, each
+        valid in ``[start, end)`` (the kernel's load rows, as a brake's profile)."""
+        if self.nip_force_points is None:
+            return [(self.nip_force, -FOREVER, FOREVER, 0.0)]
+        return Schedule(points=self.nip_force_points)._segments(None)
+
+    def force_at(self, t: float) -> float:
+        """N(t) [N]."""
+        return sum(value + rate * (t - start) for value, start, end, rate in self.force_segments() if start <= t < end)
+
     # -- the second roll and the grip ------------------------------------------------
     @property
     def second_roll_radius(self) -> float:
@@ -168,16 +220,25 @@ class NipRoller(Roller):
         return self.second_cof if self.second_cof is not None else self.mu_kinetic
 
     @property
+    def cof_sum_static(self) -> float:
+        """mu1 + mu2 (together) or mu1 (free): the grip per newton of nip force, g mu."""
+        return self.cof + (self.second_mu_static if self.second_roll == "together" else 0.0)
+
+    @property
+    def cof_sum_kinetic(self) -> float:
+        """The same with the kinetic COFs."""
+        return self.mu_kinetic + (self.second_mu_kinetic if self.second_roll == "together" else 0.0)
+
+    @property
     def grip_static(self) -> float:
-        """G_s = (mu1 + mu2) N together, mu1 N free [N]: the nip's part of the capacity."""
-        together = self.second_roll == "together"
-        return (self.cof + (self.second_mu_static if together else 0.0)) * self.nip_force
+        """G_s = (mu1 + mu2) N together, mu1 N free [N]: the nip's part of the capacity
+        (at the profile's lowest force when N follows one)."""
+        return self.cof_sum_static * self.lowest_force
 
     @property
     def grip_kinetic(self) -> float:
         """G_k, the same with the kinetic COFs [N]: the nip's pull while the web slides through."""
-        together = self.second_roll == "together"
-        return (self.mu_kinetic + (self.second_mu_kinetic if together else 0.0)) * self.nip_force
+        return self.cof_sum_kinetic * self.lowest_force
 
     # -- the pair seen from the first roll's shaft ------------------------------------
     @property
@@ -207,9 +268,17 @@ NIP = Kind(
     name="nip", element=NipRoller, code=7, kernel="KIND_NIP", article="a nip",
     parts=roller_parts(motor=True),
     states=("angular speed",),
+    ri=slots(("RI_NIP_PROFILE", "1: the nip's force follows a profile (load rows LOAD_NIP_FORCE), else -1"),),
     rp=slots(
         ("RP_NIP_GRIP_STATIC", "nip: G_s = g mu_s N, the nip's static grip [N] (0 on other rollers)"),
         ("RP_NIP_GRIP_KINETIC", "nip: G_k = g mu_k N, its pull while the web slides through [N]"),
+        ("RP_NIP_COF_STATIC", "nip: g mu_s, the static grip per newton of a profiled nip force [-]"),
+        ("RP_NIP_COF_KINETIC", "nip: g mu_k [-]"),
     ),
+    ro=slots(
+        ("RO_NIP_FORCE", "a profiled nip's force N(t) [N]"),
+        ("RO_NIP_FORCE_RATE", "its rate dN/dt [N/s]"),
+    ),
+    results=(ResultColumn("nip force", "N", "RO_NIP_FORCE", lambda r: r.ri("RI_NIP_PROFILE") == 1),),
     controllers=("none", "speed_loop", "ideal", "shaft_torque", "current"),
 )
