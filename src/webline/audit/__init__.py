@@ -55,6 +55,11 @@ adding or removing each step. Assumptions:
   the first or last roller the far side is the section boundary: audited when
   ``entry_tension`` / ``exit_tension`` give it, else reported ``"driven"`` with no
   safety factor. No critical speeds or acceleration limits are computed for them.
+- **A nip** (physics-notes 10, :mod:`webline.kinds.nip`) adds its grip ``G_s = g mu_s N``
+  to the capacity, ``R (G_s + t_low (e^{mu theta} - 1))`` (the lowest force of a force
+  profile): one with a motor is audited as a driven roller (it isolates two zones), one
+  without as an idler whose drag is both rolls' inertia and bearings reflected onto the
+  first roll's shaft. No air film forms under a nip.
 - Every roller turns at the line speed (draw between driven rollers, a few parts in a
   thousand of strain, is neglected), so ``omega = v / R`` and the air film forms at
   ``U = v``.
