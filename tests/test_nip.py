@@ -25,6 +25,7 @@ from webline.files import FileFormatError, read_line
 from webline.kinds.nip import NipRoller
 from webline.paths import get_parameter, set_parameter
 from webline.sweep import read_sweep
+from webline.sweep.plan import every_field
 from webline.sweep.spec import declared_dimension
 from webline.units import INCH, LBF
 
@@ -187,6 +188,21 @@ def test_a_nip_too_weak_for_the_draw_slips_steadily_on_its_kinetic_limit():
     assert result.slip_velocity("nip")[-1] == pytest.approx(web_speed - 1.001 * V, rel=1e-6)
 
 
+def test_a_nip_ending_the_section_slips_against_the_exit_tension():
+    """The nip as the section's last roller, 1 % faster than roller A, the exit tension T0
+    beyond it: span a's tension rises until t_a = e^{mu_s theta} T0 + 2 mu_s N (slack side
+    downstream: the boundary), then the web slides through the nip slower than its surface
+    (mode -1) and span a holds t_a = e^{mu_k theta} T0 + 2 mu_k N for good (the boundary's
+    infinitely long span fixes the far side, kernel/switching.py)."""
+    force = 20.0
+    line = Line(web=WEB, elements=[ideal_roller("roller A"), Span(name="span a", length=LENGTH), nip(force)])
+    result = simulate(line, scenario({"roller A": IdealSpeed(), "nip": IdealSpeed(speed_ratio=1.01)}, duration=1.0,
+                                     output_interval=1e-3))
+    events = result.slip_events()
+    assert len(events) == 1 and events[0]["to"] == -1
+    assert result.tension("span a")[-1] == pytest.approx(math.exp(MU_K * THETA) * T0 + 2 * MU_K * force, rel=1e-9)
+
+
 # -- a nip force that follows a profile --------------------------------------------------------
 
 #: The two zones settle under N = 300 N (5 s, ten time constants), then N falls at 50 N/s.
@@ -302,6 +318,9 @@ def test_paths_set_nip_fields_by_name():
     assert changed.element("nip").grip_static == pytest.approx(2 * MU_S * 500.0, rel=1e-15)
     changed = set_parameter(changed, "nip.second_bearing.coulomb", 0.05)
     assert changed.element("nip").second_bearing.coulomb == 0.05
+    # a sweep's resume fingerprint sees every nip field (every_field: the dataclass repr)
+    assert every_field(set_parameter(line, "nip.nip_force", 500.0)) != every_field(line)
+    assert every_field(set_parameter(line, "nip.second_inertia", 1e-3)) != every_field(line)
 
 
 def test_a_sweep_varies_nip_fields_in_their_declared_units(tmp_path):

@@ -188,6 +188,8 @@ class _Auditor:
                                                               air_viscosity=arrays.air_viscosity))
             grip = float(arrays.grip[i])
             nip = dict(nip_grip=grip) if roller.kind == "nip" else {}
+            if nip:  # no air film forms under a nip: none reported
+                film = dict(film_height=None, air_assessed=False, film_ratio=None, effective_cof=_optional(mu_eff[i]))
             driven = isinstance(roller, DrivenRoller) or arrays.is_driven_nip(i)
             if driven and not (math.isnan(t_low[i]) or math.isnan(arrays.cof[i])):
                 # A driven roller's motor turns it; what its contact must carry is the tension
