@@ -309,6 +309,31 @@ def test_the_audit_turns_an_undriven_nip_with_the_web():
     assert worst["nip"].safety_factor == pytest.approx(RADIUS * capacity(40.0, T0) / drag, rel=1e-12)
 
 
+def test_an_undriven_nip_holds_the_step_its_reflected_bearings_need_as_the_audit_says():
+    """Simulated, an undriven nip (no control) turned by the web settles with the tension step
+    t_b - t_a = ((B1 + B2 (R1/R2)^2) v_N / R1 + M1 + M2 R1/R2) / R1 across it (paper {18} for
+    the pair on the first roll's shaft), v_N its surface speed from the mass balance,
+    v_N (1 - e_a) = v (1 - e_0); span b, between the line-speed rollers A and C, keeps T0.
+    Through the free nip the two spans settle as one, time constant (L_a + L_b) / v = 1 s
+    (measured: 1e-9 N left at 20 s): 25 s. The audit walks the same step with every roller
+    at the line speed (its stated approximation): within 1e-4 here."""
+    r2, b2, m2 = 0.04, 2e-4, 0.01
+    roller = nip(40.0, bearing=Bearing(viscous=1e-4, coulomb=0.02), second_radius=r2, second_inertia=0.004,
+                 second_bearing=Bearing(viscous=b2, coulomb=m2))
+    ratio = RADIUS / r2
+    result = simulate(zone_line(roller), scenario({"roller A": IdealSpeed(), "roller C": IdealSpeed()}, duration=25.0,
+                                                  output_interval=0.01))
+    t_a, t_b = result.tension("span a")[-1], result.tension("span b")[-1]
+    v_nip = V * (1 - T0 / EA) / (1 - t_a / EA)
+    step = ((1e-4 + b2 * ratio**2) * v_nip / RADIUS + 0.02 + m2 * ratio) / RADIUS
+    assert result.speed("nip")[-1] == pytest.approx(v_nip, rel=1e-8)
+    assert t_b == pytest.approx(T0, rel=1e-9)
+    assert t_b - t_a == pytest.approx(step, rel=1e-8)
+    assert result.slip_events() == []
+    audited = next(r for r in audit(zone_line(roller), V, tension=t_a).points[0].rollers if r.name == "nip")
+    assert audited.tension_out - audited.tension_in == pytest.approx(t_b - t_a, rel=1e-4)
+
+
 # -- input, paths and errors ------------------------------------------------------------------
 
 def test_paths_set_nip_fields_by_name():
