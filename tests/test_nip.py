@@ -285,6 +285,14 @@ def test_the_audit_reports_a_driven_nip_capacity_from_the_formula():
     assert row.safety_factor == pytest.approx(capacity(300.0, T0) / (150.0 - T0), rel=1e-14)
 
 
+def test_the_audit_reads_the_section_boundary_beyond_a_driven_nip_ending_the_section():
+    line = Line(web=WEB, elements=[ideal_roller("roller A"), Span(name="span a", length=LENGTH),
+                                   nip(20.0, motor=Motor(torque_constant=0.5))])
+    row = audit(line, V, tension=80.0, exit_tension=T0).points[0].rollers[-1]
+    assert row.tension_out == T0 and row.status == "slips"  # 30 N step against 2 mu N + t_slack f = 20.1 N
+    assert row.traction_capacity == pytest.approx(RADIUS * capacity(20.0, T0), rel=1e-14)
+
+
 def test_the_audit_turns_an_undriven_nip_with_the_web():
     """No motor: the web turns the pair, audited like an idler; the torque the web supplies
     is the pair's bearing drag reflected onto the first roll, (B1 + B2 (R1/R2)^2) v / R1 +

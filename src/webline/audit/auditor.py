@@ -69,9 +69,9 @@ class _Auditor:
         first, last = arrays.rollers[0], arrays.rollers[-1]
         self.entry_tension = None
         self.exit_tension = None
-        if entry_tension is not None and isinstance(first, DrivenRoller):
+        if entry_tension is not None and (isinstance(first, DrivenRoller) or arrays.is_driven_nip(0)):
             self.entry_tension = _tension_value(entry_tension, "entry_tension")
-        if exit_tension is not None and isinstance(last, DrivenRoller):
+        if exit_tension is not None and (isinstance(last, DrivenRoller) or arrays.is_driven_nip(len(arrays.rollers) - 1)):
             self.exit_tension = _tension_value(exit_tension, "exit_tension")
         self.air = bool(air)
         n = len(arrays.rollers)
