@@ -409,9 +409,10 @@ def test_allowed_controllers_equal_the_hand_written_ones():
 
     for name, kind in kinds.ROLLER_KINDS.items():
         allowed = [kinds.CONTROLLERS[c].class_name for c in kind.controllers]
-        assert allowed == OLD_ALLOWED.get(name, []), name
+        if name in OLD_KINDS:  # kinds added since (the nip) have no hand-written copy
+            assert allowed == OLD_ALLOWED.get(name, []), name
         for class_name in allowed:
-            assert hasattr(control, class_name)
+            assert class_name == "" or hasattr(control, class_name)  # "": "none", undriven
     for class_name, needed in OLD_MOTOR_FIELDS_NEEDED.items():
         instance = object.__new__(getattr(control, class_name))
         assert kinds.controller_of(instance).motor_fields == needed
@@ -442,12 +443,12 @@ def test_declared_dimensions_cover_the_sweep_fallbacks():
 #: Columns and codes declared since (issue 15), beside the hand-written ones above: the
 #: linear dancer (kinds/linear_dancer.py) and the dancer trim's watched position.
 ADDED_COLUMNS = {
-    "RI": "CARRIAGE CARRIAGE_RATE TRIM_POSITION",
+    "RI": "CARRIAGE CARRIAGE_RATE TRIM_POSITION NIP_PROFILE",
     "RP": """GUIDE_IN GUIDE_OUT CARRIAGE_MASS CARRIAGE_DAMPING CARRIAGE_SPRING ACTUATOR_FORCE CARRIAGE_GRAVITY
-             TRAVEL_MIN TRAVEL_MAX""",
-    "RO": "ACTUATOR",
+             TRAVEL_MIN TRAVEL_MAX NIP_GRIP_STATIC NIP_GRIP_KINETIC NIP_COF_STATIC NIP_COF_KINETIC""",
+    "RO": "ACTUATOR NIP_FORCE NIP_FORCE_RATE",
 }
-ADDED_CODES = {"KIND_LINEAR_DANCER": 5}
+ADDED_CODES = {"KIND_LINEAR_DANCER": 5, "KIND_NIP": 7}
 
 
 def test_the_derived_layout_has_the_hand_written_columns_and_codes():

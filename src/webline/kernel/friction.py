@@ -46,7 +46,7 @@ def scheduled_loads(i, t, di, df):
                 applied += level
             elif kind == LOAD_FRICTION_BRAKE:
                 brake_torque += level
-            elif kind == LOAD_BAND_WEIGHT:  # (a linear dancer's actuator rows: kernel/actuator.py)
+            elif kind == LOAD_BAND_WEIGHT:  # (a linear dancer's actuator rows: kernel/actuator.py; a nip's force rows: slip.nip_forces_now)
                 band_weight += level
     return applied, brake_torque, band_weight
 

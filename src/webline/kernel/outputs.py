@@ -24,7 +24,7 @@ from .equations.span import span_tension
 from .friction import band_brake_meter
 from .layout import KIND_LINEAR_DANCER, RI_CARRIAGE, RP_TRAVEL_MAX, RP_TRAVEL_MIN  # the linear dancer's stops
 from .rhs import line_rhs
-from .slip import capstan_static, sliding_friction_force, web_force_on_roller
+from .slip import capstan_static, nip_grip_static, sliding_friction_force, web_force_on_roller
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
@@ -132,6 +132,7 @@ def record_roller_outputs(t, y, ri, rp, si, gp, ro, stuck, slip_mode, so):
         if rp[i, RP_MU_STATIC] > 0.0 and web_on_both_sides(i, ri):
             # capstan: the tight side can exceed the slack side by t_low (e^{mu theta} - 1)
             capacity = radius * min(t_in, t_out) * (capstan_static(i, ri, rp, ro) - 1.0)
+            capacity += radius * nip_grip_static(i, ri, rp, ro)  # a nip's grip g mu_s N (physics-notes 10), else 0
             ro[i, RO_CAPACITY] = capacity
             ro[i, RO_MARGIN] = capacity - radius * abs(t_out - t_in)
         else:
