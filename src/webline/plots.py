@@ -158,6 +158,44 @@ def plot_currents(result: Result, path: str | Path) -> Path | None:
     return path
 
 
+
+# -- tension zones (docs/whole-lines.md) ------------------------------------------------
+
+def zone_tensions_figure(result: Result, unit: str = "lbf", factor: float = LBF):
+    """The figure of :func:`plot_zone_tensions` (not saved)."""
+    from .zones import tension_zones, what_sets
+
+    frame = result.to_pandas()
+    time = frame["time [s]"].to_numpy()
+    zones = tension_zones(result.compiled.line)
+    fig = _figure(9.0, min(14.0, 1.4 + 2.1 * len(zones)))
+    panels = fig.subplots(len(zones), 1, sharex=True, squeeze=False)[:, 0]
+    for ax, zone in zip(panels, zones):
+        for name in zone.span_names:
+            ax.plot(time, frame[f"tension {name} [N]"].to_numpy() / factor, label=name, linewidth=1.2)
+        ax.set_title(f"{zone.name} (set by {what_sets(zone, result.compiled.scenario)})", fontsize=9, loc="left")
+        ax.set_ylabel(f"tension [{unit}]")
+        ax.grid(True, alpha=0.3)
+        _si_axis(ax, factor, "tension", "N")
+        legend_outside(ax, fontsize="x-small", ncol=1 if len(zone.spans) <= 8 else 2)
+    panels[-1].set_xlabel("time [s]")
+    fig.suptitle(f"Span tensions by tension zone, own scale each: {result.compiled.scenario.name}", fontsize=10)
+    return fig
+
+
+@with_fonts
+def plot_zone_tensions(result: Result, path: str | Path, unit: str = "lbf", factor: float = LBF) -> Path:
+    """Span tensions with one axes per tension zone (:mod:`webline.zones`), each on its own
+    scale, in ``unit`` (``factor`` N per unit; N on the right axis unless the unit is N).
+
+    A zone's axes are titled with its bounding rollers and what sets its tension.
+    ``webline run`` draws it as ``tension_zones.png`` in the tension unit of its input files.
+    """
+    path = Path(path)
+    zone_tensions_figure(result, unit, factor).savefig(path)
+    return path
+
+
 # -- slip ------------------------------------------------------------------------------
 
 #: The slip plots by short name, written only when a roller slipped.
@@ -347,5 +385,5 @@ def plot_result(result: Result, folder: str | Path) -> dict[str, Path]:
 __all__ = [
     "draw_line", "plot_currents", "plot_dancers", "plot_result", "plot_slip_modes", "plot_slip_velocity",
     "plot_speeds", "plot_tension_ratio", "plot_tensions", "SLIP_PLOTS", "slip_window", "currents_figure",
-    "speeds_figure", "HIGHLIGHTED_WHEN_NO_SLIP",
+    "speeds_figure", "HIGHLIGHTED_WHEN_NO_SLIP", "plot_zone_tensions", "zone_tensions_figure",
 ]

@@ -242,6 +242,8 @@ def run(
             from ..report.commands import run_report_files  # webline.report
 
             extra = run_report_files(loaded)
+        if plots:
+            extra = _with_zone_plot(loaded, extra)  # tension_zones.png, in the input's tension unit (webline.zones)
         check_target(output, overwrite=overwrite)  # refuse now, not after the run
         signals.note("nothing written" + (f"; {output} keeps its previous results" if read_manifest(output) else ""))
         started = time.perf_counter()
@@ -275,6 +277,21 @@ def run(
         _print_slip(result)
         for name, path in written.items():
             console.print(f"  {name:18s} {escape(str(path))}")
+
+
+def _with_zone_plot(loaded, extra):
+    """``extra`` for write_outputs, also drawing the per-zone tension plot (plots.plot_zone_tensions)."""
+    units = units_of_input(loaded)
+
+    def write(result, folder: Path) -> dict[str, Path]:
+        from ..plots import plot_zone_tensions
+
+        written = dict(extra(result, folder)) if extra is not None else {}
+        written["tension zones plot"] = plot_zone_tensions(result, folder / "tension_zones.png",
+                                                           units.label("tension"), units.factor("tension"))
+        return written
+
+    return write
 
 
 def _step_limit_line(stats) -> str:

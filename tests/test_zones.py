@@ -1,0 +1,90 @@
+"""Tension zones (webline.zones): the split of a line into the runs of spans between the
+rollers that set the web's speed, and the per-zone tension plot of a run."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from webline import Scenario, SpeedProfile, simulate
+from webline.examples.ewl import ewl_line
+from webline.files import load_line, load_scenario
+from webline.plots import plot_zone_tensions, zone_tensions_figure
+from webline.zones import tension_zones, what_sets, zone_of_span
+
+from conftest import ideal_control, idler_section
+
+FULL_LINE = Path(__file__).resolve().parents[1] / "examples" / "full-line"
+
+
+def test_the_ewl_is_one_zone():
+    """The EWL section has no driven roller inside it: unwind 1 to lead 10 is one zone of all
+    nine spans (the lead roller ends the section; beyond it is the boundary, no span)."""
+    line = ewl_line()
+    zones = tension_zones(line)
+    assert len(zones) == 1
+    zone = zones[0]
+    assert (zone.upstream.name, zone.downstream.name) == ("unwind 1", "lead 10")
+    assert zone.span_names == tuple(f"span {n}" for n in range(1, 10))
+    assert [d.name for d in zone.dancers] == ["dancer 4"]
+    assert what_sets(zone) == "the loading of dancer 4"
+
+
+def test_the_full_line_has_four_zones_split_at_its_driven_rollers():
+    """examples/full-line: the S-wrap's two rolls and the nip's stand-in split the line into the
+    dancer's zone, the S-wrap's inner span, the process zone and the rewind's zone; every span
+    is in exactly one zone, in web order."""
+    line = load_line(FULL_LINE / "line.toml")
+    zones = tension_zones(line)
+    assert [(z.upstream.name, z.downstream.name) for z in zones] == [
+        ("unwind 1", "pull 5"), ("pull 5", "pull 6"), ("pull 6", "nip 10"), ("nip 10", "rewind 13")]
+    assert [z.span_names for z in zones] == [
+        ("span 1", "span 2", "span 3", "span 4"), ("span 5",), ("span 6", "span 7", "span 8", "span 9"),
+        ("span 10", "span 11", "span 12")]
+    assert [s for z in zones for s in z.span_names] == [s.name for s in line.spans]
+    assert [r.name for r in zones[2].rollers] == ["idler 7", "load cell 8", "idler 9"]
+    assert zone_of_span(line, "span 8").number == 3
+    assert zones[2].name == "zone 3: pull 6 to nip 10"
+
+
+def test_what_sets_each_zone_of_the_full_line():
+    """With the start-up's controllers: the dancer loads zone 1, the draws of speed-controlled
+    rollers set zones 2 and 3 (the nip's ratio 1.0006), the rewind's torque zone 4."""
+    line, scenario = load_scenario(FULL_LINE / "startup.toml")
+    said = [what_sets(z, scenario) for z in tension_zones(line)]
+    assert said == ["the loading of dancer 3", "the draw 1 / 1 of pull 6 over pull 5",
+                    "the draw 1.0006 / 1 of nip 10 over pull 6", "the torque of rewind 13"]
+
+
+def test_a_section_between_two_driven_rollers_is_one_zone():
+    """A section that opens and closes at driven rollers (roller A, idler, roller C) is one zone."""
+    zones = tension_zones(idler_section())
+    assert len(zones) == 1 and zones[0].span_names == ("span a", "span b")
+    assert zones[0].upstream.name == "roller A" and zones[0].downstream.name == "roller C"
+
+
+def test_an_unknown_span_is_an_error_with_close_matches():
+    from webline.errors import LineDefinitionError
+
+    with pytest.raises(LineDefinitionError, match="span a"):
+        zone_of_span(idler_section(), "span z")
+
+
+def test_the_zone_plot_draws_each_zones_spans_in_the_given_unit(tmp_path):
+    """One axes per zone, each with that zone's spans; the plotted values are the run's tensions
+    divided by the unit's factor (here N per lbf: lbf on the left, N on the right axis)."""
+    line = idler_section()
+    scenario = Scenario(profile=SpeedProfile([(0.0, 1.0)]), duration=0.05, control=ideal_control(1.0, 1.001),
+                        initial_tension=90.0, dt=1e-3, output_interval=1e-3)
+    result = simulate(line, scenario)
+    lbf = 4.4482216152605
+    fig = zone_tensions_figure(result, "lbf", lbf)
+    primary = [ax for ax in fig.axes if ax.get_ylabel() == "tension [lbf]"]
+    assert len(primary) == 1
+    lines = {ln.get_label(): ln.get_ydata() for ln in primary[0].get_lines()}
+    assert set(lines) == {"span a", "span b"}
+    assert np.array_equal(lines["span b"], result.tension("span b") / lbf)
+    path = plot_zone_tensions(result, tmp_path / "zones.png", "N", 1.0)
+    assert path.stat().st_size > 1000
