@@ -23,8 +23,19 @@ break free within the first milliseconds either way. To compare integration erro
 rather than that modelling difference, errors are measured over the hold at 400 FPM
 (25 s to 100 s), where every roller turns fast and the smoothed sign is exactly 1.
 
+5. the full line (examples/full-line/startup.toml: unwind with dancer, S-wrap, process
+   zone, nip stand-in, rewind; 13 rollers) beside the EWL, at the same dt = 1e-4 s,
+   output interval and duration (the full line's 400 FPM hold lasts to the end), runs
+   of the two interleaved (best of five each), both in adhesion
+   (like for like: the file's stick_slip model is timed too, on its own line). Each is
+   reported in steps/s and in state-steps/s, steps/s times the number of states the
+   engine integrates: the speed per state, the figure issue 15 compares ("the full-line
+   example runs at the speed of the EWL per state"); the ratio full line / EWL ends the
+   line ``full line: ...``.
+
 Ends with one line: ``steps/s: <N>  speedup vs scipy: <R>  vs hand-written: <H>`` (R
-against the faster scipy method, H = N / the hand-written kernel's steps/s).
+against the faster scipy method, H = N / the hand-written kernel's steps/s), after the
+``full line:`` line (``--skip-full-line`` leaves it out).
 """
 
 from __future__ import annotations
@@ -33,6 +44,8 @@ import argparse
 import sys
 import time
 from pathlib import Path
+
+import dataclasses
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -90,13 +103,68 @@ def scipy_run(compiled, method, duration, rtol):
     return solution, wall, calls[0]
 
 
+FULL_LINE = Path(__file__).resolve().parents[1] / "examples" / "full-line" / "startup.toml"
+
+
+def full_line_scenario(slip_model: str, dt: float = 1e-4, duration: float | None = None):
+    """The full line's start-up as its file gives it, at the EWL benchmark's dt and samples."""
+    from webline.files import load_scenario
+
+    line, scenario = load_scenario(FULL_LINE)
+    changes = {"dt": dt, "output_interval": 0.01, "slip_model": slip_model}
+    if duration is not None:
+        changes["duration"] = duration
+    return line, dataclasses.replace(scenario, **changes)
+
+
+def state_rate(result) -> tuple[float, int, float]:
+    """(steps/s, states, state-steps/s) of a run's engine time."""
+    steps_per_second = result.statistics.steps / result.statistics.wall_time
+    states = int(result.states.shape[1])
+    return steps_per_second, states, steps_per_second * states
+
+
+def full_line_comparison(ewl, ewl_scenario, repeats: int = 5) -> str:
+    """Time the full line's start-up beside the EWL's, interleaved, best of ``repeats`` each (the
+    same number of steps: the full line's start-up held to the EWL run's duration); print both;
+    return the summary line."""
+    line, scenario = full_line_scenario("none", duration=ewl_scenario.duration)
+    slip_line, slip_scenario = full_line_scenario("stick_slip", duration=ewl_scenario.duration)
+    # compile (or load) the kernels generated for the full line's topology, adhesion and stick/slip
+    simulate(line, dataclasses.replace(scenario, duration=10.0))
+    simulate(slip_line, dataclasses.replace(slip_scenario, duration=10.0))
+    best: dict[str, object] = {}
+    for _ in range(repeats):
+        for key, (this_line, this_scenario) in {"ewl": (ewl, ewl_scenario), "full": (line, scenario),
+                                                "full stick_slip": (slip_line, slip_scenario)}.items():
+            result = simulate(this_line, this_scenario)
+            if key not in best or result.statistics.wall_time < best[key].statistics.wall_time:
+                best[key] = result
+    rates = {key: state_rate(result) for key, result in best.items()}
+    for key, label in (("ewl", "EWL start-up (adhesion)"), ("full", "full-line start-up (adhesion)"),
+                       ("full stick_slip", "full-line start-up (stick_slip, as its file)")):
+        steps, states, per_state = rates[key]
+        print(f"{label}: {best[key].statistics.steps} steps in {best[key].statistics.wall_time:.3f} s = "
+              f"{steps / 1e6:.3f} million steps/s x {states} states = {per_state / 1e6:.1f} million state-steps/s")
+    ratio = rates["full"][2] / rates["ewl"][2]
+    slip_ratio = rates["full stick_slip"][2] / rates["ewl"][2]
+    return (f"full line: {rates['full'][2]:.4g} state-steps/s ({rates['full'][1]} states)  EWL: {rates['ewl'][2]:.4g} "
+            f"({rates['ewl'][1]} states)  ratio per state: {ratio:.2f} (stick_slip: {slip_ratio:.2f})")
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=120.0, help="simulated time [s]")
     parser.add_argument("--skip-scipy", action="store_true", help="time webline only")
+    parser.add_argument("--skip-full-line", action="store_true", help="leave out the full line beside the EWL")
+    parser.add_argument("--full-line-only", action="store_true", help="time the full line beside the EWL only")
     args = parser.parse_args(argv)
     line = ewl_line()
     scenario = ewl_startup_scenario(dt=1e-4, duration=args.duration, output_interval=0.01)
+    if args.full_line_only:
+        simulate(line, ewl_startup_scenario(dt=1e-4, duration=10.0))
+        print(full_line_comparison(line, scenario))
+        return
 
     # compile (or load from the cache) the kernel the timed runs use: 10 s = 100,000
     # steps, so that simulate picks the one generated for this topology, as for 120 s
@@ -133,6 +201,9 @@ def main(argv=None):
     ref = observed(reference, times)
     error_webline = relative_error(observed(best, times), ref)
     print(f"  error vs dt=1e-5 reference: {error_webline:.2e}")
+    full = None if args.skip_full_line else full_line_comparison(line, scenario)
+    if full is not None:
+        print(full)
     if args.skip_scipy:
         print(f"steps/s: {steps_per_second:.0f}  speedup vs scipy: n/a (skipped)  vs hand-written: {ratio}")
         return
