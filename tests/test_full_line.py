@@ -84,9 +84,10 @@ def test_steady_zone_tensions_are_what_sets_each_zone(runs):
     - zone 4: the rewind's torque balance, J(R) domega/dt = T R - t_12 R - B omega with
       domega/dt = -omega^2 h / (2 pi R) at constant surface speed (physics-notes 2).
 
-    Tolerances: the speed loops settle the draw with a time constant of about 1.2 s
-    (startup.toml), and the hold leaves their speed ratios within 1e-6 of their references,
-    which moves a zone tension by EA x 1e-6 = 0.037 N: 2e-6 relative in flux, 0.08 N in t_9.
+    Tolerances: the speed loops settle a draw in a time of the order of a second
+    (startup.toml's estimate), and the 24 s hold leaves their speed ratios within about 1e-6
+    of their references, which moves a zone tension by EA x 1e-6 = 0.037 N: 2e-6 relative in
+    flux, 0.08 N in t_9.
     The dancer and the rewind balance are algebraic once the transients decay: 1e-5."""
     line, result = runs["startup"]
     ea = line.web.EA
