@@ -88,3 +88,27 @@ def test_the_zone_plot_draws_each_zones_spans_in_the_given_unit(tmp_path):
     assert np.array_equal(lines["span b"], result.tension("span b") / lbf)
     path = plot_zone_tensions(result, tmp_path / "zones.png", "N", 1.0)
     assert path.stat().st_size > 1000
+
+
+def test_webline_run_writes_the_zone_plot_in_the_inputs_tension_unit(tmp_path, monkeypatch):
+    """`webline run` on the full line writes tension_zones.png as part of its output set, drawn in
+    the unit the files give their tensions in (lbf here: the dancer's loading, the set tensions)."""
+    import json
+
+    from typer.testing import CliRunner
+
+    import webline.plots
+    from webline.cli import app
+
+    units = []
+    original = webline.plots.plot_zone_tensions
+    monkeypatch.setattr(webline.plots, "plot_zone_tensions",
+                        lambda result, path, unit, factor: units.append((unit, factor)) or original(result, path, unit,
+                                                                                                    factor))
+    out = tmp_path / "run"
+    done = CliRunner().invoke(app, ["run", str(FULL_LINE / "startup.toml"), "-o", str(out), "--duration", "1 s",
+                                    "-q"], catch_exceptions=False)
+    assert done.exit_code == 0, done.output
+    assert units == [("lbf", pytest.approx(4.4482216152605, rel=1e-15))]
+    assert (out / "tension_zones.png").stat().st_size > 1000
+    assert "tension_zones.png" in json.loads((out / "manifest.json").read_text())["files"]
