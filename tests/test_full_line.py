@@ -168,3 +168,23 @@ spans = ["span 5", "span 9", "span 12"]
         assert t9 == pytest.approx(ea * (1 - (1 - t5 / ea) / ratio), abs=0.08)
     step = rows[1]["final tension span 12 [N]"] - rows[0]["final tension span 12 [N]"]
     assert step == pytest.approx(4 * LBF, abs=0.05)
+
+
+@pytest.mark.slow  # the kernel generated for this topology compiles for minutes on a cold cache
+def test_the_generated_kernel_runs_the_full_line_bit_for_bit(monkeypatch):
+    """The full line is a topology no other test has (driven rollers inside the line, two wound
+    rolls, a load-cell idler): the kernel generated for it (which long runs and the benchmark
+    use) gives the general kernel's numbers bit for bit, through the e-stop's slip of nip 10
+    (the generated kernel's slow path) (tests/test_specialised_kernel.py's comparison)."""
+    from test_specialised_kernel import assert_identical, both
+
+    from webline.compile import compile_line
+    from webline.kernel.specialise import specialisable
+
+    line, scenario = load_scenario(FULL_LINE / "estop.toml")
+    compiled = compile_line(line, scenario)
+    ri, _, si, _, gp, _, _, di, _ = compiled.kernel_args()
+    assert specialisable(ri, si, gp, di, compiled.y0.size)  # else both runs were the general kernel's
+    general, specialised = both(monkeypatch, line, scenario)
+    assert any(e["roller"] == "nip 10" for e in general.slip_events())
+    assert_identical(general, specialised)
