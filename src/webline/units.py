@@ -303,6 +303,9 @@ def to_si(value: Any, dimension: str, where: str = "", *, width: float | None = 
         if not math.isfinite(value):
             raise UnitError(where, f"must be finite; got {value!r}")
         return float(value)
+    common = _read_common(value, dimension, width)
+    if common is not None:
+        return common
     try:
         si, found = parse_quantity(value)
     except UnitError as error:
@@ -321,6 +324,25 @@ def to_si(value: Any, dimension: str, where: str = "", *, width: float | None = 
         hint = ("; a weight here is a force: write it in pound-force or newtons, e.g. "
                 f"{_as_force(value)!r}, not lb (the pound mass)")
     raise UnitError(where, f"{value!r} is {_dimension_name(found)}, but this field is {expected}{hint}")
+
+
+def _read_common(text: str, dimension: str, width: float | None) -> float | None:
+    """:func:`to_si`'s value of ``text`` read without pint (:mod:`webline.common_units`: the
+    same exact factors, bit for bit), when it is made of the common units and has the
+    field's dimension; None otherwise, and pint reads it (and words any error)."""
+    from . import common_units
+
+    read = common_units.read(text)
+    if read is None:
+        return None
+    si, found = read
+    if found is None:  # a number in quotes: SI, like a bare number
+        return float(si)
+    if found == common_units.dimension_of(DIMENSIONS[dimension].dimensionality):
+        return float(si)
+    if dimension == "tension" and width is not None and found == common_units.dimension_of("[force] / [length]"):
+        return si * width
+    return None
 
 
 def _as_force(text: str) -> str:
