@@ -19,6 +19,7 @@ a change to any of them compiles afresh, and no cache is ever stale. The folder 
 
 from __future__ import annotations
 
+import json
 import os
 import sys
 import tempfile
@@ -67,6 +68,56 @@ def pint_cache_dir() -> Path:
     a cache folder writes nothing under the user's home), else the per-user one's."""
     given = os.environ.get("NUMBA_CACHE_DIR")
     return (Path(given).parent if given else numba_cache_dir().parent) / "pint"
+
+
+def stability_cache_dir() -> Path:
+    """Where the stable-step estimates of :mod:`webline.stability` are kept: beside the numba
+    cache in effect, as :func:`pint_cache_dir` (``NUMBA_CACHE_DIR``'s parent when it is set)."""
+    given = os.environ.get("NUMBA_CACHE_DIR")
+    return (Path(given).parent if given else numba_cache_dir().parent) / "stability"
+
+
+#: Entries a keyed folder (:func:`write_entry`) keeps; beyond, the oldest are removed (a
+#: sweep writes one per run).
+KEPT_ENTRIES = 1000
+
+
+def read_entry(folder: Path, key: str) -> dict | None:
+    """The JSON entry stored under ``key`` by :func:`write_entry`, or None: missing,
+    unreadable, or written for another key (the file names the key it was written for)."""
+    try:
+        entry = json.loads((folder / f"{key}.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    return entry if isinstance(entry, dict) and entry.get("key") == key else None
+
+
+def write_entry(folder: Path, key: str, entry: dict) -> None:
+    """Store ``entry`` (JSON-ready) under ``key``, atomically: written to a temporary file
+    in the folder and renamed over the entry, so a reader sees the old entry, the new one
+    or none, never half of one. A folder that cannot be written is skipped (the entry is
+    computed again next time); beyond :data:`KEPT_ENTRIES` the oldest entries go."""
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        handle, temporary = tempfile.mkstemp(dir=folder, prefix=f".{key[:16]}-", suffix=".tmp")
+        try:
+            with os.fdopen(handle, "w", encoding="utf-8") as out:
+                json.dump({**entry, "key": key}, out)
+            os.replace(temporary, folder / f"{key}.json")
+        except BaseException:
+            Path(temporary).unlink(missing_ok=True)
+            raise
+        entries = list(folder.glob("*.json"))
+        if len(entries) > KEPT_ENTRIES:
+            def age(path: Path) -> float:
+                try:
+                    return path.stat().st_mtime
+                except OSError:
+                    return 0.0
+            for old in sorted(entries, key=age)[: len(entries) - KEPT_ENTRIES]:
+                old.unlink(missing_ok=True)
+    except OSError:
+        pass
 
 
 def use_numba_cache() -> str:

@@ -13,8 +13,13 @@ on its two spans, ``omega_n^2 = R^2 (EA/L_{n-1} + EA/L_n) / J`` (physics-notes 7
 
 from __future__ import annotations
 
+import hashlib
 import math
+import platform
+import sys
 from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
 
 import numpy as np
 
@@ -119,21 +124,105 @@ def _round_down(value: float) -> float:
     return 10.0**exponent
 
 
-def estimate_stable_step(compiled: CompiledLine) -> StabilityEstimate:
-    """Estimate the largest stable RK4 step from the line's linearised dynamics."""
-    limits, fastest = [], 0.0
+def estimate_stable_step(compiled: CompiledLine, *, cached: bool = False) -> StabilityEstimate:
+    """Estimate the largest stable RK4 step from the line's linearised dynamics.
+
+    Parameters
+    ----------
+    compiled : CompiledLine
+    cached : bool
+        Take the estimate from the disk cache when it holds one for exactly these inputs
+        (:func:`estimate_key`; ``webline check`` does, so that it need not load numba).
+        Either way a computed estimate is stored there.
+    """
     # at rest and at the extreme speeds of either sign: the transport terms damp in the
     # direction of travel (physics-notes 9), so a line running backwards is linearised there
     speeds = compiled.scenario.profile.knot_speeds
-    for speed in sorted({0.0, float(speeds.max()), float(speeds.min())}):
-        eigenvalues = np.linalg.eigvals(jacobian(compiled, operating_state(compiled, speed)))
+    states = [operating_state(compiled, speed) for speed in sorted({0.0, float(speeds.max()), float(speeds.min())})]
+    key = estimate_key(compiled, states)
+    if cached:
+        stored = _stored_estimate(key)
+        if stored is not None:
+            return stored
+    limits, fastest = [], 0.0
+    for y in states:
+        eigenvalues = np.linalg.eigvals(jacobian(compiled, y))
         limits.append(_largest_stable_step(eigenvalues))
         fastest = max(fastest, float(np.abs(eigenvalues).max()))
     max_dt = min(limits)
     if not math.isfinite(max_dt):
         max_dt = compiled.scenario.duration
     default = min(_round_down(DEFAULT_STEP_FRACTION * max_dt), compiled.scenario.duration)
-    return StabilityEstimate(max_dt=max_dt, default_dt=default, fastest_mode=fastest)
+    estimate = StabilityEstimate(max_dt=max_dt, default_dt=default, fastest_mode=fastest)
+    _store_estimate(key, estimate)
+    return estimate
+
+
+# -- the estimate kept on disk (webline check without numba) -----------------------------------
+# An estimate is a function of the arrays the compiled right-hand side reads at the operating
+# states, of the scenario's duration (its fallback and cap), and of the code that computes it:
+# the kernel's equations (kernel/, the declarations in kinds/ it imports, errors.py), this
+# module, and numpy, numba and llvmlite. The key hashes all of them, so a changed input or
+# edited code gives another key and the estimate is computed again: never a stale answer.
+
+_PACKAGE = Path(__file__).resolve().parent
+#: The estimate's code, hashed into every key: the kernel and what it imports of webline
+#: (tests/test_stability_cache.py checks this covers every module importing the kernel loads).
+_CODE = ("kernel", "kinds", "errors.py", "stability.py")
+
+
+@lru_cache(maxsize=1)
+def code_digest() -> str:
+    """sha256 of the estimate's code (:data:`_CODE`), of the compiler's and numpy's versions
+    and of the machine (numba compiles for the host's CPU)."""
+    import importlib.util
+
+    digest = hashlib.sha256()
+    for entry in _CODE:
+        path = _PACKAGE / entry
+        for file in sorted(path.rglob("*.py")) if path.is_dir() else [path]:
+            digest.update(str(file.relative_to(_PACKAGE)).encode() + b"\0" + file.read_bytes() + b"\0")
+    for package in ("numba", "llvmlite"):  # their version files, read without importing them
+        spec = importlib.util.find_spec(package)
+        version = Path(spec.origin).parent / "_version.py" if spec and spec.origin else None
+        digest.update(version.read_bytes() if version and version.is_file() else b"?")
+    from . import __version__
+
+    digest.update(f"{__version__}|{np.__version__}|{sys.version}|{platform.machine()}|{platform.node()}".encode())
+    return digest.hexdigest()
+
+
+def estimate_key(compiled: CompiledLine, states: list[np.ndarray]) -> str:
+    """The cache key of the estimate at these operating states: the layout hash (the column
+    numbers the kernel bakes in, GENERATOR_VERSION), :func:`code_digest`, and every array the
+    right-hand side is called with (dtype, shape, bytes) and the duration."""
+    from .kernel.cache_key import kernel_layout_hash
+
+    digest = hashlib.sha256(f"{kernel_layout_hash()}|{code_digest()}|".encode())
+    for array in (*states, *compiled.kernel_args()):
+        array = np.ascontiguousarray(array)
+        digest.update(f"{array.dtype.str}{array.shape}".encode() + array.tobytes())
+    digest.update(float(compiled.scenario.duration).hex().encode())
+    return digest.hexdigest()
+
+
+def _stored_estimate(key: str) -> StabilityEstimate | None:
+    from .cache import read_entry, stability_cache_dir
+
+    entry = read_entry(stability_cache_dir(), key)
+    try:
+        return StabilityEstimate(**{name: float.fromhex(entry[name]) for name in _FIELDS})
+    except (TypeError, KeyError, ValueError):
+        return None
+
+
+def _store_estimate(key: str, estimate: StabilityEstimate) -> None:
+    from .cache import stability_cache_dir, write_entry
+
+    write_entry(stability_cache_dir(), key, {name: float(getattr(estimate, name)).hex() for name in _FIELDS})
+
+
+_FIELDS = ("max_dt", "default_dt", "fastest_mode")
 
 
 # -- the accuracy limit of the projected slip models (Whitworth, SFDR) --------------------------

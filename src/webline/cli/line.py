@@ -105,7 +105,7 @@ def line_report(loaded, speed: float | None = None) -> dict[str, Any]:
 
     probe = scenario if scenario is not None else _provisional_scenario(line, speed)
     try:
-        estimate = estimate_stable_step(compile_line(line, probe))
+        estimate = estimate_stable_step(compile_line(line, probe), cached=True)  # no numba when it is known
     except LineDefinitionError as error:
         if scenario is not None:
             raise explain(error, loaded) from None
