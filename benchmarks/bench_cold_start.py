@@ -1,10 +1,17 @@
 """Cold start: what a new user waits for, measured in subprocesses as they would run it.
 
     .venv/bin/python benchmarks/bench_cold_start.py            # --help, check, cold and warm EWL run
+    .venv/bin/python benchmarks/bench_cold_start.py --check    # --help and check only (seconds)
     .venv/bin/python benchmarks/bench_cold_start.py --demo     # and `make demo` on a fresh clone
 
-1. ``webline --help`` and ``webline check examples/ewl/startup.toml`` (best and median of
-   five; neither may import numba).
+1. ``webline --help`` (best and median of five) and ``webline check
+   examples/ewl/startup.toml``, side by side: five times each, interleaved, with the
+   stable-step estimate computed (its disk cache emptied before the run: numba is
+   imported and the estimate's compiled right-hand side loaded, as before that cache)
+   and read from the entry the run before wrote (no numba). check has a numba cache of
+   its own, warmed by one run first, so that the cold run below compiles everything.
+   ``--baseline COMMIT`` adds check as that commit's code runs it (e.g. before the
+   stability cache and the common units: ``--baseline 53029e2``), interleaved too.
 2. ``webline run examples/ewl/startup.toml`` with a fresh, empty numba cache directory
    (``NUMBA_CACHE_DIR``): the cold run, every kernel compiled; then the same command
    again with that cache: the warm run, every kernel loaded. Printed: both wall times,
@@ -36,7 +43,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 WEBLINE = Path(sys.executable).parent / "webline"
 STARTUP = ROOT / "examples" / "ewl" / "startup.toml"
-GOALS = {"cold EWL run": 30.0, "webline --help": 1.0, "make demo (fresh clone)": 120.0}
+GOALS = {"cold EWL run": 30.0, "webline --help": 1.0, "webline check": 1.0, "make demo (fresh clone)": 120.0}
 
 #: Runs `webline run` in this process with numba's compile events recorded; writes them as JSON.
 _RECORDING_RUN = """
@@ -125,9 +132,47 @@ def demo(env: dict) -> float:
         return seconds
 
 
+def check_side_by_side(folder: Path, base_env: dict, baseline: str | None, times: int = 5) -> float:
+    """``webline check`` with the estimate computed and read (and, given ``baseline``, a
+    commit, as that commit's code runs it), interleaved; prints the best and median of each
+    and the ratios, returns the median of the read ones (what a user's next check costs)."""
+    argv = [sys.executable, "-c", "from webline.cli import app; app()", "check", str(STARTUP)]
+    kinds = {"estimate computed (numba loaded)": {**base_env, "NUMBA_CACHE_DIR": str(folder / "numba")}}
+    kinds["estimate read (no numba)"] = kinds["estimate computed (numba loaded)"]
+    if baseline:
+        source = folder / "baseline"
+        source.mkdir(parents=True)
+        archive = subprocess.run(["git", "-C", str(ROOT), "archive", baseline, "src"], check=True,
+                                 capture_output=True).stdout
+        subprocess.run(["tar", "-x", "-C", str(source)], input=archive, check=True)
+        kinds[f"as {baseline}"] = {**base_env, "NUMBA_CACHE_DIR": str(source / "numba"),
+                                   "PYTHONPATH": str(source / "src")}
+    stored = folder / "stability"  # webline.cache.stability_cache_dir(): beside NUMBA_CACHE_DIR
+    for name, env in kinds.items():
+        if name != "estimate read (no numba)":  # warm numba's cache (the estimate's right-hand side)
+            warm_up, _ = timed(argv, env)
+            print(f"webline check {name}: first run {warm_up:6.2f} s (compiles)   ({load()})")
+    seconds: dict[str, list[float]] = {name: [] for name in kinds}
+    for _ in range(times):
+        for name, env in kinds.items():
+            if name == "estimate computed (numba loaded)":
+                shutil.rmtree(stored, ignore_errors=True)
+            seconds[name].append(timed(argv, env)[0])
+    medians = {name: statistics.median(values) for name, values in seconds.items()}
+    read = medians["estimate read (no numba)"]
+    for name, values in seconds.items():
+        print(f"webline check, {name:<34} best {min(values):6.2f} s  median {medians[name]:6.2f} s"
+              f"  {medians[name] / read:5.2f} x read")
+    print(f"  ({load()})")
+    return read
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--demo", action="store_true", help="also time `make demo` on a fresh clone (minutes)")
+    parser.add_argument("--check", action="store_true", help="time --help and check only (no EWL runs)")
+    parser.add_argument("--baseline", metavar="COMMIT", help="also time check as COMMIT's code runs it (its src/ "
+                        "extracted with git archive, first on PYTHONPATH), interleaved with this tree's")
     options = parser.parse_args()
     figures: dict[str, float] = {}
     with tempfile.TemporaryDirectory(prefix="webline-cold-") as scratch:
@@ -138,24 +183,9 @@ def main() -> None:
         best, median = repeated([str(WEBLINE), "--help"], env)
         figures["webline --help"] = median
         print(f"webline --help                     best {best:6.2f} s  median {median:6.2f} s   ({load()})")
-        best, median = repeated([str(WEBLINE), "check", str(STARTUP)], env)
-        print(f"webline check startup.toml         best {best:6.2f} s  median {median:6.2f} s   ({load()})")
-
-        cold, cold_stats, spans = run_recorded(folder, folder / "cold", env)
-        figures["cold EWL run"] = cold
-        print(f"cold run (empty numba cache)       {cold:7.1f} s wall; compile time {cold_stats['compile time [s]']:.1f} s,"
-              f" engine {cold_stats['wall time [s]']:.2f} s   ({load()})")
-        warm, warm_stats, warm_spans = run_recorded(folder, folder / "warm", env)
-        print(f"warm run (the cache of the cold)   {warm:7.1f} s wall; load time {warm_stats['load time [s]']:.2f} s,"
-              f" compile time {warm_stats['compile time [s]']:.2f} s, engine {warm_stats['wall time [s]']:.2f} s"
-              f"   ({load()})")
-        print(f"cold / warm                        {cold / warm:7.1f}")
-        print("compile seconds per kernel (cold run; indented: compiled inside the one above)")
-        for name, seconds, depth in kernel_table(spans):
-            print(f"  {'  ' * depth}{name:<60} {seconds:7.2f} s")
-        if warm_spans:
-            print(f"warm run compiled {len(warm_spans)} function(s) again: "
-                  + ", ".join(sorted({s['kernel'] for s in warm_spans})))
+        figures["webline check"] = check_side_by_side(folder / "check", env, options.baseline)
+        if not options.check:
+            runs(folder, env, figures)
     if options.demo:
         if shutil.which("make") is None or shutil.which("git") is None:
             raise SystemExit("--demo needs make and git")
@@ -167,6 +197,25 @@ def main() -> None:
         if name in figures:
             value = figures[name]
             print(f"  {name:<26} {value:8.2f} s   goal {goal:6.0f} s   {value / goal:5.2f} x the goal")
+
+
+def runs(folder: Path, env: dict, figures: dict[str, float]) -> None:
+    """The cold EWL run into the empty numba cache, then the warm one."""
+    cold, cold_stats, spans = run_recorded(folder, folder / "cold", env)
+    figures["cold EWL run"] = cold
+    print(f"cold run (empty numba cache)       {cold:7.1f} s wall; compile time {cold_stats['compile time [s]']:.1f} s,"
+          f" engine {cold_stats['wall time [s]']:.2f} s   ({load()})")
+    warm, warm_stats, warm_spans = run_recorded(folder, folder / "warm", env)
+    print(f"warm run (the cache of the cold)   {warm:7.1f} s wall; load time {warm_stats['load time [s]']:.2f} s,"
+          f" compile time {warm_stats['compile time [s]']:.2f} s, engine {warm_stats['wall time [s]']:.2f} s"
+          f"   ({load()})")
+    print(f"cold / warm                        {cold / warm:7.1f}")
+    print("compile seconds per kernel (cold run; indented: compiled inside the one above)")
+    for name, seconds, depth in kernel_table(spans):
+        print(f"  {'  ' * depth}{name:<60} {seconds:7.2f} s")
+    if warm_spans:
+        print(f"warm run compiled {len(warm_spans)} function(s) again: "
+              + ", ".join(sorted({s['kernel'] for s in warm_spans})))
 
 
 if __name__ == "__main__":
