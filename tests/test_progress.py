@@ -98,3 +98,36 @@ def test_counting_runs_counts_every_run_inside():
     assert count.done == 2
     simulate(idler_section(), sc)  # outside: not counted
     assert count.done == 2
+
+
+def test_throttled_reports_pass_at_most_once_per_interval():
+    """The first report passes at once; later ones only when the interval has passed since
+    the last one passed (a fake clock: wall time is not what is tested)."""
+    passed, now = [], [0.0]
+    report = progress.throttled(lambda done, total: passed.append(done), interval=0.1, clock=lambda: now[0])
+    for clock, done in ((0.0, 0.0), (0.05, 1.0), (0.11, 2.0), (0.15, 3.0), (0.2, 4.0), (0.26, 5.0)):
+        now[0] = clock
+        report(done, 10.0)
+    assert passed == [0.0, 2.0, 5.0]
+
+
+def test_the_adaptive_run_reports_its_progress_along_the_run(monkeypatch):
+    """Like the fixed-step engine's polled display, the adaptive driver reports the
+    simulated time as it goes, not only at its start and end: with no throttle, once per
+    accepted step, rising from 0 to the end of the run."""
+    from conftest import idler_section, ideal_control
+    from webline import Scenario, SpeedProfile, simulate
+    from webline.solvers import Adaptive
+
+    monkeypatch.setattr(progress, "REPORT_INTERVAL", 0.0)
+    scenario = Scenario(profile=SpeedProfile([(0.0, 0.0), (0.5, 1.0)]), duration=1.0, control=ideal_control(),
+                        exit_tension=50.0, initial_tension=50.0, output_interval=0.05)
+    reports = []
+    result = simulate(idler_section(), scenario, Adaptive(rtol=1e-6, atol=1e-8),
+                      progress=lambda done, total: reports.append((done, total)))
+    times = [done for done, _ in reports]
+    assert {total for _, total in reports} == {1.0}
+    assert times[0] == 0.0 and times[-1] == float(result.time[-1]) == 1.0
+    inside = [t for t in times if 0.0 < t < 1.0]
+    assert len(inside) >= result.statistics.steps - 2  # every accepted step but the first (t_old = 0)
+    assert len(inside) > 10 and all(a <= b for a, b in zip(times, times[1:]))

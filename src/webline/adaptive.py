@@ -52,6 +52,7 @@ from __future__ import annotations
 import math
 import time as wallclock
 from dataclasses import dataclass, field
+from typing import Callable
 
 import numpy as np
 from scipy.integrate import DOP853, LSODA, RK23, RK45, BDF, Radau
@@ -170,7 +171,8 @@ def discontinuity_times(compiled: CompiledLine, duration: float) -> list[float]:
 
 def simulate_adaptive(line: Line, scenario: Scenario, *, rtol: float = 1e-8, atol: float | np.ndarray = 1e-9,
                       event_tolerance: float = 1e-9, method: str = "DOP853",
-                      max_step: float = math.inf) -> Result:
+                      max_step: float = math.inf,
+                      progress: Callable[[float, float], None] | None = None) -> Result:
     """Simulate ``scenario`` on ``line`` with an adaptive integrator that locates every
     mode switch (stick/slip, bearing stiction) to ``event_tolerance`` and restarts there.
 
@@ -192,6 +194,10 @@ def simulate_adaptive(line: Line, scenario: Scenario, *, rtol: float = 1e-8, ato
     max_step : float
         Largest step [s]. A switching function that crosses zero and back within one
         step is missed; a finite ``max_step`` bounds that risk.
+    progress : callable, optional
+        ``progress(simulated_time, duration)`` [s, s] along the run, after accepted steps,
+        at most every :data:`webline.progress.REPORT_INTERVAL` of wall time (as the
+        fixed-step engine's display is polled).
 
     Returns
     -------
@@ -265,6 +271,12 @@ def simulate_adaptive(line: Line, scenario: Scenario, *, rtol: float = 1e-8, ato
         stats.message = f"simulation stopped at t = {t:.6g} s at '{element}': {message}"
         raise SimulationError(stats.message, time=t, element=element, partial=partial)
 
+    # -- progress along the run (webline.progress.throttled) --
+    if progress is not None:
+        from .progress import throttled
+
+        progress = throttled(progress)
+    # --
     breaks = discontinuity_times(compiled, duration) + [duration]
     step_floor = STEP_FLOOR * duration
     short_steps = 0  # accepted steps in a row below step_floor
@@ -295,6 +307,8 @@ def simulate_adaptive(line: Line, scenario: Scenario, *, rtol: float = 1e-8, ato
                 stats.steps += 1
                 stats.min_step, stats.max_step = min(stats.min_step, h), max(stats.max_step, h)
                 h_last = h
+                if progress is not None:  # t_old: reached for good (an event in this step may end it sooner)
+                    progress(t_old, duration)
                 short_steps = short_steps + 1 if h < step_floor else 0
                 if short_steps >= STALL_STEPS:
                     fail(t_new, solver.y, f"time no longer advances: {STALL_STEPS} accepted {method} steps in a row "

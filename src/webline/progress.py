@@ -22,6 +22,7 @@ is removed when the work ends. Safe to call from the engine's helper thread
 
 from __future__ import annotations
 
+import math
 import threading
 import time
 from contextlib import contextmanager
@@ -239,6 +240,28 @@ class CountDisplay:
         return report
 
 
+#: Seconds between two reports of work that reports its own progress as it goes (the
+#: adaptive driver, after each accepted step): a display refreshes about this often, and a
+#: run of many short steps does not call it thousands of times a second.
+REPORT_INTERVAL = 0.1
+
+
+def throttled(report: Callable[[float, float], None], interval: float | None = None,
+              clock: Callable[[], float] = time.monotonic) -> Callable[[float, float], None]:
+    """``report(done, total)`` passed on at most once per ``interval`` seconds (default
+    :data:`REPORT_INTERVAL`): the first call at once, later ones when the interval has
+    passed since the last one passed on; the others are dropped (the next carries the
+    news). ``clock`` is for tests."""
+    last = [-math.inf]
+
+    def maybe(done: float, total: float) -> None:
+        now = clock()
+        if now - last[0] >= (REPORT_INTERVAL if interval is None else interval):
+            last[0] = now
+            report(done, total)
+    return maybe
+
+
 #: Displays told of every run made in this process (:func:`counting_runs`).
 _observers: list["CountDisplay"] = []
 
@@ -293,4 +316,5 @@ def stage(name: str) -> None:
                               "(a minute or two)")
 
 
-__all__ = ["DELAY", "CountDisplay", "RunDisplay", "counting_runs", "is_quiet", "run_finished", "set_quiet", "stage"]
+__all__ = ["DELAY", "REPORT_INTERVAL", "CountDisplay", "RunDisplay", "counting_runs", "is_quiet", "run_finished",
+           "set_quiet", "stage", "throttled"]

@@ -401,7 +401,7 @@ def _run_adaptive(line: Line, scenario: Scenario, solver: Adaptive, *, max_memor
         with CompileTimer() as compiling:
             result = adaptive.simulate_adaptive(line, scenario, rtol=solver.rtol, atol=solver.atol,
                                                 event_tolerance=solver.event_tolerance, method=solver.method,
-                                                max_step=solver.max_step)
+                                                max_step=solver.max_step, progress=progress)
     except SimulationError as error:
         if error.partial is not None:
             _adaptive_times(error.partial.statistics, preparation, compiling.seconds, solver)
