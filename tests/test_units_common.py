@@ -88,7 +88,7 @@ def test_every_quantity_of_the_shipped_examples_is_read_without_pint_as_pint_rea
     quantities = shipped_quantities()
     assert len(quantities) > 50  # the examples were found
     for text in quantities:
-        read = common_units.read(text)
+        read = common_units.quantity(text)
         assert read is not None, f"{text!r} is left to pint"
         assert _identical(read, _by_pint(text)), text
 
@@ -135,7 +135,7 @@ def test_generated_unit_strings_read_as_pint_reads_them():
     rng = random.Random(20261217)
     for _ in range(1500):
         text = f"{rng.choice(_NUMBERS)} {_random_units(rng)}"
-        read = common_units.read(text)
+        read = common_units.quantity(text)
         assert read is not None, text
         si, dimension = _by_pint(text)
         assert _identical(read, (si, dimension)), text
@@ -148,7 +148,7 @@ def test_what_the_reader_does_not_know_is_left_to_pint(text):
     """Commas, words pint rewrites, a missing space or number, unknown units, signed or
     fractional powers, numbers among the units: None, so to_si asks pint (which reads it
     or words the error as before)."""
-    assert common_units.read(text) is None
+    assert common_units.quantity(text) is None
 
 
 def test_errors_are_still_worded_by_pint_path():

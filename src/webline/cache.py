@@ -15,6 +15,12 @@ declarations (:mod:`webline.kinds`), of layout.py and of the kernel generator's 
 a change to any of them compiles afresh, and no cache is ever stale. The folder sits in
 ``NUMBA_CACHE_DIR`` (the user's, the tests', make's or :func:`numba_cache_dir`) as
 ``<numba's folder for the file>-layout-<hash>``; other packages' kernels are untouched.
+
+Beside that folder: pint's parsed definitions (:func:`pint_cache_dir`) and the stable-step
+estimates of :mod:`webline.stability` (:func:`stability_cache_dir`), one small JSON entry
+per key (:func:`read_entry`, :func:`write_entry`: atomic, the key inside the entry, the
+oldest beyond :data:`KEPT_ENTRIES` removed), so that ``webline check`` answers a line it
+has seen without loading numba.
 """
 
 from __future__ import annotations

@@ -10,8 +10,9 @@ Exactly, because it is the same arithmetic: :mod:`webline.units` takes each unit
 value from its own exact table (``EXACT_SI_FACTORS``, by pint's canonical name, a
 prefix's scale on top), multiplies the unit part out in :class:`fractions.Fraction`,
 rounds it to a float once and multiplies the number by it. Here each symbol is given
-its canonical name (``"in"`` -> ``inch``, ``"kg"`` -> kilo ``gram``) and its dimension;
-the product, the rounding and the multiplication are the same. ``tests/test_units_common.py``
+its canonical name (``"in"`` -> ``inch``, ``"kg"`` -> kilo ``gram``) and its dimension,
+and :mod:`webline.units` does the same product, rounding and multiplication with them
+(this module imports nothing of webline: units.py imports it). ``tests/test_units_common.py``
 checks every symbol against pint's own parse (name, prefix scale, dimension) and a few
 thousand generated strings against :func:`webline.units.to_si`'s pint path, bit for bit.
 
@@ -30,6 +31,52 @@ import math
 import re
 from fractions import Fraction
 from functools import lru_cache
+
+_PI = Fraction(math.pi)
+
+#: Exact SI value of one unit, keyed by pint's canonical unit name (webline.units.EXACT_SI_FACTORS,
+#: kept here beside its second reader). Prefixes (milli-, kilo-, giga-, ...) are applied exactly on top.
+EXACT_SI_FACTORS: dict[str, Fraction] = {
+    # length
+    "meter": Fraction(1),
+    "inch": Fraction("0.0254"),
+    "foot": Fraction("0.3048"),
+    "yard": Fraction("0.9144"),
+    "mile": Fraction("1609.344"),
+    "thou": Fraction("0.0000254"),
+    "micron": Fraction(1, 10**6),
+    # time
+    "second": Fraction(1),
+    "minute": Fraction(60),
+    "hour": Fraction(3600),
+    # mass
+    "gram": Fraction(1, 1000),
+    "pound": Fraction("0.45359237"),
+    # force, pressure, energy, power, electrical
+    "newton": Fraction(1),
+    "force_pound": Fraction("4.4482216152605"),
+    "force_kilogram": Fraction("9.80665"),
+    "pascal": Fraction(1),
+    "pound_force_per_square_inch": Fraction("4.4482216152605") / Fraction("0.0254") ** 2,
+    "bar": Fraction(10**5),
+    "poise": Fraction(1, 10),  # 1 P = 0.1 Pa s (CGS; "cP" with the prefix applied exactly)
+    "joule": Fraction(1),
+    "watt": Fraction(1),
+    "ampere": Fraction(1),
+    "volt": Fraction(1),
+    "ohm": Fraction(1),
+    # angle (pi is not rational: its float is used, exactly, before the one rounding)
+    "radian": Fraction(1),
+    "degree": _PI / 180,
+    "revolution": 2 * _PI,
+    "turn": 2 * _PI,
+    "revolutions_per_minute": 2 * _PI / 60,
+    "percent": Fraction(1, 100),
+    # shop-floor units defined by webline.units.registry
+    "fpm": Fraction("0.3048") / 60,
+    "pli": Fraction("4.4482216152605") / Fraction("0.0254"),
+}
+
 
 #: A dimension as powers of the base dimensions pint uses for these units.
 BASES = ("length", "mass", "time", "current")
@@ -180,10 +227,8 @@ def _symbol(text: str):
 
 
 @lru_cache(maxsize=None)
-def _unit(text: str) -> tuple[float, tuple[int, int, int, int]] | None:
-    """SI factor (rounded once) and dimension of a unit part, or None."""
-    from .units import EXACT_SI_FACTORS
-
+def _unit(text: str) -> tuple[tuple[tuple[tuple[str, str], int], ...], tuple[int, int, int, int]] | None:
+    """The unit part as ((prefix, base name), exponent) terms and its dimension, or None."""
     try:
         parser = _Product(_tokens(text), _symbol)
         units, dimension = parser.product()
@@ -191,15 +236,13 @@ def _unit(text: str) -> tuple[float, tuple[int, int, int, int]] | None:
             raise _GiveUp
     except _GiveUp:
         return None
-    factor = Fraction(1)
-    for (prefix, base), exponent in units.items():
-        factor *= (PREFIX_SCALES[prefix] * EXACT_SI_FACTORS[base]) ** exponent
-    return float(factor), dimension
+    return tuple(units.items()), dimension
 
 
-def read(text: str) -> tuple[float, tuple[int, int, int, int] | None] | None:
-    """``"1.5 in"`` -> (0.0381, length); a plain number ``"0.25"`` -> (0.25, None); None for
-    a string left to pint (see the module's docstring)."""
+def read(text: str):
+    """``"1.5 in"`` -> (1.5, ((("", "inch"), 1),), length powers); a plain number ``"0.25"``
+    -> (0.25, (), None); None for a string left to pint (see the module's docstring). The
+    SI factor of the terms is :mod:`webline.units`' to multiply out (its exact table)."""
     match = _NUMBER.fullmatch(text)
     if match is None:
         return None
@@ -209,11 +252,30 @@ def read(text: str) -> tuple[float, tuple[int, int, int, int] | None] | None:
     if not math.isfinite(number):
         return None
     if match.group(2) is None:
-        return number, None
+        return number, (), None
     unit = _unit(match.group(2))
     if unit is None:
         return None
-    return number * unit[0], unit[1]
+    return number, unit[0], unit[1]
+
+
+def quantity(text: str) -> tuple[float, tuple[int, int, int, int] | None] | None:
+    """SI value and dimension (powers of :data:`BASES`; None for a plain number) of a string
+    of the common units; None when pint must read it. The unit part's factor is multiplied
+    out exactly and rounded once, as webline.units does with pint's parse."""
+    read_ = read(text)
+    if read_ is None:
+        return None
+    number, terms, dimension = read_
+    return number * _factor(terms), dimension
+
+
+@lru_cache(maxsize=None)
+def _factor(terms: tuple) -> float:
+    factor = Fraction(1)
+    for (prefix, base), exponent in terms:
+        factor *= (PREFIX_SCALES[prefix] * EXACT_SI_FACTORS[base]) ** exponent
+    return float(factor)
 
 
 _DIMENSION_WORDS = {"length": _L, "mass": _M, "time": _T, "current": _I, "force": _FORCE}

@@ -248,10 +248,25 @@ REPORT_INTERVAL = 0.1
 
 def throttled(report: Callable[[float, float], None], interval: float | None = None,
               clock: Callable[[], float] = time.monotonic) -> Callable[[float, float], None]:
-    """``report(done, total)`` passed on at most once per ``interval`` seconds (default
-    :data:`REPORT_INTERVAL`): the first call at once, later ones when the interval has
-    passed since the last one passed on; the others are dropped (the next carries the
-    news). ``clock`` is for tests."""
+    """``report(done, total)`` passed on at most once per ``interval`` seconds: the first
+    call at once, later ones when the interval has passed since the last one passed on;
+    the others are dropped (the next carries the news).
+
+    Parameters
+    ----------
+    report : callable
+        ``report(done, total)``, a display's progress callback.
+    interval : float, optional
+        Seconds between two reports passed on; default :data:`REPORT_INTERVAL` (read at
+        each call).
+    clock : callable
+        Seconds now (monotonic); for tests.
+
+    Returns
+    -------
+    callable
+        ``maybe(done, total)``, which calls ``report`` or drops the call.
+    """
     last = [-math.inf]
 
     def maybe(done: float, total: float) -> None:

@@ -39,6 +39,7 @@ from fractions import Fraction
 from functools import lru_cache
 from typing import Any
 
+from .common_units import EXACT_SI_FACTORS  # the exact SI value of each unit (with their reader)
 from .errors import LineDefinitionError, WeblineError
 
 # Exact conversion constants (SI definitions of the units; NIST SP 811, appendix B).
@@ -49,52 +50,6 @@ LBF = 4.4482216152605  # N, exact: 0.45359237 kg * 9.80665 m/s^2
 FPM = 0.00508  # m/s, exact: 0.3048 m / 60 s
 PLI = LBF / INCH  # N/m, 175.12683524647636...
 DEG = math.pi / 180.0  # rad
-
-_PI = Fraction(math.pi)
-
-#: Exact SI value of one unit, keyed by pint's canonical unit name. Prefixes
-#: (milli-, kilo-, giga-, ...) are applied exactly on top.
-EXACT_SI_FACTORS: dict[str, Fraction] = {
-    # length
-    "meter": Fraction(1),
-    "inch": Fraction("0.0254"),
-    "foot": Fraction("0.3048"),
-    "yard": Fraction("0.9144"),
-    "mile": Fraction("1609.344"),
-    "thou": Fraction("0.0000254"),
-    "micron": Fraction(1, 10**6),
-    # time
-    "second": Fraction(1),
-    "minute": Fraction(60),
-    "hour": Fraction(3600),
-    # mass
-    "gram": Fraction(1, 1000),
-    "pound": Fraction("0.45359237"),
-    # force, pressure, energy, power, electrical
-    "newton": Fraction(1),
-    "force_pound": Fraction("4.4482216152605"),
-    "force_kilogram": Fraction("9.80665"),
-    "pascal": Fraction(1),
-    "pound_force_per_square_inch": Fraction("4.4482216152605") / Fraction("0.0254") ** 2,
-    "bar": Fraction(10**5),
-    "poise": Fraction(1, 10),  # 1 P = 0.1 Pa s (CGS; "cP" with the prefix applied exactly)
-    "joule": Fraction(1),
-    "watt": Fraction(1),
-    "ampere": Fraction(1),
-    "volt": Fraction(1),
-    "ohm": Fraction(1),
-    # angle (pi is not rational: its float is used, exactly, before the one rounding)
-    "radian": Fraction(1),
-    "degree": _PI / 180,
-    "revolution": 2 * _PI,
-    "turn": 2 * _PI,
-    "revolutions_per_minute": 2 * _PI / 60,
-    "percent": Fraction(1, 100),
-    # shop-floor units defined here
-    "fpm": Fraction("0.3048") / 60,
-    "pli": Fraction("4.4482216152605") / Fraction("0.0254"),
-}
-
 
 class UnitError(WeblineError, ValueError):
     """A quantity could not be read, or has the wrong dimension.
@@ -332,7 +287,7 @@ def _read_common(text: str, dimension: str, width: float | None) -> float | None
     field's dimension; None otherwise, and pint reads it (and words any error)."""
     from . import common_units
 
-    read = common_units.read(text)
+    read = common_units.quantity(text)
     if read is None:
         return None
     si, found = read
