@@ -9,7 +9,8 @@
    stable-step estimate computed (its disk cache emptied before the run: numba is
    imported and the estimate's compiled right-hand side loaded, as before that cache)
    and read from the entry the run before wrote (no numba). check has a numba cache of
-   its own, warmed by one run first, so that the cold run below compiles everything.
+   its own, warmed by one run first, so that the cold run below compiles everything
+   (``--repeat N``: N of each instead of five).
    ``--baseline COMMIT`` adds check as that commit's code runs it (e.g. before the
    stability cache and the common units: ``--baseline 53029e2``), interleaved too.
 2. ``webline run examples/ewl/startup.toml`` with a fresh, empty numba cache directory
@@ -171,6 +172,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--demo", action="store_true", help="also time `make demo` on a fresh clone (minutes)")
     parser.add_argument("--check", action="store_true", help="time --help and check only (no EWL runs)")
+    parser.add_argument("--repeat", type=int, default=5, help="runs of each check variant (default 5)")
     parser.add_argument("--baseline", metavar="COMMIT", help="also time check as COMMIT's code runs it (its src/ "
                         "extracted with git archive, first on PYTHONPATH), interleaved with this tree's")
     options = parser.parse_args()
@@ -183,7 +185,7 @@ def main() -> None:
         best, median = repeated([str(WEBLINE), "--help"], env)
         figures["webline --help"] = median
         print(f"webline --help                     best {best:6.2f} s  median {median:6.2f} s   ({load()})")
-        figures["webline check"] = check_side_by_side(folder / "check", env, options.baseline)
+        figures["webline check"] = check_side_by_side(folder / "check", env, options.baseline, options.repeat)
         if not options.check:
             runs(folder, env, figures)
     if options.demo:
