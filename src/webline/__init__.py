@@ -36,6 +36,7 @@ use_numba_cache()  # before numba's first import, which reads NUMBA_CACHE_DIR on
 _PUBLIC = {
     "ConstantCurrent": "control", "DancerTrim": "control", "IdealSpeed": "control", "ShaftTorque": "control",
     "SpeedLoop": "control", "TorqueControl": "control",
+    "TensionTrim": "control", "WinderTension": "control", "LoadCellIdler": "elements",
     "BandBrake": "elements", "Bearing": "elements", "Dancer": "elements", "DrivenRoller": "elements",
     "FrictionBrake": "elements", "Idler": "elements", "Motor": "elements", "Rewind": "elements",
     "Span": "elements", "Unwind": "elements", "Web": "elements",

@@ -160,6 +160,11 @@ DIMENSIONS: dict[str, Dimension] = {d.name: d for d in (
     Dimension("current per length", "A/m", "[current] / [length]", "'30 A/m'"),
     Dimension("speed per angle", "m/s/rad", "[length] / [time]", "'0.6 m/s/rad'"),
     Dimension("speed per angle time", "m/s^2/rad", "[length] / [time] ** 2", "'0.2 m/s^2/rad'"),
+    # tension control (issue 15): a tension loop's gains, trimming a speed or a current
+    Dimension("speed per tension", "m/s/N", "[length] / [time] / [force]", "'1e-4 m/s/N' or '0.02 fpm/lbf'"),
+    Dimension("speed per tension time", "m/s^2/N", "[length] / [time] ** 2 / [force]", "'5e-4 m/s^2/N'"),
+    Dimension("current per tension", "A/N", "[current] / [force]", "'0.05 A/N'"),
+    Dimension("current per tension time", "A/(N s)", "[current] / [force] / [time]", "'0.5 A/(N s)'"),
     # slip inputs: a disturbance's torque rate, a Stribeck speed, paper {2}'s b, the air film
     Dimension("torque rate", "N m/s", "[force] * [length] / [time]", "'0.02 N m/s' or '0.2 lbf in/s'"),
     # a band brake's weight rate (a weight that follows a ramp)

@@ -25,6 +25,7 @@ from typing import Any
 from pydantic import BaseModel, ValidationError
 
 from ..control import ConstantCurrent, DancerTrim, IdealSpeed, ShaftTorque, SpeedLoop, TorqueControl
+from ..control import TensionTrim, WinderTension
 from ..elements import Rewind, Unwind, Web
 from ..errors import LineDefinitionError
 from ..geometry import SENSES, Circle, GeometryError, Layout, solve_layout
@@ -44,6 +45,7 @@ _DATACLASSES = {kind.name: kind.element for kind in KINDS}
 _CONTROLLERS = {
     "speed_loop": SpeedLoop, "ideal": IdealSpeed, "dancer_trim": DancerTrim, "torque": TorqueControl,
     "shaft_torque": ShaftTorque, "current": ConstantCurrent,
+    "tension_trim": TensionTrim, "winder_tension": WinderTension,
 }
 _KIND_NAMES = {kind.name: kind.article for kind in KINDS}
 #: An explicit arm_length must agree with the positions to this [m] (a drawing's precision).

@@ -266,11 +266,51 @@ class CurrentTable(Table):
     current: Q("current")
 
 
+class TensionTrimTable(Table):
+    """``type = "tension_trim"`` (:class:`webline.TensionTrim`): draw control, a load-cell
+    tension PI trimming the roller's speed reference; ``setpoint`` ("100 N") or
+    ``setpoint_points`` ([[time, tension], ...], at most 8)."""
+
+    type: Literal["tension_trim"]
+    load_cell: StrictStr
+    kp_tension: Q("speed per tension")
+    ki_tension: Q("speed per tension time")
+    kp: Q("current per speed")
+    ki: Q("current per length")
+    setpoint: Q("tension") = None
+    setpoint_points: list[tuple[Q("time"), Q("tension")]] | None = None
+    speed_ratio: Q("dimensionless") = None
+    inertia_feedforward: StrictBool | None = None
+    anti_windup: StrictBool | None = None
+
+
+class WinderTensionTable(Table):
+    """``type = "winder_tension"`` (:class:`webline.WinderTension`): winder torque from the
+    diameter with taper and compensations (indirect); with ``load_cell``, ``kp``, ``ki`` a
+    PI trim from the cell (direct)."""
+
+    type: Literal["winder_tension"]
+    tension: Q("tension") = None
+    taper: Q("dimensionless") = None
+    taper_points: list[tuple[Q("length"), Q("tension")]] | None = None
+    taper_diameter_points: list[tuple[Q("length"), Q("tension")]] | None = None
+    inertia_compensation: StrictBool | None = None
+    friction_compensation: StrictBool | None = None
+    diameter: Literal["ideal", "computed"] | None = None
+    diameter_time_constant: Q("time") = None
+    diameter_hold_speed: Q("speed") = None
+    load_cell: StrictStr | None = None
+    kp: Q("current per tension") = None
+    ki: Q("current per tension time") = None
+    anti_windup: StrictBool | None = None
+
+
 #: Controller tables by ``type``.
 CONTROLLER_TABLES: dict[str, type[Table]] = {
     "speed_loop": SpeedLoopTable, "ideal": IdealSpeedTable,
     "dancer_trim": DancerTrimTable, "torque": TorqueTable,
     "shaft_torque": ShaftTorqueTable, "current": CurrentTable,
+    "tension_trim": TensionTrimTable, "winder_tension": WinderTensionTable,
 }
 
 
@@ -349,6 +389,6 @@ __all__ = [
     "DwivedulaPagillaTable",
     "DrivenTable", "ELEMENT_TABLES", "FILE_ONLY_FIELDS", "IdealSpeedTable", "IdlerTable",
     "LineFileTable", "MotorTable", "ProfileTable", "Q", "RewindTable", "RollerTable",
-    "ScenarioFileTable", "SpanTable", "SpeedLoopTable", "Table", "TorqueTable", "UnwindTable",
+    "ScenarioFileTable", "SpanTable", "SpeedLoopTable", "Table", "TensionTrimTable", "WinderTensionTable", "TorqueTable", "UnwindTable",
     "WebTable",
 ]

@@ -43,6 +43,10 @@ from .equations.roller import (
 from .equations.span import dancer_lengthening, span_strain, tension_rate, tension_rate_moving, upwind_flux
 from .profile import profile_speed_accel
 from .friction import running_friction, scheduled_loads
+# --- tension control (issue 15) ---
+from .layout import CTRL_TENSION_TRIM, CTRL_WINDER_TENSION, RI_CELL_FILTER
+from .tension_control import load_cell_filter, tension_control_current
+# --- end tension control ---
 from .slip import (
     dwivedula_pagilla_web_speed, flux_held_by_capstan, sliding_friction_force, solve_slip_fluxes,
     strains_beside,
@@ -278,6 +282,10 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
             elif control == CTRL_CURRENT:
                 # Open-loop current, saturated at the drive's limit: shaft torque K_m u / GR.
                 current = constant_current(rp[i, RP_HOLD_TENSION], rp[i, RP_CURRENT_LIMIT])
+            elif control == CTRL_TENSION_TRIM or control == CTRL_WINDER_TENSION:
+                # Tension control (issue 15): draw control or winder tension (kernel/tension_control.py).
+                current, reference = tension_control_current(i, control, kind, t, v_line, a_line, y, dy, ri, rp, si,
+                                                             radius, speed, omega, inv_inertia)
             torque += rp[i, RP_TORQUE_PER_AMP] * current
             if control == CTRL_SHAFT_TORQUE:
                 # Open-loop torque given at the shaft: no motor constant involved; the
@@ -310,6 +318,10 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
                 gamma, gamma_rate, t_in, t_out, ro[i, RO_SIN_GAMMA], ro[i, RO_COS_GAMMA], rp[i, RP_PIVOT_DAMPING],
                 rp[i, RP_SPRING], rp[i, RP_LOADING], rp[i, RP_ARM_IN], rp[i, RP_ARM_OUT], rp[i, RP_GRAVITY],
                 rp[i, RP_ARM_INERTIA])
+
+        # Tension control (issue 15): a load cell's first-order filter.
+        if ri[i, RI_CELL_FILTER] >= 0:
+            load_cell_filter(i, t_in, t_out, y, dy, ri, rp)
 
 
 @numba.njit(cache=True, error_model="numpy")

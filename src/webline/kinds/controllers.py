@@ -54,5 +54,49 @@ SHAFT_TORQUE = Controller(
     "constant torque at the roller shaft (RP_SHAFT_TORQUE), no motor constant used",
     rp=slots(("RP_SHAFT_TORQUE", "shaft-torque control: torque at the roller shaft [N m], + in the web direction"),))
 
+# --- tension control (issue 15; physics-notes 2 and 10) -------------------------------
+#: Most points of a set-point profile (time, tension) or a taper table (radius, tension)
+#: the kernel holds per roller (fixed columns: the kernel's arrays have one row per roller).
+TABLE_POINTS = 8
+
+_TABLE = slots(("RP_TABLE_N", "number of points of the roller's control table (0: none)")) + slots(
+    *((f"RP_TABLE_X{k}", f"control table point {k}: time [s] (set-point profile) or radius [m] (taper)")
+      for k in range(TABLE_POINTS))) + slots(
+    *((f"RP_TABLE_Y{k}", f"control table point {k}: tension [N]") for k in range(TABLE_POINTS)))
+
+TENSION_TRIM = Controller(
+    "tension_trim", "TensionTrim", 7, "CTRL_TENSION_TRIM",
+    "draw control: speed PI whose reference a load-cell tension PI trims",
+    ri=_SPEED_PI[:1] + slots(
+        ("RI_TENSION_INT", "state index of the tension-trim integrator, else -1"),
+        ("RI_TENSION_CELL", "roller index of the load cell a tension loop reads, else -1"),
+    ),
+    rp=_SPEED_PI[1:] + slots(
+        ("RP_TENSION_KP", "tension trim proportional gain [m/s per N] (draw) or [A/N] (winder)"),
+        ("RP_TENSION_KI", "tension trim integral gain [m/s per N s] (draw) or [A/(N s)] (winder)"),
+        ("RP_TENSION_SENSE", "+1: more speed / torque raises the measured tension, -1: lowers it"),
+        ("RP_ANTI_WINDUP", "1.0: the tension integrator holds while the drive is saturated"),
+    ) + _TABLE,
+    states=("speed loop integrator", "tension trim integrator"), motor_fields=("torque_constant",))
+
+WINDER_TENSION = Controller(
+    "winder_tension", "WinderTension", 8, "CTRL_WINDER_TENSION",
+    "winder torque from the diameter (indirect), with a load-cell PI trim (direct)",
+    ri=slots(
+        ("RI_TENSION_INT", "state index of the tension-trim integrator, else -1"),
+        ("RI_TENSION_CELL", "roller index of the load cell a tension loop reads, else -1"),
+        ("RI_DIAMETER", "state index of the drive's computed radius, else -1 (ideal: the true radius)"),
+    ),
+    rp=slots(
+        ("RP_TENSION_KP", ""), ("RP_TENSION_KI", ""), ("RP_TENSION_SENSE", ""), ("RP_ANTI_WINDUP", ""),
+        ("RP_TAPER_TENSION", "winder set tension at the core, T0 [N]"),
+        ("RP_TAPER", "hyperbolic taper k: T(R) = T0 (1 - k (1 - R_core / R))"),
+        ("RP_INERTIA_COMP", "1.0: add J(R) a / R to the winder torque"),
+        ("RP_FRICTION_COMP", "1.0: add the bearing's and motor's friction torque"),
+        ("RP_DIAMETER_INV_TAU", "1 / time constant of the computed radius' filter [1/s]"),
+        ("RP_DIAMETER_HOLD", "line speed below which the computed radius is held [m/s]"),
+    ) + _TABLE,
+    states=("tension trim integrator", "computed radius"), motor_fields=("torque_constant",))
+
 #: In the order of their codes.
-ALL = (NONE, SPEED_LOOP, IDEAL, DANCER_TRIM, TORQUE, CURRENT, SHAFT_TORQUE)
+ALL = (NONE, SPEED_LOOP, IDEAL, DANCER_TRIM, TORQUE, CURRENT, SHAFT_TORQUE, TENSION_TRIM, WINDER_TENSION)

@@ -43,5 +43,5 @@ DRIVEN = Kind(
     name="driven", element=DrivenRoller, code=3, kernel="KIND_DRIVEN", article="a driven roller",
     parts=roller_parts(motor=True),
     states=("angular speed",),
-    controllers=("speed_loop", "ideal", "shaft_torque", "current"),
+    controllers=("speed_loop", "ideal", "shaft_torque", "current", "tension_trim"),
 )

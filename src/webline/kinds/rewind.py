@@ -28,5 +28,5 @@ REWIND = Kind(
     name="rewind", element=Rewind, code=4, kernel="KIND_REWIND", article="a rewind roll",
     parts=roller_parts(wound=True, motor=True),
     states=("angular speed", "radius"),
-    controllers=("torque", "speed_loop", "shaft_torque", "current"),
+    controllers=("torque", "speed_loop", "shaft_torque", "current", "tension_trim", "winder_tension"),
 )

@@ -40,5 +40,5 @@ UNWIND = Kind(
     name="unwind", element=Unwind, code=0, kernel="KIND_UNWIND", article="an unwind roll",
     parts=roller_parts(wound=True, motor=True),
     states=("angular speed", "radius"),
-    controllers=("dancer_trim", "torque", "speed_loop", "shaft_torque", "current"),
+    controllers=("dancer_trim", "torque", "speed_loop", "shaft_torque", "current", "tension_trim", "winder_tension"),
 )

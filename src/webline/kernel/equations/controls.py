@@ -43,3 +43,76 @@ def held_tension_current(sense, hold_tension, radius, inverse_torque_per_amp, li
 def constant_current(current, limit):
     """Open-loop current, saturated at the drive's limit."""
     return min(max(current, -limit), limit)
+
+
+# --- tension control (issue 15; physics-notes 2 and 10) -----------------------------------
+
+@numba.njit(cache=True, error_model="numpy")
+def cell_force(t_in, t_out, cos_in, sin_in, cos_out, sin_out, axis_x, axis_y):
+    """The load cell's force ``(t_out d_out - t_in d_in) . n`` [N]: the web's resultant on
+    the roller along the cell's axis (physics-notes 10; kinds/load_cell.py)."""
+    return (t_out * (cos_out * axis_x + sin_out * axis_y) - t_in * (cos_in * axis_x + sin_in * axis_y))
+
+
+@numba.njit(cache=True, error_model="numpy")
+def cell_filter_rate(force, filtered, inverse_time_constant):
+    """First-order filter of the cell amplifier: dF_f/dt = (F - F_f) / tau."""
+    return (force - filtered) * inverse_time_constant
+
+
+@numba.njit(cache=True, error_model="numpy")
+def table_tension(x, xs, ys, n):
+    """Piecewise-linear (x, tension) table of n points: the first value before the first
+    x, the last after the last; two points at one x make a step (control.table_value)."""
+    if x < xs[0]:
+        return ys[0]
+    for k in range(n - 1):
+        if x < xs[k + 1]:
+            return ys[k] + (ys[k + 1] - ys[k]) * (x - xs[k]) / (xs[k + 1] - xs[k])
+    return ys[n - 1]
+
+
+@numba.njit(cache=True, error_model="numpy")
+def taper_tension(tension0, taper, core_radius, radius):
+    """Hyperbolic taper T(R) = T0 (1 - k (1 - R_core / R)) (physics-notes 10)."""
+    return tension0 * (1.0 - taper * (1.0 - core_radius / radius))
+
+
+@numba.njit(cache=True, error_model="numpy")
+def winder_torque(sense, tension, radius, inertia, line_acceleration, viscous, coulomb, omega,
+                  inertia_comp, friction_comp):
+    """Indirect winder torque at the shaft, ``s T R + J(R) a / R + B omega + M_c sgn(omega)``
+    (physics-notes 10; each compensation switchable): the torque that holds the web at T
+    while the roll (of inertia J(R), physics-notes 2) follows the line's acceleration a."""
+    torque = sense * tension * radius
+    if inertia_comp != 0.0:
+        torque += inertia * line_acceleration / radius
+    if friction_comp != 0.0:
+        torque += viscous * omega
+        if omega > 0.0:
+            torque += coulomb
+        elif omega < 0.0:
+            torque -= coulomb
+    return torque
+
+
+@numba.njit(cache=True, error_model="numpy")
+def trim_integrates(current, limit, error, anti_windup):
+    """Conditional integration of an outer (tension) loop: hold while the drive sits at its
+    current limit and the error (signed so that + raises the current) pushes it further."""
+    if anti_windup == 0.0:
+        return True
+    if current >= limit and error > 0.0:
+        return False
+    if current <= -limit and error < 0.0:
+        return False
+    return True
+
+
+@numba.njit(cache=True, error_model="numpy")
+def computed_radius_rate(radius_estimate, line_speed, omega, inverse_time_constant, hold_speed):
+    """Diameter calculator of a drive: R_c follows v_line / omega through a first-order
+    filter; held (rate 0) while |v_line| < hold_speed, where omega is too small to divide by."""
+    if abs(line_speed) < hold_speed or omega == 0.0:
+        return 0.0
+    return (line_speed / omega - radius_estimate) * inverse_time_constant
