@@ -229,9 +229,10 @@ def test_a_tension_control_must_name_a_load_cell():
 # --- winder: the indirect torque at a known state ------------------------------------------
 
 def test_indirect_winder_torque_is_the_closed_form():
-    """M = T(R) R + J(R) a / R + B omega + M_c (omega > 0) at a chosen state: T(R) the
-    hyperbolic taper, J(R) = J_core + J_m / GR^2 + (pi/2) rho w (R^4 - R_core^4)
-    (physics-notes 2 and 10), a the profile's acceleration there."""
+    """M = T(R) R + J(R) domega_ref/dt + B omega + M_c (v_line > 0) at a chosen state: T(R)
+    the hyperbolic taper, J(R) = J_core + J_m / GR^2 + (pi/2) rho w (R^4 - R_core^4)
+    (physics-notes 2 and 10), domega_ref/dt = a / R - h v^2 / (2 pi R^3) the angular
+    acceleration of omega_ref = v / R on the growing roll, a the profile's acceleration."""
     core, radius, taper, tension0 = 0.04, 0.11, 0.4, 80.0
     viscous, coulomb, motor_inertia, gear = 2e-3, 0.05, 1e-3, 2.0
     rewind = Rewind(name="rewind", radius=0.05, core_radius=core, core_inertia=0.02, wrap=1.0,
@@ -254,11 +255,15 @@ def test_indirect_winder_torque_is_the_closed_form():
     ro = args[-2]
     inertia = 0.02 + motor_inertia / gear**2 + 0.5 * math.pi * WEB.density * WEB.width * (radius**4 - core**4)
     set_tension = tension0 * (1.0 - taper * (1.0 - core / radius))
-    expected = set_tension * radius + inertia * accel / radius + viscous * omega + coulomb
+    # the roll's angular acceleration at omega_ref = v/R: a / R minus its growth at constant
+    # surface speed, v dR/dt / R^2 with dR/dt = h v / (2 pi R) (physics-notes 2)
+    speed = accel * t
+    alpha = accel / radius - WEB.thickness * speed**2 / (2.0 * math.pi * radius**3)
+    expected = set_tension * radius + inertia * alpha + viscous * omega + coulomb
     motor_torque = ro[1, K.RO_CURRENT] * 0.7 / gear
     assert motor_torque == pytest.approx(expected, rel=1e-12)
     # each compensation switches off
-    for field, removed in (("inertia_compensation", inertia * accel / radius),
+    for field, removed in (("inertia_compensation", inertia * alpha),
                            ("friction_compensation", viscous * omega + coulomb)):
         control = WinderTension(tension=tension0, taper=taper, **{field: False})
         compiled = compile_line(line, Scenario(profile=scenario.profile, duration=1.0, initial_tension=60.0,
@@ -266,3 +271,60 @@ def test_indirect_winder_torque_is_the_closed_form():
         args = rhs_arguments(compiled, y, t)
         line_rhs(*args)
         assert args[-2][1, K.RO_CURRENT] * 0.7 / gear == pytest.approx(expected - removed, rel=1e-12)
+
+
+# --- files ------------------------------------------------------------------------------
+
+def _files(tmp_path, control: str, cell: str = 'kind = "load_cell"\ntime_constant = "20 ms"'):
+    from file_cases import LINE, SCENARIO, edit, write_case
+
+    line = edit(LINE, 'kind = "idler"', cell)
+    scenario = edit(SCENARIO, '[control."pull 3"]\ntype = "ideal"\nspeed_ratio = 1.001\n', control)
+    return write_case(tmp_path, line, scenario)
+
+
+TRIM_TABLE = '''[control."pull 3"]
+type = "tension_trim"
+load_cell = "idler 2"
+kp_tension = "2.7e-4 m/s/N"
+ki_tension = "1.35e-3 m/s^2/N"
+kp = "40 A/(m/s)"
+ki = "400 A/m"
+setpoint_points = [["0 s", "20 lbf"], ["0.5 s", "20 lbf"], ["0.5 s", "22 lbf"]]
+'''
+
+
+def test_a_scenario_file_gives_a_tension_trim_and_a_filtered_cell(tmp_path):
+    from webline.files import read_scenario
+
+    line_path, scenario_path = _files(tmp_path, TRIM_TABLE)
+    text = line_path.read_text().replace('name = "pull 3"\n', 'name = "pull 3"\nmotor = { torque_constant = "0.5 N m/A" }\n')
+    line_path.write_text(text)
+    loaded = read_scenario(scenario_path)
+    line, scenario = loaded.line.line, loaded.scenario
+    compile_line(line, scenario)
+    cell = line.element("idler 2")
+    assert isinstance(cell, LoadCellIdler) and cell.time_constant == pytest.approx(0.02)
+    trim = scenario.control["pull 3"]
+    assert isinstance(trim, TensionTrim) and trim.load_cell == "idler 2"
+    assert trim.setpoint_at(0.49) == pytest.approx(20 * 4.4482216152605)
+    assert trim.setpoint_at(0.5) == pytest.approx(22 * 4.4482216152605)
+    assert trim.ki_tension == pytest.approx(1.35e-3)
+
+
+@pytest.mark.parametrize("edit_from, edit_to, expected", [
+    ('kp_tension = "2.7e-4 m/s/N"', 'kp_tension = "2.7e-4 m/s"', "kp_tension"),
+    ('setpoint_points = [["0 s", "20 lbf"], ["0.5 s", "20 lbf"], ["0.5 s", "22 lbf"]]', "", "setpoint"),
+    ('load_cell = "idler 2"', 'load_cell = "pull 1"', "load_cell"),
+])
+def test_bad_tension_control_tables_name_the_field(tmp_path, edit_from, edit_to, expected):
+    from webline.files import FileFormatError, read_scenario
+
+    line_path, scenario_path = _files(tmp_path, TRIM_TABLE.replace(edit_from, edit_to))
+    text = line_path.read_text().replace('name = "pull 3"\n', 'name = "pull 3"\nmotor = { torque_constant = "0.5 N m/A" }\n')
+    line_path.write_text(text)
+    with pytest.raises(FileFormatError) as info:
+        loaded = read_scenario(scenario_path)
+        compile_line(loaded.line.line, loaded.scenario)
+    message = str(info.value)
+    assert 'control."pull 3"' in message and expected in message and "run.toml" in message

@@ -277,11 +277,14 @@ class WinderTension:
 
     Indirect (no ``load_cell``): the motor torque at the shaft is
 
-        M = s T(R) R + J(R) a / R + B omega + M_c sgn(omega)
+        M = s T(R) R + J(R) (a / R - s h v_line^2 / (2 pi R^3)) + B omega + M_c sgn(v_line)
 
     with ``s`` = +1 at a rewind (pulling), -1 at an unwind (braking), ``a`` the line
-    acceleration of the profile, ``J(R)`` the roll's inertia at radius R (physics-notes 2)
-    and ``B``, ``M_c`` the bearing's (and motor's) viscous and Coulomb friction. Each
+    acceleration of the profile, ``J(R)`` the roll's inertia at radius R (physics-notes 2),
+    ``J(R) a / R`` physics-notes 10's inertia compensation and the ``h`` term the slowing
+    (speeding) of a growing (shrinking) roll at constant surface speed, ``d(v/R)/dt``
+    and ``B``, ``M_c`` the bearing's (and motor's) viscous and Coulomb friction, the
+    Coulomb part signed by the line-speed reference (no chatter at standstill). Each
     compensation can be switched off. Direct (``load_cell`` given): the same plus a PI on
     ``s (T(R) - T_cell)`` in motor current, clipped at the current limit with conditional
     integration (anti-windup).
@@ -290,7 +293,8 @@ class WinderTension:
     (radius, tension) table interpolated linearly (held beyond its ends). The radius the
     drive uses is the true one (``diameter = "ideal"``) or computed as drives do
     (``"computed"``): ``R_c = v_line / omega`` through a first-order filter, held while
-    the line runs slower than ``diameter_hold_speed``, starting at the roll's radius.
+    the line (or the roll's surface, ``omega R_c``) runs slower than ``diameter_hold_speed``,
+    starting at the roll's radius.
 
     Parameters
     ----------

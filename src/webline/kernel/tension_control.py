@@ -20,7 +20,7 @@ from .layout import (
     RP_ANTI_WINDUP, RP_CELL_AXIS_X, RP_CELL_AXIS_Y, RP_CELL_INV_CALIBRATION, RP_CELL_INV_TAU,
     RP_CORE_RADIUS, RP_COS_IN, RP_COS_OUT, RP_COULOMB, RP_CURRENT_LIMIT, RP_DIAMETER_HOLD, RP_DIAMETER_INV_TAU,
     RP_FEEDFORWARD, RP_FRICTION_COMP, RP_INERTIA, RP_INERTIA_COMP, RP_INV_INERTIA, RP_INV_TORQUE_PER_AMP, RP_KI,
-    RP_KP, RP_SIN_IN, RP_SIN_OUT, RP_SPEED_RATIO, RP_TABLE_N, RP_TABLE_X0, RP_TABLE_Y0, RP_TAPER,
+    RP_KP, RP_RADIUS_RATE, RP_SIN_IN, RP_SIN_OUT, RP_SPEED_RATIO, RP_TABLE_N, RP_TABLE_X0, RP_TABLE_Y0, RP_TAPER,
     RP_TAPER_TENSION, RP_TENSION_KI, RP_TENSION_KP, RP_TENSION_SENSE, RP_VISCOUS, RP_WOUND_COEF,
     SI_TENSION,
 )
@@ -104,7 +104,8 @@ def tension_control_current(i, control, kind, t, v_line, a_line, y, dy, ri, rp, 
         tension = taper_tension(rp[i, RP_TAPER_TENSION], rp[i, RP_TAPER], rp[i, RP_CORE_RADIUS], drive_radius)
     sense = -1.0 if kind == KIND_UNWIND else 1.0
     torque = winder_torque(sense, tension, drive_radius, 1.0 / drive_inv_inertia, a_line, rp[i, RP_VISCOUS],
-                           rp[i, RP_COULOMB], omega, rp[i, RP_INERTIA_COMP], rp[i, RP_FRICTION_COMP])
+                           rp[i, RP_COULOMB], omega, v_line, rp[i, RP_RADIUS_RATE], rp[i, RP_INERTIA_COMP],
+                           rp[i, RP_FRICTION_COMP])
     feedforward = torque * rp[i, RP_INV_TORQUE_PER_AMP]
     if cell < 0:
         return min(max(feedforward, -limit), limit), 0.0

@@ -79,19 +79,26 @@ def taper_tension(tension0, taper, core_radius, radius):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def winder_torque(sense, tension, radius, inertia, line_acceleration, viscous, coulomb, omega,
-                  inertia_comp, friction_comp):
-    """Indirect winder torque at the shaft, ``s T R + J(R) a / R + B omega + M_c sgn(omega)``
-    (physics-notes 10; each compensation switchable): the torque that holds the web at T
-    while the roll (of inertia J(R), physics-notes 2) follows the line's acceleration a."""
+def winder_torque(sense, tension, radius, inertia, line_acceleration, viscous, coulomb, omega, line_speed,
+                  radius_rate_coef, inertia_comp, friction_comp):
+    """Indirect winder torque at the shaft, ``s T R + J(R) domega_ref/dt + B omega +
+    M_c sgn(v_line)`` (physics-notes 10; each compensation switchable): the torque that
+    holds the web at T while the roll (of inertia J(R), physics-notes 2) turns at
+    ``omega_ref = v_line / R``. Its rate is ``a / R`` (physics-notes 10's ``J(R) a / R``)
+    minus the slowing of a growing roll at constant surface speed, ``v_line dR/dt / R^2``
+    with ``dR/dt = s h v_line / (2 pi R)`` (physics-notes 2; ``radius_rate_coef`` = h / 2 pi):
+    on a thick web's core that second part is a sizeable share of the tension. The Coulomb
+    part takes its sign from the line-speed reference, as drives do: a sign of the measured
+    speed would switch at every zero crossing (chatter at standstill)."""
     torque = sense * tension * radius
     if inertia_comp != 0.0:
-        torque += inertia * line_acceleration / radius
+        growth = sense * radius_rate_coef * line_speed * line_speed / (radius * radius * radius)
+        torque += inertia * (line_acceleration / radius - growth)
     if friction_comp != 0.0:
         torque += viscous * omega
-        if omega > 0.0:
+        if line_speed > 0.0:
             torque += coulomb
-        elif omega < 0.0:
+        elif line_speed < 0.0:
             torque -= coulomb
     return torque
 
@@ -112,7 +119,8 @@ def trim_integrates(current, limit, error, anti_windup):
 @numba.njit(cache=True, error_model="numpy")
 def computed_radius_rate(radius_estimate, line_speed, omega, inverse_time_constant, hold_speed):
     """Diameter calculator of a drive: R_c follows v_line / omega through a first-order
-    filter; held (rate 0) while |v_line| < hold_speed, where omega is too small to divide by."""
-    if abs(line_speed) < hold_speed or omega == 0.0:
+    filter; held (rate 0) while the line or the roll's surface (omega R_c) runs slower than
+    hold_speed, where omega is too small to divide by (a stopped roll, a start)."""
+    if abs(line_speed) < hold_speed or abs(omega * radius_estimate) < hold_speed or omega == 0.0:
         return 0.0
     return (line_speed / omega - radius_estimate) * inverse_time_constant
