@@ -299,6 +299,18 @@ OLD_COLUMNS = {
              FILM FLUX FRICTION_FORCE LOAD_X LOAD_Y MARGIN MU_EFF NORMAL_FORCE RADIUS SIN_GAMMA SLIP_MODE
              SLIP_VELOCITY SPEED SPEED_REF STUCK TORQUE TRI_C TRI_D WEB_SPEED WEB_SPEED_OUT""",
 }
+#: Added since through the declarations (issue 15, tension control: kinds/load_cell.py and
+#: kinds/controllers.py); the checks below compare against the old copies plus these.
+NEW_COLUMNS = {
+    "RI": "CELL_FILTER DIAMETER TENSION_CELL TENSION_INT",
+    "RP": "ANTI_WINDUP CELL_AXIS_X CELL_AXIS_Y CELL_INV_CALIBRATION CELL_INV_TAU DIAMETER_HOLD DIAMETER_INV_TAU "
+          "FRICTION_COMP INERTIA_COMP TABLE_N TAPER TAPER_TENSION TENSION_KI TENSION_KP TENSION_SENSE "
+          + " ".join(f"TABLE_X{k} TABLE_Y{k}" for k in range(8)),
+    "RO": "",
+}
+NEW_CODES = {"CTRL_TENSION_TRIM": 7, "CTRL_WINDER_TENSION": 8}
+NEW_ALLOWED = {"unwind": ["TensionTrim", "WinderTension"], "rewind": ["TensionTrim", "WinderTension"],
+               "driven": ["TensionTrim"]}
 #: The kinds that existed then (the load-cell idler was added through the new path).
 OLD_KINDS = ("unwind", "idler", "dancer", "driven", "rewind", "span")
 
@@ -402,7 +414,7 @@ def test_allowed_controllers_equal_the_hand_written_ones():
 
     for name, kind in kinds.ROLLER_KINDS.items():
         allowed = [kinds.CONTROLLERS[c].class_name for c in kind.controllers]
-        assert allowed == OLD_ALLOWED.get(name, []), name
+        assert allowed == OLD_ALLOWED.get(name, []) + NEW_ALLOWED.get(name, []), name
         for class_name in allowed:
             assert hasattr(control, class_name)
     for class_name, needed in OLD_MOTOR_FIELDS_NEEDED.items():
@@ -438,14 +450,14 @@ def test_the_derived_layout_has_the_hand_written_columns_and_codes():
 
     numbers = kinds.columns()
     for array, names in OLD_COLUMNS.items():
-        expected = {f"{array}_{n}" for n in names.split()}
+        expected = {f"{array}_{n}" for n in (names + " " + NEW_COLUMNS[array]).split()}
         got = {n for n in numbers if n.startswith(f"{array}_")}
         assert got == expected, array
         assert sorted(numbers[n] for n in got) == list(range(len(expected)))
         assert numbers[f"N_{array}"] == getattr(K, f"N_{array}") == len(expected)
         for name in expected:
             assert getattr(K, name) == numbers[name] and type(getattr(K, name)) is int
-    assert kinds.codes() == OLD_CODES
+    assert kinds.codes() == {**OLD_CODES, **NEW_CODES}
     assert {name: getattr(K, name) for name in OLD_CODES} == OLD_CODES
 
 

@@ -17,11 +17,11 @@ import numpy as np
 from .air import FOIL_BEARING_CONSTANT, combined_roughness
 from .control import ConstantCurrent, DancerTrim, IdealSpeed, ShaftTorque, SpeedLoop, TorqueControl
 from .control import TensionTrim, WinderTension
+from .compile_tension import compile_load_cell, compile_tension_control
 from .elements import STANDARD_GRAVITY, Dancer, DrivenRoller, Rewind, Unwind, WoundRoll
 from .errors import LineDefinitionError
 from .kernel import layout as K
 from .kinds import CONTROLLERS, ROLLER_KINDS, SLIP_MODELS, LoadCellIdler, controller_of, kind_of
-from .kinds.load_cell import calibration_of
 from .line import Line
 from .scenario import Scenario
 
@@ -246,92 +246,6 @@ def _compile_contact(i, roller, n_r, line, scenario, slip_codes, ri, rp, new_sta
             ri[i, K.RI_VARIABLE_COF] = 1
 
 
-# --- tension control (issue 15; physics-notes 2 and 10) ------------------------------------
-
-def _compile_load_cell(i, cell, n_r, ri, rp, new_state, tension0) -> None:
-    """A load cell's axis, calibration and (when it filters) its filter state, started at
-    the force of the initial tension (kinds/load_cell.py)."""
-    bx, by = rp[i, K.RP_BISECTOR_X], rp[i, K.RP_BISECTOR_Y]
-    if cell.cell_angle is None:
-        nx, ny = bx, by
-    else:
-        nx, ny = math.cos(cell.cell_angle), math.sin(cell.cell_angle)
-    rp[i, K.RP_CELL_AXIS_X], rp[i, K.RP_CELL_AXIS_Y] = nx, ny
-    calibration = calibration_of(cell, nx * bx + ny * by if cell.cell_angle is not None else 1.0)
-    if not (math.isfinite(calibration) and abs(calibration) > 1e-12):
-        raise LineDefinitionError(cell.name, "calibration", "must be given: the cell's axis is perpendicular to "
-                                  "the wrap bisector, so the geometry term is 0", calibration)
-    rp[i, K.RP_CELL_INV_CALIBRATION] = 1.0 / calibration
-    if cell.time_constant is not None:
-        if not 0 < i < n_r - 1:
-            raise LineDefinitionError(cell.name, "time_constant", "a filtered load cell needs spans on both sides "
-                                      "(not the first or last roller)", cell.time_constant)
-        rp[i, K.RP_CELL_INV_TAU] = 1.0 / cell.time_constant
-        force = tension0 * ((rp[i, K.RP_COS_OUT] - rp[i, K.RP_COS_IN]) * nx + (rp[i, K.RP_SIN_OUT] - rp[i, K.RP_SIN_IN]) * ny)
-        ri[i, K.RI_CELL_FILTER] = new_state(cell.name, "load cell filter", force)
-
-
-def _table_columns(i, rp, points) -> None:
-    rp[i, K.RP_TABLE_N] = len(points)
-    for k, (x, value) in enumerate(points):
-        rp[i, K.RP_TABLE_X0 + k] = x
-        rp[i, K.RP_TABLE_Y0 + k] = value
-
-
-def _tension_cell(roller, controller, line) -> int:
-    """The roller index of the load cell a tension control reads (checked)."""
-    cell = line.element(controller.load_cell)  # unknown names raise with suggestions
-    rollers = line.rollers
-    if not isinstance(cell, LoadCellIdler):
-        raise LineDefinitionError(roller.name, "control.load_cell", f"must name a load-cell idler (kind "
-                                  f"\"load_cell\"), not {kind_of(cell).article}", controller.load_cell)
-    j = rollers.index(cell)
-    if not 0 < j < len(rollers) - 1:
-        raise LineDefinitionError(roller.name, "control.load_cell", "must name a load cell with spans on both "
-                                  "sides (not the first or last roller)", controller.load_cell)
-    return j
-
-
-def _compile_tension_control(i, roller, controller, line, ri, rp, new_state, holding_torque) -> None:
-    """Columns and states of a draw control (TensionTrim) or a winder tension control
-    (WinderTension); their equations are in kernel/tension_control.py."""
-    rp[i, K.RP_ANTI_WINDUP] = float(controller.anti_windup)
-    if isinstance(controller, TensionTrim):
-        j = _tension_cell(roller, controller, line)
-        ri[i, K.RI_CONTROL] = K.CTRL_TENSION_TRIM
-        ri[i, K.RI_TENSION_CELL] = j
-        rp[i, K.RP_KP], rp[i, K.RP_KI] = controller.kp, controller.ki
-        rp[i, K.RP_FEEDFORWARD] = float(controller.inertia_feedforward)
-        rp[i, K.RP_SPEED_RATIO] = controller.speed_ratio
-        rp[i, K.RP_TENSION_KP], rp[i, K.RP_TENSION_KI] = controller.kp_tension, controller.ki_tension
-        # pulling faster raises the tension downstream of the cell's zone when the roller is after it
-        rp[i, K.RP_TENSION_SENSE] = 1.0 if i > j else -1.0
-        _table_columns(i, rp, controller.points)
-        ri[i, K.RI_SPEED_INT] = new_state(roller.name, "speed loop integrator",
-                                          holding_torque / rp[i, K.RP_TORQUE_PER_AMP])
-        ri[i, K.RI_TENSION_INT] = new_state(roller.name, "tension trim integrator", 0.0)
-        return
-    ri[i, K.RI_CONTROL] = K.CTRL_WINDER_TENSION
-    if isinstance(roller, Unwind) and (controller.taper != 0.0 or controller.table is not None):
-        raise LineDefinitionError(roller.name, "control.taper", "taper tension applies at a rewind; an unwind "
-                                  "holds a constant tension (give tension only)", controller.taper)
-    rp[i, K.RP_TAPER_TENSION] = controller.tension if controller.tension is not None else 0.0
-    rp[i, K.RP_TAPER] = controller.taper
-    if controller.table is not None:
-        _table_columns(i, rp, controller.table)
-    rp[i, K.RP_INERTIA_COMP] = float(controller.inertia_compensation)
-    rp[i, K.RP_FRICTION_COMP] = float(controller.friction_compensation)
-    rp[i, K.RP_TENSION_SENSE] = -1.0 if isinstance(roller, Unwind) else 1.0
-    if controller.diameter == "computed":
-        rp[i, K.RP_DIAMETER_INV_TAU] = 1.0 / controller.diameter_time_constant
-        rp[i, K.RP_DIAMETER_HOLD] = controller.diameter_hold_speed
-        ri[i, K.RI_DIAMETER] = new_state(roller.name, "computed radius", roller.radius)
-    if controller.direct:
-        ri[i, K.RI_TENSION_CELL] = _tension_cell(roller, controller, line)
-        rp[i, K.RP_TENSION_KP], rp[i, K.RP_TENSION_KI] = controller.kp, controller.ki
-        ri[i, K.RI_TENSION_INT] = new_state(roller.name, "tension trim integrator", 0.0)
-
-
 def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
     """Build the kernel's arrays and the initial state (line at rest or at v_line(0))."""
     for name in scenario.control:
@@ -437,13 +351,13 @@ def compile_line(line: Line, scenario: Scenario) -> CompiledLine:
             ri[i, K.RI_CONTROL] = K.CTRL_CURRENT
             rp[i, K.RP_HOLD_TENSION] = controller.current
         elif isinstance(controller, (TensionTrim, WinderTension)):
-            _compile_tension_control(i, roller, controller, line, ri, rp, new_state, holding_torque)
+            compile_tension_control(i, roller, controller, line, ri, rp, new_state, holding_torque)
         else:
             ri[i, K.RI_CONTROL] = K.CTRL_NONE
 
         _compile_contact(i, roller, n_r, line, scenario, slip_codes, ri, rp, new_state)
         if isinstance(roller, LoadCellIdler):
-            _compile_load_cell(i, roller, n_r, ri, rp, new_state, tension0)
+            compile_load_cell(i, roller, n_r, ri, rp, new_state, tension0)
         if ri[i, K.RI_WEB_SPEED] >= 0:
             y0[ri[i, K.RI_WEB_SPEED]] = ratio * v_line0
         ri[i, K.RI_BAND_BRAKE] = 0
