@@ -328,3 +328,22 @@ def test_bad_tension_control_tables_name_the_field(tmp_path, edit_from, edit_to,
         compile_line(loaded.line.line, loaded.scenario)
     message = str(info.value)
     assert 'control."pull 3"' in message and expected in message and "run.toml" in message
+
+
+def test_the_generated_kernel_refuses_tension_control():
+    """The generator writes no tension control (kernel/specialise.py GENERATED_*): a line with
+    one, or with a filtered cell, runs the general kernel; an unfiltered cell on a line without
+    tension control keeps the generated kernel (the idler's equations only)."""
+    from webline.kernel.specialise import specialisable
+
+    profile = SpeedProfile(points=[(0.0, V0), (10.0, V0)])
+
+    def refused(line, scenario):
+        c = compile_line(line, scenario)
+        return not specialisable(c.ri, c.si, c.gp, c.di, c.y0.shape[0])
+
+    speed_only = Scenario(profile=profile, duration=1.0, exit_tension=T0, initial_tension=T0,
+                          control={"roller A": IdealSpeed(), "pull": IdealSpeed(speed_ratio=1.001)})
+    assert refused(_draw_line(TAU_CELL, math.inf), draw_scenario(profile, 1.0))
+    assert refused(_draw_line(TAU_CELL, math.inf), speed_only)  # the filter state
+    assert not refused(_draw_line(None, math.inf), speed_only)
