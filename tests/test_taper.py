@@ -12,14 +12,15 @@ set only how fast the wind goes).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 import pytest
 
 from webline import (
-    Bearing, DrivenRoller, IdealSpeed, Line, LoadCellIdler, Motor, Rewind, Scenario, SpeedProfile, Span, Web,
-    WinderTension, simulate,
+    Bearing, DrivenRoller, IdealSpeed, Line, LoadCellIdler, Motor, Rewind, Scenario, SpeedProfile, Span, Unwind,
+    Web, WinderTension, simulate,
 )
 
 BOARD = Web(modulus=5e9, width=0.2, thickness=5e-4, density=700.0)
@@ -151,3 +152,27 @@ def test_direct_control_removes_what_indirect_control_leaves():
     np.testing.assert_allclose(result.tension("span 2")[end], (tension - drag)[end], rtol=4e-3)
     direct_tension = runs["direct"].tension("span 2")
     assert np.max(np.abs(direct_tension[end] / tension - 1.0)) < 2e-3
+
+
+def test_an_unwind_holds_its_tension_down_to_the_core():
+    """Indirect control at an unwind (s = -1, braking): the web holds T within 1 % while the
+    roll shrinks from three times the core radius to 1.2 times it (the roll speeding up as
+    it shrinks, +J v^2 h / (2 pi R^4), is in the inertia compensation)."""
+    tension = 150.0
+    unwind = Unwind(name="unwind", radius=FULL, core_radius=CORE, core_inertia=0.05, wrap=math.pi,
+                    bearing=BEARING, motor=Motor(torque_constant=1.0, inertia=0.01))
+    line = Line(web=BOARD, elements=[unwind, Span(name="span", length=2.0),
+                                     DrivenRoller(name="pull", radius=0.1, inertia=0.05, wrap=math.pi)])
+    unwound = math.pi * (FULL**2 - (1.2 * CORE) ** 2) / BOARD.thickness
+    ramp = _duration() - (WIND_LENGTH / SPEED)  # the time the ramp costs over running at SPEED
+    scenario = Scenario(profile=PROFILE, duration=unwound / SPEED + ramp, output_interval=0.01,
+                        control={"unwind": WinderTension(tension=tension), "pull": IdealSpeed()},
+                        initial_tension=tension, exit_tension=tension)
+    result = simulate(line, scenario)
+    radius = result.columns()["radius unwind [m]"]
+    assert radius[-1] == pytest.approx(1.2 * CORE, rel=5e-3)
+    assert np.max(np.abs(result.tension("span") / tension - 1.0)) < 0.01
+    # the check has teeth: without the inertia compensation the same run misses by ~10 %
+    bare = dataclasses.replace(scenario, control={"unwind": WinderTension(tension=tension, inertia_compensation=False),
+                                                  "pull": IdealSpeed()})
+    assert np.max(np.abs(simulate(line, bare).tension("span") / tension - 1.0)) > 0.05
