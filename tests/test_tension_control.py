@@ -275,7 +275,8 @@ def test_indirect_winder_torque_is_the_closed_form():
 
 # --- files ------------------------------------------------------------------------------
 
-def _files(tmp_path, control: str, cell: str = 'kind = "load_cell"\ntime_constant = "20 ms"'):
+def _files(tmp_path, control: str, cell: str = 'kind = "load_cell"\ntime_constant = "20 ms"\n'
+           'sources = { time_constant = "assumed: a load-cell amplifier filter of a few tens of ms" }'):
     from file_cases import LINE, SCENARIO, edit, write_case
 
     line = edit(LINE, 'kind = "idler"', cell)
@@ -291,6 +292,8 @@ ki_tension = "1.35e-3 m/s^2/N"
 kp = "40 A/(m/s)"
 ki = "400 A/m"
 setpoint_points = [["0 s", "20 lbf"], ["0.5 s", "20 lbf"], ["0.5 s", "22 lbf"]]
+sources = { kp_tension = "assumed: the gains of this module's draw loop", ki_tension = "assumed: as kp_tension", \
+            kp = "assumed", ki = "assumed", setpoint_points = "assumed: a splice-like 10 % step" }
 '''
 
 
@@ -298,7 +301,9 @@ def test_a_scenario_file_gives_a_tension_trim_and_a_filtered_cell(tmp_path):
     from webline.files import read_scenario
 
     line_path, scenario_path = _files(tmp_path, TRIM_TABLE)
-    text = line_path.read_text().replace('name = "pull 3"\n', 'name = "pull 3"\nmotor = { torque_constant = "0.5 N m/A" }\n')
+    text = line_path.read_text().replace(
+        'name = "pull 3"\n', 'name = "pull 3"\nmotor = { torque_constant = "0.5 N m/A", '
+        'sources = { torque_constant = "assumed: a small servo" } }\n')
     line_path.write_text(text)
     loaded = read_scenario(scenario_path)
     line, scenario = loaded.line.line, loaded.scenario
@@ -321,7 +326,9 @@ def test_bad_tension_control_tables_name_the_field(tmp_path, edit_from, edit_to,
     from webline.files import FileFormatError, read_scenario
 
     line_path, scenario_path = _files(tmp_path, TRIM_TABLE.replace(edit_from, edit_to))
-    text = line_path.read_text().replace('name = "pull 3"\n', 'name = "pull 3"\nmotor = { torque_constant = "0.5 N m/A" }\n')
+    text = line_path.read_text().replace(
+        'name = "pull 3"\n', 'name = "pull 3"\nmotor = { torque_constant = "0.5 N m/A", '
+        'sources = { torque_constant = "assumed: a small servo" } }\n')
     line_path.write_text(text)
     with pytest.raises(FileFormatError) as info:
         loaded = read_scenario(scenario_path)

@@ -36,7 +36,8 @@ def compile_load_cell(i, cell, n_r, ri, rp, new_state, tension0) -> None:
             raise LineDefinitionError(cell.name, "time_constant", "a filtered load cell needs spans on both sides "
                                       "(not the first or last roller)", cell.time_constant)
         rp[i, K.RP_CELL_INV_TAU] = 1.0 / cell.time_constant
-        force = tension0 * ((rp[i, K.RP_COS_OUT] - rp[i, K.RP_COS_IN]) * nx + (rp[i, K.RP_SIN_OUT] - rp[i, K.RP_SIN_IN]) * ny)
+        force = tension0 * ((rp[i, K.RP_COS_OUT] - rp[i, K.RP_COS_IN]) * nx
+                            + (rp[i, K.RP_SIN_OUT] - rp[i, K.RP_SIN_IN]) * ny)
         ri[i, K.RI_CELL_FILTER] = new_state(cell.name, "load cell filter", force)
 
 

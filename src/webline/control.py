@@ -181,7 +181,8 @@ def _points(owner: str, name: str, points, x_name: str, x_min: float) -> tuple[t
         if not (math.isfinite(value) and value >= 0):
             raise LineDefinitionError(owner, f"{name}[{k}]", "tension must be a finite number >= 0 N", value)
         if k and x < pairs[k - 1][0]:
-            raise LineDefinitionError(owner, f"{name}[{k}]", f"{x_name}s must not decrease (previous {pairs[k - 1][0]})", x)
+            raise LineDefinitionError(owner, f"{name}[{k}]",
+                                      f"the {x_name} must not decrease from point to point (previous {pairs[k - 1][0]})", x)
     return pairs
 
 
