@@ -354,3 +354,15 @@ def test_the_generated_kernel_refuses_tension_control():
     assert refused(_draw_line(TAU_CELL, math.inf), draw_scenario(profile, 1.0))
     assert refused(_draw_line(TAU_CELL, math.inf), speed_only)  # the filter state
     assert not refused(_draw_line(None, math.inf), speed_only)
+
+
+def test_sweeps_address_the_tension_controls_and_the_cell_by_name():
+    """A sweep varies a tension loop's gain and the cell's filter by name, in their declared
+    dimensions (sweep/spec.py resolve)."""
+    from webline.sweep.spec import resolve
+
+    profile = SpeedProfile(points=[(0.0, V0), (10.0, V0)])
+    line, scenario = _draw_line(TAU_CELL, math.inf), draw_scenario(profile, 1.0)
+    assert resolve("pull.control.kp_tension", line, scenario, (), "sweep.toml", "parameter[1]").dimension \
+        == "speed per tension"
+    assert resolve("cell.time_constant", line, scenario, (), "sweep.toml", "parameter[1]").dimension == "time"

@@ -28,6 +28,7 @@ from typing import Any
 import numpy as np
 
 from ..control import ConstantCurrent, DancerTrim, IdealSpeed, ShaftTorque, SpeedLoop, TorqueControl
+from ..control import TensionTrim, WinderTension
 from ..errors import LineDefinitionError
 from ..files.errors import FileFormatError, field_dimension, suggest
 from ..kinds import field_dimension as declared_dimension
@@ -54,7 +55,8 @@ SCENARIO_FIELDS = {
 }
 PROFILE_FIELDS = ("top_speed", "ramp_time", "hold_time", "stop_time", "rounding", "start")
 _CONTROLLER_TABLE_OF = {SpeedLoop: "speed_loop", IdealSpeed: "ideal", DancerTrim: "dancer_trim",
-                        TorqueControl: "torque", ShaftTorque: "shaft_torque", ConstantCurrent: "current"}
+                        TorqueControl: "torque", ShaftTorque: "shaft_torque", ConstantCurrent: "current",
+                        TensionTrim: "tension_trim", WinderTension: "winder_tension"}
 _TOP_KEYS = ("name", "description", "scenario", "set", "parameter", "combine", "samples", "sampling",
              "seed", "keep", "chunk_size", "disturbance")
 
