@@ -366,3 +366,24 @@ def test_sweeps_address_the_tension_controls_and_the_cell_by_name():
     assert resolve("pull.control.kp_tension", line, scenario, (), "sweep.toml", "parameter[1]").dimension \
         == "speed per tension"
     assert resolve("cell.time_constant", line, scenario, (), "sweep.toml", "parameter[1]").dimension == "time"
+
+
+def test_a_roller_upstream_of_the_cell_trims_the_other_way():
+    """s = -1 for a roller before the cell: running it faster slackens the zone (the steady
+    draw of physics-notes 7). The upstream drive then holds a raised set point too: after a
+    5 % step the zone settles on it (integral action), which the wrong sign would not."""
+    line = Line(web=WEB, elements=[
+        DrivenRoller(name="feed", radius=R_PULL, inertia=J_PULL, wrap=1.0, motor=Motor(torque_constant=K_M)),
+        Span(name="span a", length=L_A),
+        LoadCellIdler(name="cell", radius=R_CELL, inertia=J_CELL, wrap=WRAP, time_constant=TAU_CELL),
+        Span(name="span b", length=L_B), DrivenRoller(name="roller C", radius=0.05, inertia=0.01, wrap=1.0)])
+    trim = TensionTrim(load_cell="cell", kp_tension=KP_T, ki_tension=KI_T, kp=KP_S, ki=KI_S,
+                       setpoint_points=[(0.0, T0), (T_STEP, T0), (T_STEP, T0 + STEP)], inertia_feedforward=False)
+    scenario = Scenario(profile=SpeedProfile(points=[(0.0, V0), (20.0, V0)]), duration=8.0, dt=DT,
+                        output_interval=1e-2, control={"feed": trim, "roller C": IdealSpeed()},
+                        exit_tension=T0, initial_tension=T0)
+    result = simulate(line, scenario)
+    assert compile_line(line, scenario).rp[0, K.RP_TENSION_SENSE] == -1.0
+    tension = 0.5 * (result.tension("span a") + result.tension("span b"))
+    assert tension[-1] == pytest.approx(T0 + STEP, abs=2e-3 * T0)
+    assert result.columns()["speed feed [m/s]"][-1] < V0  # slower than the line: the zone is tighter
