@@ -306,6 +306,18 @@ ADDED_FIELDS = {
 }
 #: Their defaults (dataclass -> field -> default), as ADDED_FIELDS.
 ADDED_DEFAULTS = {"Web": {"retardation_time": 0.0}}
+#: Added since through the declarations (issue 15, tension control: kinds/load_cell.py and
+#: kinds/controllers.py); the checks below compare against the old copies plus these.
+NEW_COLUMNS = {
+    "RI": "CELL_FILTER DIAMETER TENSION_CELL TENSION_INT",
+    "RP": "ANTI_WINDUP CELL_AXIS_X CELL_AXIS_Y CELL_INV_CALIBRATION CELL_INV_TAU DIAMETER_HOLD DIAMETER_INV_TAU "
+          "FRICTION_COMP INERTIA_COMP TABLE_N TAPER TAPER_TENSION TENSION_KI TENSION_KP TENSION_SENSE "
+          + " ".join(f"TABLE_X{k} TABLE_Y{k}" for k in range(8)),
+    "RO": "",
+}
+NEW_CODES = {"CTRL_TENSION_TRIM": 7, "CTRL_WINDER_TENSION": 8}
+NEW_ALLOWED = {"unwind": ["TensionTrim", "WinderTension"], "rewind": ["TensionTrim", "WinderTension"],
+               "driven": ["TensionTrim"]}
 #: The kinds that existed then (the load-cell idler was added through the new path).
 OLD_KINDS = ("unwind", "idler", "dancer", "driven", "rewind", "span")
 
@@ -409,8 +421,8 @@ def test_allowed_controllers_equal_the_hand_written_ones():
 
     for name, kind in kinds.ROLLER_KINDS.items():
         allowed = [kinds.CONTROLLERS[c].class_name for c in kind.controllers]
-        if name in OLD_KINDS:  # kinds added since (the nip) have no hand-written copy
-            assert allowed == OLD_ALLOWED.get(name, []), name
+        if name in OLD_KINDS:  # kinds added since (the nip, the linear dancer) have no hand-written copy
+            assert allowed == OLD_ALLOWED.get(name, []) + NEW_ALLOWED.get(name, []), name
         for class_name in allowed:
             assert class_name == "" or hasattr(control, class_name)  # "": "none", undriven
     for class_name, needed in OLD_MOTOR_FIELDS_NEEDED.items():
@@ -458,14 +470,14 @@ def test_the_derived_layout_has_the_hand_written_columns_and_codes():
 
     numbers = kinds.columns()
     for array, names in OLD_COLUMNS.items():
-        expected = {f"{array}_{n}" for n in (names + " " + ADDED_COLUMNS.get(array, "")).split()}
+        expected = {f"{array}_{n}" for n in (names + " " + ADDED_COLUMNS.get(array, "") + " " + NEW_COLUMNS[array]).split()}
         got = {n for n in numbers if n.startswith(f"{array}_")}
         assert got == expected, array
         assert sorted(numbers[n] for n in got) == list(range(len(expected)))
         assert numbers[f"N_{array}"] == getattr(K, f"N_{array}") == len(expected)
         for name in expected:
             assert getattr(K, name) == numbers[name] and type(getattr(K, name)) is int
-    assert kinds.codes() == {**OLD_CODES, **ADDED_CODES}
+    assert kinds.codes() == {**OLD_CODES, **ADDED_CODES, **NEW_CODES}
     assert {name: getattr(K, name) for name in OLD_CODES} == OLD_CODES
 
 

@@ -53,6 +53,10 @@ from .layout import (
     RP_CARRIAGE_DAMPING, RP_CARRIAGE_GRAVITY, RP_CARRIAGE_MASS, RP_CARRIAGE_SPRING, RP_GUIDE_IN, RP_GUIDE_OUT,
 )
 from .friction import running_friction, scheduled_loads
+# --- tension control (issue 15) ---
+from .layout import CTRL_TENSION_TRIM, CTRL_WINDER_TENSION, RI_CELL_FILTER
+from .tension_control import load_cell_filter, tension_control_current
+# --- end tension control ---
 from .slip import (
     dwivedula_pagilla_web_speed, flux_held_by_capstan, nip_forces_now, sliding_friction_force, solve_slip_fluxes,
     strains_beside,
@@ -308,6 +312,10 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
             elif control == CTRL_CURRENT:
                 # Open-loop current, saturated at the drive's limit: shaft torque K_m u / GR.
                 current = constant_current(rp[i, RP_HOLD_TENSION], rp[i, RP_CURRENT_LIMIT])
+            elif control == CTRL_TENSION_TRIM or control == CTRL_WINDER_TENSION:
+                # Tension control (issue 15): draw control or winder tension (kernel/tension_control.py).
+                current, reference = tension_control_current(i, control, kind, t, v_line, a_line, y, dy, ri, rp, si,
+                                                             radius, speed, omega, inv_inertia)
             torque += rp[i, RP_TORQUE_PER_AMP] * current
             if control == CTRL_SHAFT_TORQUE:
                 # Open-loop torque given at the shaft: no motor constant involved; the
@@ -353,6 +361,10 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
                 y[ri[i, RI_CARRIAGE]], carriage_speed, t_in, t_out, actuator, rp[i, RP_CARRIAGE_DAMPING],
                 rp[i, RP_CARRIAGE_SPRING], rp[i, RP_GUIDE_IN], rp[i, RP_GUIDE_OUT], rp[i, RP_CARRIAGE_GRAVITY],
                 rp[i, RP_CARRIAGE_MASS])
+
+        # Tension control (issue 15): a load cell's first-order filter.
+        if ri[i, RI_CELL_FILTER] >= 0:
+            load_cell_filter(i, t_in, t_out, y, dy, ri, rp)
 
 
 @numba.njit(cache=True, error_model="numpy")

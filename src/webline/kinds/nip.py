@@ -280,5 +280,5 @@ NIP = Kind(
         ("RO_NIP_FORCE_RATE", "its rate dN/dt [N/s]"),
     ),
     results=(ResultColumn("nip force", "N", "RO_NIP_FORCE", lambda r: r.ri("RI_NIP_PROFILE") == 1),),
-    controllers=("none", "speed_loop", "ideal", "shaft_torque", "current"),
+    controllers=("none", "speed_loop", "ideal", "shaft_torque", "current", "tension_trim"),
 )

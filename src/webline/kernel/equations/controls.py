@@ -44,3 +44,84 @@ def held_tension_current(sense, hold_tension, radius, inverse_torque_per_amp, li
 def constant_current(current, limit):
     """Open-loop current, saturated at the drive's limit."""
     return min(max(current, -limit), limit)
+
+
+# --- tension control (issue 15; physics-notes 2 and 10) -----------------------------------
+
+@numba.njit(cache=True, error_model="numpy")
+def cell_force(t_in, t_out, cos_in, sin_in, cos_out, sin_out, axis_x, axis_y):
+    """The load cell's force ``(t_out d_out - t_in d_in) . n`` [N]: the web's resultant on
+    the roller along the cell's axis (physics-notes 10; kinds/load_cell.py)."""
+    return (t_out * (cos_out * axis_x + sin_out * axis_y) - t_in * (cos_in * axis_x + sin_in * axis_y))
+
+
+@numba.njit(cache=True, error_model="numpy")
+def cell_filter_rate(force, filtered, inverse_time_constant):
+    """First-order filter of the cell amplifier: dF_f/dt = (F - F_f) / tau."""
+    return (force - filtered) * inverse_time_constant
+
+
+@numba.njit(cache=True, error_model="numpy")
+def table_tension(x, xs, ys, n):
+    """Piecewise-linear (x, tension) table of n points: the first value before the first
+    x, the last after the last; two points at one x make a step (control.table_value)."""
+    if x < xs[0]:
+        return ys[0]
+    for k in range(n - 1):
+        if x < xs[k + 1]:
+            return ys[k] + (ys[k + 1] - ys[k]) * (x - xs[k]) / (xs[k + 1] - xs[k])
+    return ys[n - 1]
+
+
+@numba.njit(cache=True, error_model="numpy")
+def taper_tension(tension0, taper, core_radius, radius):
+    """Hyperbolic taper T(R) = T0 (1 - k (1 - R_core / R)) (physics-notes 10)."""
+    return tension0 * (1.0 - taper * (1.0 - core_radius / radius))
+
+
+@numba.njit(cache=True, error_model="numpy")
+def winder_torque(sense, tension, radius, inertia, line_acceleration, viscous, coulomb, omega, line_speed,
+                  radius_rate_coef, inertia_comp, friction_comp):
+    """Indirect winder torque at the shaft, ``s T R + J(R) domega_ref/dt + B omega +
+    M_c sgn(v_line)`` (physics-notes 10; each compensation switchable): the torque that
+    holds the web at T while the roll (of inertia J(R), physics-notes 2) turns at
+    ``omega_ref = v_line / R``. Its rate is ``a / R`` (physics-notes 10's ``J(R) a / R``)
+    minus the slowing of a growing roll at constant surface speed, ``v_line dR/dt / R^2``
+    with ``dR/dt = s h v_line / (2 pi R)`` (physics-notes 2; ``radius_rate_coef`` = h / 2 pi):
+    on a thick web's core that second part is a sizeable share of the tension. The Coulomb
+    part takes its sign from the line-speed reference, as drives do: a sign of the measured
+    speed would switch at every zero crossing (chatter at standstill)."""
+    torque = sense * tension * radius
+    if inertia_comp != 0.0:
+        growth = sense * radius_rate_coef * line_speed * line_speed / (radius * radius * radius)
+        torque += inertia * (line_acceleration / radius - growth)
+    if friction_comp != 0.0:
+        torque += viscous * omega
+        if line_speed > 0.0:
+            torque += coulomb
+        elif line_speed < 0.0:
+            torque -= coulomb
+    return torque
+
+
+@numba.njit(cache=True, error_model="numpy")
+def trim_integrates(current, limit, error, anti_windup):
+    """Conditional integration of an outer (tension) loop: hold while the drive sits at its
+    current limit and the error (signed so that + raises the current) pushes it further."""
+    if anti_windup == 0.0:
+        return True
+    if current >= limit and error > 0.0:
+        return False
+    if current <= -limit and error < 0.0:
+        return False
+    return True
+
+
+@numba.njit(cache=True, error_model="numpy")
+def computed_radius_rate(radius_estimate, line_speed, omega, inverse_time_constant, hold_speed):
+    """Diameter calculator of a drive: R_c follows v_line / omega through a first-order
+    filter; held (rate 0) while the line or the roll's surface (omega R_c) runs slower than
+    hold_speed, where omega is too small to divide by (a stopped roll, a start)."""
+    if abs(line_speed) < hold_speed or abs(omega * radius_estimate) < hold_speed or omega == 0.0:
+        return 0.0
+    return (line_speed / omega - radius_estimate) * inverse_time_constant
