@@ -521,6 +521,29 @@ def test_a_changed_layout_gives_another_cache_folder(monkeypatch):
     assert cache.layout_cache_path(base) == path
 
 
+def test_an_edited_equation_module_gives_another_cache_folder(tmp_path, monkeypatch):
+    """numba checks a cached function against its own file only, so a caller's cached code
+    would keep an old inlined equation: the cache folder's hash covers every kernel module's
+    text (an edit to kernel/equations/span.py names another folder; the same text the same)."""
+    import shutil
+
+    from webline.kernel import cache_key
+
+    shutil.copytree(cache_key._PACKAGE / "kernel", tmp_path / "kernel")
+    monkeypatch.setattr(cache_key, "_PACKAGE", tmp_path)
+    try:
+        cache_key.kernel_layout_hash.cache_clear()
+        before = cache_key.kernel_layout_hash()
+        cache_key.kernel_layout_hash.cache_clear()
+        assert cache_key.kernel_layout_hash() == before
+        equation = tmp_path / "kernel" / "equations" / "span.py"
+        equation.write_text(equation.read_text(encoding="utf-8") + "\n# an edit\n", encoding="utf-8")
+        cache_key.kernel_layout_hash.cache_clear()
+        assert cache_key.kernel_layout_hash() != before
+    finally:
+        cache_key.kernel_layout_hash.cache_clear()
+
+
 def test_kernel_modules_see_the_derived_constants():
     """The kernel imports the constants by name; they are the derived numbers."""
     from webline.kernel import rhs

@@ -2,8 +2,12 @@
 :mod:`webline.kernel.layout` it was compiled with (numba reads them as constants), and
 numba's own cache key is each function's file, not the files it imports. So webline's
 kernels are cached in folders named by :func:`kernel_layout_hash` (the layout derived
-from the element declarations, :mod:`webline.kinds`, the text of layout.py and the
-generator's version): a change to any of them compiles afresh, and no cache is ever stale.
+from the element declarations, :mod:`webline.kinds`, the text of every module of the
+kernel package and the generator's version): a change to any of them compiles afresh, and
+no cache is ever stale. Every kernel file is in the hash, not only layout.py: numba checks
+a cached function against its own file only, so an edited equation module
+(kernel/equations/*.py) would otherwise leave its callers' cached machine code, which
+inlines the old equation, loaded as if current.
 
 The kernel registers the locator (:func:`use_layout_cache`) in :mod:`webline.kernel.jit`,
 before any of its functions is decorated; ``NUMBA_CACHE_DIR`` is set before that by
@@ -26,15 +30,18 @@ _GENERATED = "webline-kernels"
 @lru_cache(maxsize=1)
 def kernel_layout_hash() -> str:
     """Hash of everything a compiled kernel bakes in besides its own source: the layout
-    derived from :mod:`webline.kinds`, the text of kernel/layout.py (the span and global
-    columns written there) and the generator's ``GENERATOR_VERSION``, read from the
-    files (a bumped version changes the hash without importing the generator)."""
+    derived from :mod:`webline.kinds`, the text of every kernel module (layout.py's span
+    and global columns, and the equations the kernels inline) and the generator's
+    ``GENERATOR_VERSION``, read from the files (a bumped version changes the hash without
+    importing the generator)."""
     from .. import kinds
 
-    layout_text = (_PACKAGE / "kernel" / "layout.py").read_bytes()
+    kernel_text = hashlib.sha256()
+    for path in sorted((_PACKAGE / "kernel").rglob("*.py")):
+        kernel_text.update(path.relative_to(_PACKAGE).as_posix().encode() + b"\0" + path.read_bytes() + b"\0")
     generator = (_PACKAGE / "kernel" / "specialise.py").read_text(encoding="utf-8")
     version = re.search(r"^GENERATOR_VERSION\s*=\s*(\S+)", generator, re.M)
-    extra = f"{version.group(1) if version else '?'}:{hashlib.sha256(layout_text).hexdigest()}"
+    extra = f"{version.group(1) if version else '?'}:{kernel_text.hexdigest()}"
     return kinds.layout_hash(generator_version=extra)
 
 
