@@ -274,3 +274,55 @@ def test_the_generator_refuses_what_it_does_not_write():
     assert specialisable(new_column, si, gp, di, n_y)  # a new column at its absent value: nothing changes
     new_column[1, -1] = 1
     assert not specialisable(new_column, si, gp, di, n_y)
+
+
+# --- tension control (issue 15): the generated kernel writes it too -------------------------
+
+@pytest.mark.parametrize("time_constant", [0.02, None], ids=["filtered cell", "unfiltered cell"])
+def test_a_draw_control_step_is_bit_identical(monkeypatch, time_constant):
+    """A tension trim (draw control) whose set point steps by 5 % at 0.5 s: the load cell's
+    filter state (or its unfiltered reading of the spans' tension states), the table of set
+    points at t, the trim's integrator and the speed loop under it."""
+    from test_tension_control import T0, STEP, T_STEP, _draw_line, draw_scenario
+
+    points = [(0.0, T0), (T_STEP, T0), (T_STEP, T0 + STEP)]
+    scenario = draw_scenario(SpeedProfile(points=[(0.0, 2.0), (10.0, 2.0)]), 1.5, setpoint_points=points)
+    line = _draw_line(time_constant, math.inf)
+    c = compile_line(line, scenario)
+    assert specialisable(c.ri, c.si, c.gp, c.di, c.y0.shape[0])
+    assert_identical(*both(monkeypatch, line, scenario))
+
+
+@pytest.mark.parametrize("anti_windup", [True, False], ids=["anti-windup", "winding up"])
+def test_a_saturated_draw_control_is_bit_identical(monkeypatch, anti_windup):
+    """A line-speed ramp the pull roller's current limit cannot follow (test_tension_control's
+    windup case, cut after the ramp): the speed loop at its limit, the tension trim's
+    conditional integration held (or not) while saturated, the inertia feed-forward off."""
+    from test_tension_control import RAMP_END, V0, _draw_line, draw_scenario
+
+    profile = SpeedProfile(points=[(0.0, V0), (0.5, V0), (RAMP_END, 4.0), (10.0, 4.0)])
+    general, specialised = both(monkeypatch, _draw_line(0.02, 0.5), draw_scenario(profile, RAMP_END + 0.5,
+                                                                                   anti_windup=anti_windup))
+    assert np.max(general.columns()["current pull [A]"]) == 0.5  # the run does saturate the drive
+    assert_identical(general, specialised)
+
+
+def test_a_taper_wind_with_the_computed_diameter_is_bit_identical(monkeypatch):
+    """A rewind's winder tension control through the ramp to speed: hyperbolic taper and a
+    (diameter, tension) table on the drive's computed radius (its filter state), inertia and
+    friction compensation, and the direct trim on a filtered load cell; then the indirect
+    control on the true radius (no cell)."""
+    from test_taper import CORE, FULL, T0, TAPER, rewind_line, wind_scenario
+    from webline import WinderTension
+
+    table = [(2 * CORE, T0), (2 * 0.08, 170.0), (2 * FULL, 120.0)]
+    cases = [(rewind_line(cell=True), WinderTension(tension=T0, taper=TAPER, diameter="computed",
+                                                    diameter_time_constant=0.2, load_cell="cell", ki=0.04)),
+             (rewind_line(cell=True), WinderTension(taper_diameter_points=table, diameter="computed",
+                                                    diameter_time_constant=0.2, load_cell="cell", ki=0.04)),
+             (rewind_line(), WinderTension(tension=T0, taper=TAPER))]
+    for line, control in cases:
+        scenario = wind_scenario(control, 3.5)
+        c = compile_line(line, scenario)
+        assert specialisable(c.ri, c.si, c.gp, c.di, c.y0.shape[0])
+        assert_identical(*both(monkeypatch, line, scenario))

@@ -337,23 +337,23 @@ def test_bad_tension_control_tables_name_the_field(tmp_path, edit_from, edit_to,
     assert 'control."pull 3"' in message and expected in message and "run.toml" in message
 
 
-def test_the_generated_kernel_refuses_tension_control():
-    """The generator writes no tension control (kernel/specialise.py GENERATED_*): a line with
-    one, or with a filtered cell, runs the general kernel; an unfiltered cell on a line without
-    tension control keeps the generated kernel (the idler's equations only)."""
+def test_the_generated_kernel_covers_tension_control():
+    """The generator writes the tension controls and the filtered cells (kernel/specialise.py
+    GENERATED_*; bit identity in test_specialised_kernel.py): a line with one, with a
+    filtered cell, or with an unfiltered cell keeps the generated kernel."""
     from webline.kernel.specialise import specialisable
 
     profile = SpeedProfile(points=[(0.0, V0), (10.0, V0)])
 
-    def refused(line, scenario):
+    def covered(line, scenario):
         c = compile_line(line, scenario)
-        return not specialisable(c.ri, c.si, c.gp, c.di, c.y0.shape[0])
+        return specialisable(c.ri, c.si, c.gp, c.di, c.y0.shape[0])
 
     speed_only = Scenario(profile=profile, duration=1.0, exit_tension=T0, initial_tension=T0,
                           control={"roller A": IdealSpeed(), "pull": IdealSpeed(speed_ratio=1.001)})
-    assert refused(_draw_line(TAU_CELL, math.inf), draw_scenario(profile, 1.0))
-    assert refused(_draw_line(TAU_CELL, math.inf), speed_only)  # the filter state
-    assert not refused(_draw_line(None, math.inf), speed_only)
+    assert covered(_draw_line(TAU_CELL, math.inf), draw_scenario(profile, 1.0))
+    assert covered(_draw_line(TAU_CELL, math.inf), speed_only)  # the filter state
+    assert covered(_draw_line(None, math.inf), speed_only)
 
 
 def test_sweeps_address_the_tension_controls_and_the_cell_by_name():

@@ -235,6 +235,8 @@ def emit_rhs(src: Source, ind: int, ri, si, gp, disturbed, y, dy, t, v, a, tag):
                   f"{src.rp(i, K.RP_INV_TORQUE_PER_AMP)}, {src.rp(i, K.RP_CURRENT_LIMIT)})")
             elif control == K.CTRL_CURRENT:
                 e(f"{current} = constant_current({src.rp(i, K.RP_HOLD_TENSION)}, {src.rp(i, K.RP_CURRENT_LIMIT)})")
+            elif control in (K.CTRL_TENSION_TRIM, K.CTRL_WINDER_TENSION):  # issue 15 (kernel/tension_control.py)
+                emit_tension_control(src, e, put, i, ri, si, y, dy, t, v, a, tag)
             else:
                 e(f"{current} = 0.0")
             e(f"{torque} += {src.rp(i, K.RP_TORQUE_PER_AMP)} * {current}")
@@ -272,4 +274,93 @@ def emit_rhs(src: Source, ind: int, ri, si, gp, disturbed, y, dy, t, v, a, tag):
                                                        K.RP_GUIDE_OUT, K.RP_CARRIAGE_GRAVITY, K.RP_CARRIAGE_MASS))
             put(ri[i, K.RI_CARRIAGE_RATE],
                 f"carriage_acceleration({position}, {speed}, {t_in}, {t_out}, {force}, {carriage})")
+
+        # Tension control (issue 15): a load cell's first-order filter, as rhs.py
+        # (tension_control.load_cell_filter on scalars).
+        k_filter = ri[i, K.RI_CELL_FILTER]
+        if k_filter >= 0:
+            cell = ", ".join(src.rp(i, c) for c in (K.RP_COS_IN, K.RP_SIN_IN, K.RP_COS_OUT, K.RP_SIN_OUT,
+                                                   K.RP_CELL_AXIS_X, K.RP_CELL_AXIS_Y))
+            put(k_filter, f"cell_filter_rate(cell_force({t_in}, {t_out}, {cell}), {y(k_filter)}, "
+                          f"{src.rp(i, K.RP_CELL_INV_TAU)})")
     return written
+
+
+# --- tension control (issue 15; physics-notes 2 and 10) -----------------------------------
+# kernel/tension_control.py as source: the same calls of equations/controls.py in the same
+# order, on the scalars; the cell a loop reads, the integrators and the computed radius are
+# resolved here, the table, taper, feed-forward and anti-windup switches (parameter values)
+# stay branches of the generated code.
+
+def _cell_reading(src: Source, j: int, ri, si, y) -> str:
+    """tension_control.load_cell_reading: the filtered force (or the unfiltered one, from the
+    spans' tension states as the general kernel reads them) over the cell's calibration."""
+    k = ri[j, K.RI_CELL_FILTER]
+    if k >= 0:
+        force = y(k)
+    else:
+        axes = ", ".join(src.rp(j, c) for c in (K.RP_COS_IN, K.RP_SIN_IN, K.RP_COS_OUT, K.RP_SIN_OUT,
+                                               K.RP_CELL_AXIS_X, K.RP_CELL_AXIS_Y))
+        force = f"cell_force({y(si[j - 1, K.SI_TENSION])}, {y(si[j, K.SI_TENSION])}, {axes})"
+    return f"({force} * {src.rp(j, K.RP_CELL_INV_CALIBRATION)})"
+
+
+def _table(src: Source, i: int, x: str) -> str:
+    """tension_control._table: roller i's (x, tension) table at x, its columns read once."""
+    points = K.RP_TABLE_Y0 - K.RP_TABLE_X0
+    xs, ys, n = f"r{i}_table_xs", f"r{i}_table_ys", f"r{i}_table_points"
+    src.params[xs] = f"rp[{i}, {K.RP_TABLE_X0}:{K.RP_TABLE_X0 + points}]"
+    src.params[ys] = f"rp[{i}, {K.RP_TABLE_Y0}:{K.RP_TABLE_Y0 + points}]"
+    src.params[n] = f"int(rp[{i}, {K.RP_TABLE_N}])"
+    return f"table_tension({x}, {xs}, {ys}, {n})"
+
+
+def emit_tension_control(src: Source, e, put, i: int, ri, si, y, dy, t, v, a, tag):
+    """tension_control.tension_control_current for roller i: its current into ``C{i}``."""
+    p = lambda col: src.rp(i, col)  # noqa: E731
+    radius, speed, omega, inv_j, current = f"R{i}{tag}", f"V{i}{tag}", y(ri[i, K.RI_OMEGA]), f"IJ{i}{tag}", f"C{i}{tag}"
+    limit = p(K.RP_CURRENT_LIMIT)
+    cell = ri[i, K.RI_TENSION_CELL]
+    k_trim = ri[i, K.RI_TENSION_INT]
+    if ri[i, K.RI_CONTROL] == K.CTRL_TENSION_TRIM:
+        # draw control: speed reference ratio * v_line + s (kp e + integral), e = T_set(t) - T_cell
+        e(f"error = {p(K.RP_TENSION_SENSE)} * ({_table(src, i, t)} - {_cell_reading(src, cell, ri, si, y)})")
+        e(f"ref = {p(K.RP_SPEED_RATIO)} * {v} + {p(K.RP_TENSION_KP)} * error + {y(k_trim)}")
+        e(f"speed_error = ref - {speed}")
+        e("feedforward = 0.0")
+        e(f"if {p(K.RP_FEEDFORWARD)} != 0.0:")
+        e(f"    feedforward = feedforward_current({p(K.RP_SPEED_RATIO)}, {a}, {radius}, {inv_j}, "
+          f"{p(K.RP_INV_TORQUE_PER_AMP)})")
+        k_int = ri[i, K.RI_SPEED_INT]
+        e(f"{current}, integrate = speed_loop_current({p(K.RP_KP)}, {limit}, speed_error, {y(k_int)}, feedforward)")
+        put(k_int, f"{p(K.RP_KI)} * speed_error if integrate else 0.0")
+        put(k_trim, f"{p(K.RP_TENSION_KI)} * error if trim_integrates({current}, {limit}, error, "
+                    f"{p(K.RP_ANTI_WINDUP)}) else 0.0")
+        return
+    # winder tension: the drive's radius (true, or computed from speeds), T(R), the indirect
+    # torque and the direct trim
+    k_diameter = ri[i, K.RI_DIAMETER]
+    drive_radius, drive_inv_j = radius, inv_j
+    if k_diameter >= 0:
+        drive_radius, drive_inv_j = f"DR{i}{tag}", f"DIJ{i}{tag}"
+        e(f"{drive_radius} = {y(k_diameter)}")
+        put(k_diameter, f"computed_radius_rate({drive_radius}, {v}, {omega}, {p(K.RP_DIAMETER_INV_TAU)}, "
+                        f"{p(K.RP_DIAMETER_HOLD)})")
+        e(f"{drive_inv_j} = inverse_inertia({drive_radius}, {p(K.RP_WOUND_COEF)}, {p(K.RP_INV_INERTIA)}, "
+          f"{p(K.RP_INERTIA)}, {p(K.RP_CORE_RADIUS)})")
+    e(f"if {p(K.RP_TABLE_N)} > 0.0:")
+    e(f"    set_tension = {_table(src, i, drive_radius)}")
+    e("else:")
+    e(f"    set_tension = taper_tension({p(K.RP_TAPER_TENSION)}, {p(K.RP_TAPER)}, {p(K.RP_CORE_RADIUS)}, "
+      f"{drive_radius})")
+    sense = "-1.0" if ri[i, K.RI_KIND] == K.KIND_UNWIND else "1.0"
+    e(f"torque_w = winder_torque({sense}, set_tension, {drive_radius}, 1.0 / {drive_inv_j}, {a}, {p(K.RP_VISCOUS)}, "
+      f"{p(K.RP_COULOMB)}, {omega}, {v}, {p(K.RP_RADIUS_RATE)}, {p(K.RP_INERTIA_COMP)}, {p(K.RP_FRICTION_COMP)})")
+    e(f"feedforward = torque_w * {p(K.RP_INV_TORQUE_PER_AMP)}")
+    if cell < 0:
+        e(f"{current} = min(max(feedforward, -{limit}), {limit})")
+        return
+    e(f"error = {sense} * (set_tension - {_cell_reading(src, cell, ri, si, y)})")
+    e(f"{current}, integrate = speed_loop_current({p(K.RP_TENSION_KP)}, {limit}, error, {y(k_trim)}, feedforward)")
+    put(k_trim, f"{p(K.RP_TENSION_KI)} * error if integrate or {p(K.RP_ANTI_WINDUP)} == 0.0 else 0.0")
+# --- end tension control ---

@@ -54,7 +54,8 @@ from . import layout as K
 from .generate_rhs import Source, coulomb_rollers, emit_rhs, tensions_around
 
 #: Bump when the generator's output changes in a way the source hash would not show.
-GENERATOR_VERSION = 13  # 11: slack spans and Kelvin-Voigt spans (physics-notes 10); 12: the linear dancer; 13: the nip
+GENERATOR_VERSION = 14  # 11: slack spans and Kelvin-Voigt spans (physics-notes 10); 12: the linear dancer; 13: the nip
+# 14: the tension controls and the filtered load cells (issue 15)
 
 #: Stages 2 to 4 of RK4 as one copy of the right-hand side in a loop (True), or one copy
 #: per stage: the same numbers; the loop halves the kernel's source (and its compile).
@@ -75,7 +76,8 @@ GENERATED_KINDS = frozenset({K.KIND_UNWIND, K.KIND_IDLER, K.KIND_DANCER, K.KIND_
                              K.KIND_LINEAR_DANCER,
                              K.KIND_NIP})  # a nip's shaft is a roller's; its grip is in the slip test below
 GENERATED_CONTROLS = frozenset({K.CTRL_NONE, K.CTRL_SPEED_PI, K.CTRL_IDEAL, K.CTRL_DANCER_TRIM, K.CTRL_TORQUE,
-                                K.CTRL_CURRENT, K.CTRL_SHAFT_TORQUE})
+                                K.CTRL_CURRENT, K.CTRL_SHAFT_TORQUE,
+                                K.CTRL_TENSION_TRIM, K.CTRL_WINDER_TENSION})  # issue 15's tension controls
 GENERATED_SLIP_MODELS = frozenset({K.SLIP_NONE, K.SLIP_STICK_SLIP, K.SLIP_DWIVEDULA_PAGILLA})
 GENERATED_LOADS = frozenset({K.LOAD_TORQUE, K.LOAD_FRICTION_BRAKE, K.LOAD_BAND_WEIGHT, K.LOAD_ACTUATOR_FORCE})
 #: Roller columns the generator reads (or whose non-default values it refuses below).
@@ -84,6 +86,7 @@ GENERATED_RI_COLUMNS = frozenset({
     K.RI_TRIM_DANCER, K.RI_HAS_COULOMB, K.RI_SLIP_MODEL, K.RI_SLIDE, K.RI_ENERGY, K.RI_SFDR_TORQUE, K.RI_WEB_SPEED,
     K.RI_BAND_BRAKE, K.RI_VARIABLE_COF, K.RI_FRICTION_BRAKE,
     K.RI_CARRIAGE, K.RI_CARRIAGE_RATE, K.RI_TRIM_POSITION,  # the linear dancer
+    K.RI_CELL_FILTER, K.RI_TENSION_CELL, K.RI_TENSION_INT, K.RI_DIAMETER,  # tension control (issue 15)
 })
 GENERATED_SI_COLUMNS = frozenset({K.SI_TENSION, K.SI_DANCER_UP, K.SI_DANCER_DOWN, K.SI_DAMPED})
 
@@ -334,6 +337,10 @@ def generate_source(ri, si, gp, di, n_y) -> str:
              "from webline.kernel.batch import batch_loop",
              "from webline.kernel.equations.controls import (",
              "    constant_current, feedforward_current, held_tension_current, speed_loop_current, trimmed_reference,",
+             ")",
+             "from webline.kernel.equations.controls import (  # tension control (issue 15)",
+             "    cell_filter_rate, cell_force, computed_radius_rate, table_tension, taper_tension, trim_integrates,",
+             "    winder_torque,",
              ")",
              "from webline.kernel.actuator import scheduled_actuator_force",
              "from webline.kernel.equations.dancer import arm_acceleration, carriage_acceleration, carriage_lengthening",

@@ -5,9 +5,8 @@ compensations, a load-cell trim). Issue 15; physics-notes 2 and 10.
 Array reading only: every equation is a scalar function of
 :mod:`webline.kernel.equations.controls`. Kept out of :mod:`webline.kernel.rhs`'s hot loop
 (its calls are out of line) so that lines without tension control run the code they ran
-before. The generated kernel does not write these controls: ``specialisable`` refuses a
-line that uses them (``GENERATED_CONTROLS``, ``GENERATED_RI_COLUMNS``), so such a line
-runs the general kernel.
+before. The generated kernel writes the same calls on its scalars
+(:func:`webline.kernel.generate_rhs.emit_tension_control`): keep the two in step.
 """
 
 from __future__ import annotations
