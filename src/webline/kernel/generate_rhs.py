@@ -292,16 +292,16 @@ def emit_rhs(src: Source, ind: int, ri, si, gp, disturbed, y, dy, t, v, a, tag):
 # resolved here, the table, taper, feed-forward and anti-windup switches (parameter values)
 # stay branches of the generated code.
 
-def _cell_reading(src: Source, j: int, ri, si, y) -> str:
+def _cell_reading(src: Source, j: int, ri, y, tag) -> str:
     """tension_control.load_cell_reading: the filtered force (or the unfiltered one, from the
-    spans' tension states as the general kernel reads them) over the cell's calibration."""
+    tensions the web carries, ``TS``, as the general kernel reads them) over the cell's calibration."""
     k = ri[j, K.RI_CELL_FILTER]
     if k >= 0:
         force = y(k)
     else:
         axes = ", ".join(src.rp(j, c) for c in (K.RP_COS_IN, K.RP_SIN_IN, K.RP_COS_OUT, K.RP_SIN_OUT,
                                                K.RP_CELL_AXIS_X, K.RP_CELL_AXIS_Y))
-        force = f"cell_force({y(si[j - 1, K.SI_TENSION])}, {y(si[j, K.SI_TENSION])}, {axes})"
+        force = f"cell_force(TS{j - 1}{tag}, TS{j}{tag}, {axes})"
     return f"({force} * {src.rp(j, K.RP_CELL_INV_CALIBRATION)})"
 
 
@@ -324,7 +324,7 @@ def emit_tension_control(src: Source, e, put, i: int, ri, si, y, dy, t, v, a, ta
     k_trim = ri[i, K.RI_TENSION_INT]
     if ri[i, K.RI_CONTROL] == K.CTRL_TENSION_TRIM:
         # draw control: speed reference ratio * v_line + s (kp e + integral), e = T_set(t) - T_cell
-        e(f"error = {p(K.RP_TENSION_SENSE)} * ({_table(src, i, t)} - {_cell_reading(src, cell, ri, si, y)})")
+        e(f"error = {p(K.RP_TENSION_SENSE)} * ({_table(src, i, t)} - {_cell_reading(src, cell, ri, y, tag)})")
         e(f"ref = {p(K.RP_SPEED_RATIO)} * {v} + {p(K.RP_TENSION_KP)} * error + {y(k_trim)}")
         e(f"speed_error = ref - {speed}")
         e("feedforward = 0.0")
@@ -360,7 +360,7 @@ def emit_tension_control(src: Source, e, put, i: int, ri, si, y, dy, t, v, a, ta
     if cell < 0:
         e(f"{current} = min(max(feedforward, -{limit}), {limit})")
         return
-    e(f"error = {sense} * (set_tension - {_cell_reading(src, cell, ri, si, y)})")
+    e(f"error = {sense} * (set_tension - {_cell_reading(src, cell, ri, y, tag)})")
     e(f"{current}, integrate = speed_loop_current({p(K.RP_TENSION_KP)}, {limit}, error, {y(k_trim)}, feedforward)")
     put(k_trim, f"{p(K.RP_TENSION_KI)} * error if integrate or {p(K.RP_ANTI_WINDUP)} == 0.0 else 0.0")
 # --- end tension control ---

@@ -314,7 +314,7 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
                 current = constant_current(rp[i, RP_HOLD_TENSION], rp[i, RP_CURRENT_LIMIT])
             elif control == CTRL_TENSION_TRIM or control == CTRL_WINDER_TENSION:
                 # Tension control (issue 15): draw control or winder tension (kernel/tension_control.py).
-                current, reference = tension_control_current(i, control, kind, t, v_line, a_line, y, dy, ri, rp, si,
+                current, reference = tension_control_current(i, control, kind, t, v_line, a_line, y, dy, ri, rp, so,
                                                              radius, speed, omega, inv_inertia)
             torque += rp[i, RP_TORQUE_PER_AMP] * current
             if control == CTRL_SHAFT_TORQUE:

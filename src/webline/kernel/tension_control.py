@@ -21,7 +21,7 @@ from .layout import (
     RP_FEEDFORWARD, RP_FRICTION_COMP, RP_INERTIA, RP_INERTIA_COMP, RP_INV_INERTIA, RP_INV_TORQUE_PER_AMP, RP_KI,
     RP_KP, RP_RADIUS_RATE, RP_SIN_IN, RP_SIN_OUT, RP_SPEED_RATIO, RP_TABLE_N, RP_TABLE_X0, RP_TABLE_Y0, RP_TAPER,
     RP_TAPER_TENSION, RP_TENSION_KI, RP_TENSION_KP, RP_TENSION_SENSE, RP_VISCOUS, RP_WOUND_COEF,
-    SI_TENSION,
+    SO_TENSION,
 )
 from .equations.controls import (
     cell_filter_rate, cell_force, computed_radius_rate, feedforward_current, speed_loop_current, table_tension,
@@ -43,13 +43,15 @@ def load_cell_filter(i, t_in, t_out, y, dy, ri, rp):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def load_cell_reading(j, y, ri, rp, si):
-    """The tension load cell ``j`` shows a drive: its (filtered) force over its calibration."""
+def load_cell_reading(j, y, ri, rp, so):
+    """The tension load cell ``j`` shows a drive: its (filtered) force over its calibration.
+    Unfiltered, the force is that of the tensions the web carries (``so``: >= 0 while a span
+    is slack, with a Kelvin-Voigt web's damper), as the filter's input is."""
     k = ri[j, RI_CELL_FILTER]
     if k >= 0:
         force = y[k]
     else:
-        force = cell_force(y[si[j - 1, SI_TENSION]], y[si[j, SI_TENSION]], rp[j, RP_COS_IN], rp[j, RP_SIN_IN],
+        force = cell_force(so[j - 1, SO_TENSION], so[j, SO_TENSION], rp[j, RP_COS_IN], rp[j, RP_SIN_IN],
                            rp[j, RP_COS_OUT], rp[j, RP_SIN_OUT], rp[j, RP_CELL_AXIS_X], rp[j, RP_CELL_AXIS_Y])
     return force * rp[j, RP_CELL_INV_CALIBRATION]
 
@@ -62,7 +64,7 @@ def _table(i, x, rp):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def tension_control_current(i, control, kind, t, v_line, a_line, y, dy, ri, rp, si, radius, speed, omega,
+def tension_control_current(i, control, kind, t, v_line, a_line, y, dy, ri, rp, so, radius, speed, omega,
                             inv_inertia):
     """Motor current and speed reference of a tension-controlled roller, and the rates of
     its controller states (the integrators, a computed radius)."""
@@ -71,7 +73,7 @@ def tension_control_current(i, control, kind, t, v_line, a_line, y, dy, ri, rp, 
     k_trim = ri[i, RI_TENSION_INT]
     if control == CTRL_TENSION_TRIM:
         # Draw control: speed reference ratio * v_line + s (kp e + integral), e = T_set(t) - T_cell.
-        error = rp[i, RP_TENSION_SENSE] * (_table(i, t, rp) - load_cell_reading(cell, y, ri, rp, si))
+        error = rp[i, RP_TENSION_SENSE] * (_table(i, t, rp) - load_cell_reading(cell, y, ri, rp, so))
         reference = rp[i, RP_SPEED_RATIO] * v_line + rp[i, RP_TENSION_KP] * error + y[k_trim]
         speed_error = reference - speed
         feedforward = 0.0
@@ -108,7 +110,7 @@ def tension_control_current(i, control, kind, t, v_line, a_line, y, dy, ri, rp, 
     feedforward = torque * rp[i, RP_INV_TORQUE_PER_AMP]
     if cell < 0:
         return min(max(feedforward, -limit), limit), 0.0
-    error = sense * (tension - load_cell_reading(cell, y, ri, rp, si))
+    error = sense * (tension - load_cell_reading(cell, y, ri, rp, so))
     current, integrate = speed_loop_current(rp[i, RP_TENSION_KP], limit, error, y[k_trim], feedforward)
     if integrate or rp[i, RP_ANTI_WINDUP] == 0.0:
         dy[k_trim] = rp[i, RP_TENSION_KI] * error
