@@ -26,6 +26,12 @@ Rules mirrored from ``kernel/integrate.py``:
   repeated at the new state until nothing changes, so simultaneous and cascading
   switches (a projection pushing a neighbour out of its cone) are taken at once.
 
+- a nip (physics-notes 10): the static cone widened by the grip G_s = g mu_s N,
+  ``(t_in - G_s) / e^{mu_s theta} <= t_out <= e^{mu_s theta} t_in + G_s``, in the switching
+  functions and the re-stick check (``cone_exit_with_grip``); in slip the flux holds
+  ``t_out = k t_in + G_k`` (slip+) or ``t_in = k t_out + G_k`` (slip-), the kernel's own
+  flux solve, and the projection on entry is the kernel's; a force profile's corners are
+  restart points (its load rows), and its dN/dt is in the flux solve;
 - ``dwivedula_pagilla``: the same stick/slip switches, without the projection and
   without the roller taking the web's speed (the kernel keeps its tensions);
 - band brake and Stribeck bearing: the breakaway torque includes the cloth's hold, and
@@ -127,11 +133,6 @@ def _slip_model_name(code: int) -> str:
 def check_adaptive_support(compiled: CompiledLine) -> None:
     """Raise :class:`LineDefinitionError` for features the adaptive integrator does not run."""
     names = compiled.roller_names
-    nips = np.nonzero((compiled.ri[:, K.RI_KIND] == K.KIND_NIP) & (compiled.ri[:, K.RI_SLIP_MODEL] != K.SLIP_NONE))[0]
-    if len(nips):  # the nip's grip is in the fixed-step switching only (kernel/switching.py)
-        raise LineDefinitionError(
-            names[int(nips[0])], "adaptive", "a slipping nip is not supported by simulate_adaptive yet (its grip "
-            "g mu N is not in the located switching functions); use simulate() (docs/integrators.md)")
     for i, code in enumerate(compiled.ri[:, K.RI_SLIP_MODEL]):
         if code in _SUPPORTED_CODES:
             continue

@@ -18,11 +18,12 @@ import numpy as np
 from .compile import CompiledLine
 from .errors import SimulationError
 from .kernel import layout as K
-from .kernel.equations.modes import cone_exit, restick_speed, slip_ends
+from .kernel.equations.modes import cone_exit_with_grip, restick_speed, slip_ends
 from .kernel.events import EVENT_SLOTS, SLOT_BEARING, SLOT_SLIP_NEGATIVE, SLOT_SLIP_POSITIVE, switching_functions
 from .kernel.friction import breakaway_torque
 from .kernel.outputs import record_roller_outputs, span_tensions_around
 from .kernel.rhs import line_rhs
+from .kernel.slip import nip_grip_static
 from .kernel.switching import project_slipping_run, update_friction_modes
 from .run_failures import MAX_SLIP_EVENTS
 
@@ -91,6 +92,8 @@ class _AdaptiveRun:
         self.slipping_rollers = [i for i in range(n_r)
                                  if self.ri[i, K.RI_SLIP_MODEL] in (K.SLIP_STICK_SLIP, K.SLIP_DWIVEDULA_PAGILLA)]
         self.constrained = {i for i in self.slipping_rollers if self.ri[i, K.RI_SLIP_MODEL] == K.SLIP_STICK_SLIP}
+        # nips: their static cone is widened by the grip G_s = g mu_s N (physics-notes 10)
+        self.nips = [i for i in self.slipping_rollers if self.ri[i, K.RI_KIND] == K.KIND_NIP]
 
     # -- compiled calls ------------------------------------------------------------
     def fun(self, t, y):
@@ -103,8 +106,27 @@ class _AdaptiveRun:
     def evaluate(self, t, y):
         """Switching functions into ``self.g`` (and ``ro``, ``so``); returns (status, element)."""
         self.event_calls += 1
-        return switching_functions(min(t, self.t_left), y, self.dy_work, *self.args, self.stuck, self.direction,
-                                   self.slip_mode, self.ro, self.so, self.g)
+        status = switching_functions(min(t, self.t_left), y, self.dy_work, *self.args, self.stuck, self.direction,
+                                     self.slip_mode, self.ro, self.so, self.g)
+        self.widen_by_grip()
+        return status
+
+    def grip(self, i):
+        """G_s = g mu_s N of roller ``i`` now (its force from the last right-hand side); 0
+        on a roller without a nip (the kernel's ``nip_grip_static``)."""
+        return nip_grip_static(i, self.ri, self.rp, self.ro)
+
+    def widen_by_grip(self):
+        """The sticking nips' switching functions of the cone widened by the grip,
+        ``(t_in - G_s) / e^{mu_s theta} <= t_out <= e^{mu_s theta} t_in + G_s``
+        (physics-notes 10; the kernel's ``cone_exit_with_grip``): the compiled functions
+        ``t_out - e^{mu_s theta} t_in`` and ``t_in - e^{mu_s theta} t_out`` less G_s.
+        Kept here, not in kernel/events.py, so runs without a nip compile and run as they did."""
+        for i in self.nips:
+            if self.slip_mode[i] == 0:
+                grip = self.grip(i)
+                self.g[EVENT_SLOTS * i + SLOT_SLIP_POSITIVE] -= grip
+                self.g[EVENT_SLOTS * i + SLOT_SLIP_NEGATIVE] -= grip
 
     def outputs(self, t, y):
         """Per-roller and per-span outputs at a sample (the kernel's recording)."""
@@ -132,9 +154,10 @@ class _AdaptiveRun:
         mode = int(self.slip_mode[i])
         if mode != 0:
             return f"re-stick -({mode:+d}) (v_web - v_roller) (slipping)"
+        grip = " - G_s" if i in self.nips else ""
         if kind == SLOT_SLIP_POSITIVE:
-            return "stick -> slip+ t_out - e^{mu_s theta} t_in (sticking)"
-        return "stick -> slip- t_in - e^{mu_s theta} t_out (sticking)"
+            return f"stick -> slip+ t_out - e^{{mu_s theta}} t_in{grip} (sticking)"
+        return f"stick -> slip- t_in - e^{{mu_s theta}} t_out{grip} (sticking)"
 
     def take_event(self, t, y, slots, first):
         """Apply the located switches (:meth:`apply`) and check that the run advances.
@@ -200,9 +223,11 @@ class _AdaptiveRun:
         self.record(t, i, mode, 0, True)
         t_in, t_out = self.tensions(i, y)
         # the cone with a slack for the integration error of the kinetic ratio the flux
-        # holds (with mu_k = mu_s that ratio is on the cone itself)
-        limit = self.ro[i, K.RO_CAPSTAN_NOW_STATIC] * (1.0 + self.cone_slack)
-        new = int(cone_exit(t_in, t_out, limit))
+        # holds (with mu_k = mu_s that ratio is on the cone itself); a nip's grip widens
+        # it (the kinetic t_out = k t_in + G_k is inside, as mu_k <= mu_s), with the same slack
+        widen = 1.0 + self.cone_slack
+        limit = self.ro[i, K.RO_CAPSTAN_NOW_STATIC] * widen
+        new = int(cone_exit_with_grip(t_in, t_out, limit, self.grip(i) * widen))
         if new == 0:
             return None
         self.slip_mode[i] = new
@@ -220,7 +245,7 @@ class _AdaptiveRun:
         where a located switch needs it (the cone slack and the zero slip velocity under
         ``strict``, and a re-stick that re-checks the cone at once, :meth:`restick`), and
         each switch is recorded per roller. Its rules are the kernel's own functions
-        (:mod:`webline.kernel.equations.modes`: ``cone_exit``, ``slip_ends``,
+        (:mod:`webline.kernel.equations.modes`: ``cone_exit_with_grip``, ``slip_ends``,
         ``restick_speed``), and the projection is the kernel's ``project_slipping_run``. The
         Coulomb part is the kernel's ``update_friction_modes`` itself. As in the kernel's
         step, both parts decide from the outputs at ``(t, y)`` before any of this
@@ -236,8 +261,9 @@ class _AdaptiveRun:
                     t_in, t_out = self.tensions(i, y)
                     # after a located switch a ratio on the cone within the integration error
                     # stays stuck: its own switching function decides from there
-                    limit = self.ro[i, K.RO_CAPSTAN_NOW_STATIC] * (1.0 + self.cone_slack if strict else 1.0)
-                    new = int(cone_exit(t_in, t_out, limit))
+                    widen = 1.0 + self.cone_slack if strict else 1.0
+                    limit = self.ro[i, K.RO_CAPSTAN_NOW_STATIC] * widen
+                    new = int(cone_exit_with_grip(t_in, t_out, limit, self.grip(i) * widen))
                     if new:
                         self.slip_mode[i] = new
                         self.record(t, i, 0, new, True)
@@ -281,7 +307,7 @@ class _AdaptiveRun:
                 if mode == 0:
                     new = 1 if kind == SLOT_SLIP_POSITIVE else -1
                     t_in, t_out = self.tensions(i, y)
-                    if cone_exit(t_in, t_out, self.ro[i, K.RO_CAPSTAN_NOW_STATIC]) != new:
+                    if cone_exit_with_grip(t_in, t_out, self.ro[i, K.RO_CAPSTAN_NOW_STATIC], self.grip(i)) != new:
                         continue  # exactly on the cone: the kernel's test is strict; slips once past it
                     self.slip_mode[i] = new
                     self.record(t, i, 0, new, True)
