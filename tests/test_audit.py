@@ -331,3 +331,71 @@ def test_audit_command_bad_input(args, fragment):
     lines = [line for line in done.stderr.splitlines() if line.strip()]
     assert len(lines) == 1 and lines[0].startswith("error:") and fragment in lines[0], done.stderr
     assert done.stdout == "" and "Traceback" not in done.stderr
+
+
+# -- the linear dancer (kinds/linear_dancer.py) ---------------------------------------------
+# Audited as a pendulum dancer's roller: its carriage at rest at its initial position
+# holds guide_in t_in + guide_out t_out = F + m g_x - k x (its carriage equation with
+# x' = x'' = 0), which with its own step t_out - t_in = drag / R fixes both spans.
+
+def linear_dancer(**changes):
+    from webline.elements import LinearDancer
+
+    settings = dict(name="dancer 3", radius=RADIUS, inertia=INERTIA, wrap=math.pi, cof=0.24,
+                    bearing=Bearing(coulomb=0.02, viscous=1e-3), carriage_mass=5.0, force=200.0, spring=1000.0,
+                    initial_position=0.01, guide_in=1.2, guide_out=0.8, guide_angle=30 * DEG,
+                    travel_min=-0.05, travel_max=0.05)
+    return LinearDancer(**{**settings, **changes})
+
+
+def test_linear_dancer_holds_its_carriage_balance_and_is_audited_like_a_dancer():
+    """The load F + m g_x - k x = 200 - 5 g sin 30 deg - 1000 (0.01) = 165.48 N [N] over the
+    guide rates (1.2, 0.8) is what the spans hold at rest; the roller's drag B v / R + M_c
+    its step; its capacity R t_low (e^{mu pi} - 1), t_low = t_in (a dragging roller), and
+    the safety factor capacity / drag, all by hand. With a tension given the carriage is
+    taken as loaded for it (as a pendulum dancer). Linear arithmetic: round-off, 1e-12."""
+    dancer = linear_dancer()
+    line = line_of(idler("idler 2", coulomb=0.01), dancer, idler("idler 4", coulomb=0.01))
+    load = 200.0 - 5.0 * 9.80665 * math.sin(30 * DEG) - 1000.0 * 0.01
+    v, B, Mc = 2.0, 1e-3, 0.02
+    drag = B * v / RADIUS + Mc
+    for tension, held in ((None, load), (120.0, 2.0 * 120.0)):
+        r = roller(audit(line, speed=v, tension=tension, air=False), "dancer 3")
+        assert r.kind == "linear_dancer" and r.status == "ok"
+        assert 1.2 * r.tension_in + 0.8 * r.tension_out == pytest.approx(held, rel=1e-12)
+        assert r.drag == pytest.approx(drag, rel=1e-12)
+        assert r.tension_out - r.tension_in == pytest.approx(drag / RADIUS, rel=1e-12)
+        t_in = (held - 0.8 * drag / RADIUS) / 2.0
+        assert r.tension_in == pytest.approx(t_in, rel=1e-12)
+        capacity = RADIUS * t_in * math.expm1(0.24 * math.pi)
+        assert r.traction_capacity == pytest.approx(capacity, rel=1e-12)
+        assert r.safety_factor == pytest.approx(capacity / drag, rel=1e-12)
+
+
+def test_linear_dancer_critical_speed_puts_capacity_at_drag_with_its_tension_falling_with_speed():
+    """Its incoming tension falls as its drag D rises, t_in = (L - w_out D / R) / (w_in + w_out)
+    (L the load): R f t_in = D at D = R f L / (W + f w_out), W = w_in + w_out, f = e^{mu pi}
+    - 1, so v_crit = R (D - M_c) / B. Exact solve of an affine equation: 1e-12; 1e-9 on the
+    safety factor re-evaluated there."""
+    dancer = linear_dancer()
+    line = line_of(dancer)
+    load = 200.0 - 5.0 * 9.80665 * math.sin(30 * DEG) - 1000.0 * 0.01
+    f = math.expm1(0.24 * math.pi)
+    drag = RADIUS * f * load / (2.0 + f * 0.8)
+    expected = RADIUS * (drag - 0.02) / 1e-3
+    r = roller(audit(line, speed=2.0, air=False), "dancer 3")
+    assert r.critical_speed_bearing == pytest.approx(expected, rel=1e-12)
+    at_critical = roller(audit(line, speed=expected, air=False), "dancer 3")
+    assert at_critical.safety_factor == pytest.approx(1.0, rel=1e-9)
+
+
+def test_a_linear_dancer_section_refuses_a_second_dancer_and_a_span_tension():
+    from webline.audit import AUDITED_KINDS
+
+    assert "linear_dancer" in AUDITED_KINDS
+    pendulum = Dancer(name="pendulum", radius=RADIUS, inertia=INERTIA, wrap=math.pi, cof=0.24, arm_length=0.3,
+                      arm_inertia=0.3, loading_torque=54.0)
+    with pytest.raises(LineDefinitionError, match="share one section"):
+        audit(line_of(linear_dancer(), pendulum), speed=2.0)
+    with pytest.raises(LineDefinitionError, match="held by the dancer 'dancer 3'"):
+        audit(line_of(linear_dancer()), speed=2.0, span_tensions={"span 1": 80.0})

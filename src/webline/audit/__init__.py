@@ -43,6 +43,9 @@ adding or removing each step. Assumptions:
   ``gamma = 0``, spring and gravity torques zero there); with the roller's own step
   this fixes both of its spans. With ``tension`` given, the dancer is taken as loaded
   for it, ``f_q = (arm_in + arm_out) tension``; otherwise its own ``loading_torque``.
+  A **linear dancer** (:mod:`webline.kinds.linear_dancer`) is audited the same way with
+  its guide rates dL/dx for the arms: its carriage at rest at its initial position holds
+  ``guide_in t_in + guide_out t_out = F + m g_x - k x`` (standard gravity).
 - **Driven rollers, wound rolls and the two end rollers isolate** the line into
   segments. A segment without a dancer takes the reference tension in its first span
   (just downstream of the roll or driven roller that feeds it, as a tension-controlled

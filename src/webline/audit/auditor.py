@@ -9,16 +9,16 @@ from typing import Mapping
 import numpy as np
 
 from ..air import AIR_VISCOSITY, TRACTION_LOST_AT, effective_friction, speed_for_film_height
-from ..elements import Dancer, DrivenRoller
+from ..elements import DrivenRoller
 from ..errors import LineDefinitionError
 from ..guards import check_audit_size
 from ..line import Line
 from ..steady import air_film, capacity_factor
 from .results import LineAudit, PointAudit, RollerAudit
-from .walk import _LineArrays
+from .walk import DANCER_KINDS, _LineArrays, dancer_static_tension
 
 #: Roller kinds the audit checks for slip (the rollers the web alone must turn).
-AUDITED_KINDS = ("idler", "dancer", "nip")  # a nip without a motor (one with a motor is driven)
+AUDITED_KINDS = ("idler", "dancer", "nip", "linear_dancer")  # a nip without a motor (one with a motor is driven)
 
 #: Speeds scanned for the critical speed with air entrainment [m/s], log-spaced:
 #: 1 mm/s to 100 km/s covers any line (1 m/s is 197 FPM).
@@ -97,10 +97,10 @@ class _Auditor:
                 raise LineDefinitionError(name, "span tension", "one given tension per section between "
                                           "driven rollers (the walk sets the others)")
             self.fixed[k] = _tension_value(value, f"span_tensions[{name!r}]")
-        self.dancer_static = np.array([r.static_tension if isinstance(r, Dancer) else np.nan
+        self.dancer_static = np.array([dancer_static_tension(r) if isinstance(r, DANCER_KINDS) else np.nan
                                        for r in arrays.rollers])
-        dancers = [r for r in arrays.rollers if isinstance(r, Dancer)]
-        self.default_reference = dancers[0].static_tension if dancers else None
+        dancers = [r for r in arrays.rollers if isinstance(r, DANCER_KINDS)]
+        self.default_reference = dancer_static_tension(dancers[0]) if dancers else None
         self.needs_reference = any(s.dancer is None and not any(s.first <= k <= s.last for k in self.fixed)
                                    and s.last >= s.first for s in arrays.segments)
 

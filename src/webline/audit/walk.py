@@ -10,7 +10,7 @@ from typing import Mapping
 import numpy as np
 
 from ..air import combined_roughness, effective_friction
-from ..elements import Dancer, Idler
+from ..elements import STANDARD_GRAVITY, Dancer, Idler, LinearDancer
 from ..errors import LineDefinitionError
 from ..kinds.nip import NipRoller
 from ..line import Line
@@ -25,6 +25,29 @@ class _Segment:
     first: int
     last: int
     dancer: int | None  # roller index of the segment's dancer
+
+
+# -- the linear dancer (kinds/linear_dancer.py): a dancer whose carriage runs along a guide --
+#: The rollers that hold their section's tension by a load: the pendulum and the linear dancer.
+DANCER_KINDS = (Dancer, LinearDancer)
+
+
+def dancer_arms(dancer) -> tuple[float, float]:
+    """(w_in, w_out) of ``w_in t_in + w_out t_out = (w_in + w_out) t_static``: a pendulum's
+    moment arms at gamma = 0 (paper {8}), a linear dancer's guide rates dL/dx (its carriage
+    equation at rest, kinds/linear_dancer.py)."""
+    if isinstance(dancer, LinearDancer):
+        return dancer.guide_in_rate, dancer.guide_out_rate
+    return dancer.moment_arm_in, dancer.moment_arm_out
+
+
+def dancer_static_tension(dancer) -> float:
+    """The tension a dancer is loaded for [N]: a pendulum's at gamma = 0; a linear dancer's
+    at rest at its initial position, under standard gravity (as compile_linear_dancer.py)."""
+    if isinstance(dancer, LinearDancer):
+        return dancer.static_tension(STANDARD_GRAVITY)
+    return dancer.static_tension
+# --
 
 
 class _LineArrays:
@@ -47,7 +70,7 @@ class _LineArrays:
         sigmas = [combined_roughness(line.web.roughness, r.roughness) for r in self.rollers]
         self.roughness = np.array([np.nan if sigma is None else sigma for sigma in sigmas], dtype=float)
         self.audited = np.array([
-            isinstance(r, (Idler, Dancer)) and 0 < i < n - 1 for i, r in enumerate(self.rollers)
+            isinstance(r, (Idler, *DANCER_KINDS)) and 0 < i < n - 1 for i, r in enumerate(self.rollers)
         ])
         self.inertia = np.array([getattr(r, "inertia", 0.0) if self.audited[i] else 0.0
                                  for i, r in enumerate(self.rollers)])
@@ -82,7 +105,7 @@ class _LineArrays:
         segments, first = [], 0
         for i in range(1, len(self.rollers)):
             if not self.audited[i]:  # isolating roller: span i-1 ends a segment
-                dancers = [j for j in range(first + 1, i) if isinstance(self.rollers[j], Dancer)]
+                dancers = [j for j in range(first + 1, i) if isinstance(self.rollers[j], DANCER_KINDS)]
                 if len(dancers) > 1:
                     names = ", ".join(repr(self.rollers[j].name) for j in dancers)
                     raise LineDefinitionError(
@@ -126,7 +149,7 @@ class _LineArrays:
             if segment.dancer is not None:
                 d = segment.dancer
                 dancer = self.rollers[d]
-                arm_in, arm_out = dancer.moment_arm_in, dancer.moment_arm_out
+                arm_in, arm_out = dancer_arms(dancer)
                 # paper {8} at gamma = 0: arm_in t_in + arm_out t_out = (arm_in + arm_out) t_static,
                 # with t_out = t_in + step (the dancer roller's own drag)
                 tensions[d - 1] = dancer_tensions[d] - arm_out * steps[d] / (arm_in + arm_out)
