@@ -22,8 +22,9 @@ import math
 import numpy as np
 import pytest
 
-from test_nip import MU_K, THETA, capacity, ideal, nip, scenario, zone_line
-from webline import simulate
+from conftest import WEB, ideal_roller
+from test_nip import LENGTH, MU_K, T0, THETA, capacity, ideal, nip, scenario, zone_line
+from webline import IdealSpeed, Line, Span, simulate
 from webline.solvers import Adaptive
 
 #: N(t) [s, N]: 200 N, then a rise at 1100 N/s from 0.3 s.
@@ -151,3 +152,22 @@ def test_the_adaptive_nip_slips_backwards_at_the_capacity_of_its_downstream_slac
     assert slipping.sum() > 10
     residual = located.tension("span a") - (math.exp(MU_K * THETA) * located.tension("span b") + 2 * MU_K * force)
     assert np.max(np.abs(residual[slipping])) < 1e-7
+
+
+def test_the_adaptive_nip_ending_the_section_slips_against_the_exit_tension():
+    """The nip as the section's last roller, 1 % faster than roller A, the exit tension T0
+    beyond it: slip (-1) where t_a - T0 reaches 2 mu_s N + T0 (e^{mu_s theta} - 1) (the
+    adhesion run stopped at the located onset; bound as above, 2e-6 N), then span a holds
+    t_a = e^{mu_k theta} T0 + 2 mu_k N for good: the projection on entry puts it there
+    against the boundary's fixed tension (kernel/switching.py), and the flux keeps it
+    (1e-9 relative, as tests/test_nip.py's fixed-step run)."""
+    force = 20.0
+    line = Line(web=WEB, elements=[ideal_roller("roller A"), Span(name="span a", length=LENGTH), nip(force)])
+    control = {"roller A": IdealSpeed(), "nip": IdealSpeed(speed_ratio=1.01)}
+    result = simulate(line, scenario(control, duration=1.0, output_interval=1e-3), ADAPTIVE)
+    events = result.slip_events()
+    assert len(events) == 1 and events[0]["roller"] == "nip" and events[0]["to"] == -1
+    held = simulate(line, scenario(control, duration=events[0]["time [s]"], output_interval=1e-3,
+                                   slip_model="none"), ADAPTIVE)
+    assert abs((held.tension("span a")[-1] - T0) - capacity(force, T0)) <= 2e-6
+    assert result.tension("span a")[-1] == pytest.approx(math.exp(MU_K * THETA) * T0 + 2 * MU_K * force, rel=1e-9)
