@@ -90,6 +90,19 @@ def test_currents_have_one_axes_per_drive(slipping_result):
     assert "own scale" in fig.axes[0].get_title()
 
 
+def test_a_driven_nip_has_its_current_panel():
+    """A driven nip is a drive: its motor current gets its own panel beside the driven
+    rollers' (test_report's whole line, its nip on a speed loop): the panel plots the run's series."""
+    from test_report import whole_line_run
+
+    result = whole_line_run()
+    fig = currents_figure(result)
+    labels = [ax.get_ylabel() for ax in fig.axes]
+    assert "nip\n[A]" in labels
+    panel = fig.axes[labels.index("nip\n[A]")]
+    np.testing.assert_array_equal(panel.lines[0].get_ydata(), result.current("nip"))
+
+
 # -- the sweep plot ---------------------------------------------------------------------
 
 def _sweep_frame(tmp_path):
@@ -188,6 +201,57 @@ def test_draw_labels_do_not_overlap(file):
     assert len(boxes) >= 9
     meeting = [(a, b) for (a, p), (b, q) in itertools.combinations(boxes, 2) if p.overlaps(q)]
     assert not meeting
+
+
+def _by_gid(ax, gid: str):
+    return [artist for artist in [*ax.lines, *ax.patches] if artist.get_gid() == gid]
+
+
+def test_a_nips_second_roll_is_drawn_pressed_on_the_first_where_the_web_enters(tmp_path):
+    """The nip of test_nip's file (first roll 2 in, second 1.5 in): its second roll is a circle
+    of 1.5 in touching the first roll (centres R1 + R2 apart) at the point where the incoming
+    span meets the first roll, so the web runs between the two rolls (thickness neglected)."""
+    from test_nip import LINE as NIP_LINE
+
+    path = tmp_path / "line.toml"
+    path.write_text(NIP_LINE)
+    loaded = read_line(path)
+    fig, _ = draw_figure(loaded)
+    ax = fig.axes[0]
+    (second,) = _by_gid(ax, "second roll nip")
+    (first,) = _by_gid(ax, "roller nip")
+    r1, r2 = 2 * 0.0254, 1.5 * 0.0254
+    assert second.radius == pytest.approx(r2, rel=1e-12)
+    c1, c2 = np.array(first.center), np.array(second.center)
+    assert np.linalg.norm(c2 - c1) == pytest.approx(r1 + r2, rel=1e-12)  # touching, not overlapping
+    contact = c1 + r1 * (c2 - c1) / np.linalg.norm(c2 - c1)
+    incoming_end = ax.lines[0].get_xydata()[-1]  # span a: the first line drawn ends on the nip's first roll
+    np.testing.assert_allclose(contact, incoming_end, rtol=0, atol=1e-12)  # same float path, rounding only
+
+
+def test_a_linear_dancers_guide_runs_between_its_stops_along_the_guide_angle():
+    """test_linear_dancer's file (guide_angle -90 deg, stops at -40 and +40 mm, the roller
+    placed at x = 0): the guide is the segment from the centre + travel_min u to the centre +
+    travel_max u with u = (cos, sin)(guide_angle), i.e. vertical here, 80 mm long; each stop
+    is a bar across it (perpendicular), a roller diameter long."""
+    from test_linear_dancer import _line_data
+    from webline.files.load import line_from_data
+
+    loaded = line_from_data(_line_data("-90 deg"), "line.toml")
+    fig, _ = draw_figure(loaded)
+    ax = fig.axes[0]
+    centre = np.array(loaded.layout.circles[1].centre)
+    (guide,) = _by_gid(ax, "guide dancer")
+    u = np.array([np.cos(-np.pi / 2), np.sin(-np.pi / 2)])
+    np.testing.assert_allclose(guide.get_xydata(), [centre - 0.040 * u, centre + 0.040 * u], rtol=0, atol=1e-12)
+    stops = _by_gid(ax, "stop dancer")
+    assert len(stops) == 2
+    radius = 0.0381
+    for stop, end in zip(stops, guide.get_xydata()):
+        a, b = stop.get_xydata()
+        np.testing.assert_allclose(0.5 * (a + b), end, rtol=0, atol=1e-12)  # centred on the guide's end
+        assert abs(np.dot(b - a, u)) < 1e-12  # across the guide
+        assert np.linalg.norm(b - a) == pytest.approx(2 * radius, rel=1e-9)
 
 
 def test_a_cjk_element_name_renders_without_missing_glyphs(tmp_path):

@@ -23,6 +23,7 @@ from typer.testing import CliRunner
 from file_cases import LINE, edit, write_case
 from test_cli_slip import OVERLOAD, SLIP_LINE, STICK_SLIP
 from webline.cli import app
+from webline.report import run_report
 from webline.report.display import units_of_files
 from webline.report.figures import MAX_POINTS, thin
 from webline.units import FPM, LBF
@@ -264,3 +265,92 @@ def test_audit_report_colours_every_audited_roller(tmp_path):
     cells = re.findall(r'<td class="(sf-[a-z]+)">([^<]+)</td>', html)
     assert cells == [(safety_css(r.safety_factor), f"{r.safety_factor:.4g}") for r in audited]
     assert "paper: 3 inch diameter steel sleeved idlers" in html
+
+
+# -- a whole line: tension zones, a slack span, a nip's drive (issue 15) -----------------------
+
+def whole_line_run():
+    """Roller A (ideal, at 0.1 m/s) -> span a -> roller B (ideal, stopped: speed ratio 0) ->
+    span b -> a driven nip (speed loop) -> span c -> roller C (ideal): two tension zones
+    (A to B, B to C; webline.zones), span a goes slack (A feeds web into it, B takes none)
+    after about e0 L / v = 5 ms, span b tightens, the nip's motor carries a current."""
+    from conftest import WEB, ideal_roller
+    from test_nip import nip
+    from webline import IdealSpeed, Line, Motor, Scenario, Span, SpeedLoop, SpeedProfile, simulate
+
+    line = Line(web=WEB, elements=[
+        ideal_roller("roller A"), Span(name="span a", length=1.0), ideal_roller("roller B"),
+        Span(name="span b", length=1.0), nip(1e6, motor=Motor(torque_constant=0.5)),
+        Span(name="span c", length=1.0), ideal_roller("roller C")])
+    control = {"roller A": IdealSpeed(), "roller B": IdealSpeed(speed_ratio=0.0),
+               "nip": SpeedLoop(kp=200.0, ki=2e4), "roller C": IdealSpeed()}
+    scenario = Scenario(name="whole line", profile=SpeedProfile([(0.0, 0.1)]), duration=0.03, control=control,
+                        initial_tension=20.0, exit_tension=20.0, dt=1e-4, output_interval=1e-4)
+    return simulate(line, scenario)
+
+
+@pytest.fixture(scope="module")
+def whole_line():
+    """The run of :func:`whole_line_run` and its report page (no files: the shop-floor units, lbf and in)."""
+    result = whole_line_run()
+    page = run_report(result)
+    return result, page, page.html()
+
+
+def _figures_on_the_page(html: str) -> list[str]:
+    return re.findall(r'data-figure="([^"]+)"', html)
+
+
+def test_a_line_of_one_zone_and_no_slack_has_neither_figure(report_run):
+    """The slipping test line is one zone (pull 1 to pull 3, the tension figure already shows
+    it) whose spans stay taut: no tension-zone figure, no slack figure on its page."""
+    _, html = report_run
+    names = _figures_on_the_page(html)
+    assert "tensions" in names
+    assert "tension-zones" not in names and "slack" not in names
+
+
+def test_zone_figure_has_a_panel_per_zone_with_its_spans_in_lbf(whole_line):
+    """Two zones, each its own panel titled by its bounding rollers; a panel's traces are its
+    spans' tensions from the run divided by the lbf (4.4482216152605 N exactly), float32 on
+    the page (1e-6 relative)."""
+    result, page, html = whole_line
+    names = _figures_on_the_page(html)
+    assert names.index("tensions") < names.index("tension-zones") < names.index("slack")
+    fig = page.figures["tension-zones"]
+    titles = [a.text for a in fig.layout.annotations]
+    assert len(titles) == 2
+    assert titles[0].startswith("zone 1: roller A to roller B") and titles[1].startswith("zone 2: roller B to roller C")
+    panels = {trace.name: trace.yaxis for trace in fig.data}
+    assert panels == {"span a": "y", "span b": "y2", "span c": "y2"}
+    for trace in fig.data:
+        index = np.searchsorted(result.time, np.asarray(trace.x))
+        np.testing.assert_allclose(trace.y, result.tension(trace.name)[index] / LBF, rtol=1e-6)
+    assert fig.layout.yaxis.title.text == fig.layout.yaxis2.title.text == "tension [lbf]"
+
+
+def test_slack_figure_shows_the_span_that_went_slack_in_inches(whole_line):
+    """Only span a went slack (summary's slack events name it alone); the slack figure has its
+    slack length from the run in inches (0.0254 m exactly), float32 (1e-6 relative), and it
+    grew (the run ends with A still feeding web into the stopped B's span)."""
+    result, page, _ = whole_line
+    assert {event["span"] for event in result.slack_events()} == {"span a"}
+    fig = page.figures["slack"]
+    assert [trace.name for trace in fig.data] == ["span a"]
+    trace = fig.data[0]
+    index = np.searchsorted(result.time, np.asarray(trace.x))
+    np.testing.assert_allclose(trace.y, result.slack_length("span a")[index] / 0.0254, rtol=1e-6)
+    assert max(trace.y) > 0.0
+    assert fig.layout.yaxis.title.text == "slack [in]"
+
+
+def test_the_nips_motor_current_is_among_the_currents(whole_line):
+    """A driven nip is a drive: its motor current is a trace of the currents figure, beside the
+    driven rollers' (the run's series, 1e-6 relative for float32)."""
+    result, page, _ = whole_line
+    fig = page.figures["currents"]
+    traces = {trace.name: trace for trace in fig.data}
+    assert "nip" in traces
+    index = np.searchsorted(result.time, np.asarray(traces["nip"].x))
+    np.testing.assert_allclose(traces["nip"].y, result.current("nip")[index], rtol=1e-6)
+    assert np.max(np.abs(result.current("nip"))) > 0.0  # the loop works against span b's rising tension

@@ -1,5 +1,6 @@
 """The drawing of a line's web path (``webline draw``): rollers, wraps, spans, dancer
-arms and names, to scale where the file gives roller positions.
+arms, a nip's second roll, a linear dancer's guide and names, to scale where the file
+gives roller positions.
 
 Labels are placed so that none overlaps another: each is tried at its natural place
 (a roller's name below it, a span's above its middle), then at offsets further out,
@@ -12,7 +13,8 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from .elements import Dancer, DrivenRoller, WoundRoll
+from .elements import Dancer, DrivenRoller, LinearDancer, WoundRoll
+from .kinds.nip import NipRoller
 from .plot_style import figure, with_fonts
 
 #: Offsets tried for a label that meets another [points]: around its anchor, further out.
@@ -79,6 +81,68 @@ def draw_line(loaded, path: str | Path) -> tuple[Path, bool]:
     return path, to_scale
 
 
+def _contact(layout, i: int) -> tuple[float, float]:
+    """Where the web meets roller ``i``: the end of its incoming span (the start of the
+    outgoing one at the first roller)."""
+    return layout.spans[i - 1].end if i > 0 else layout.spans[0].start
+
+
+def _outward(circle, point) -> tuple[float, float]:
+    """Unit vector from the circle's centre to ``point`` (up if the point is the centre)."""
+    dx, dy = point[0] - circle.centre[0], point[1] - circle.centre[1]
+    norm = math.hypot(dx, dy)
+    return (0.0, 1.0) if norm == 0.0 else (dx / norm, dy / norm)
+
+
+def nip_second_roll(layout, i: int, roller: NipRoller) -> tuple[tuple[float, float], float]:
+    """Centre and radius of a nip's second roll in the drawing: pressed on the first roll
+    through the web where the web enters the nip (the web's thickness neglected), so the
+    two circles touch at the contact point."""
+    circle = layout.circles[i]
+    n = _outward(circle, _contact(layout, i))
+    second = roller.second_radius if roller.second_radius is not None else roller.radius
+    reach = circle.radius + second
+    return (circle.centre[0] + reach * n[0], circle.centre[1] + reach * n[1]), second
+
+
+def linear_dancer_guide(circle, roller: LinearDancer) -> tuple[tuple[float, float], tuple[float, float]]:
+    """The ends of a linear dancer's travel in the drawing: the roller centre at the stops
+    ``travel_min`` and ``travel_max`` along the guide's +x (``guide_angle`` from the
+    drawing's x axis; a horizontal guide without one). The file's roller position is the
+    carriage at x = 0, where the spans have their given lengths (kinds/linear_dancer.py)."""
+    angle = roller.guide_angle if roller.guide_angle is not None else 0.0
+    ux, uy = math.cos(angle), math.sin(angle)
+    cx, cy = circle.centre
+    return ((cx + roller.travel_min * ux, cy + roller.travel_min * uy),
+            (cx + roller.travel_max * ux, cy + roller.travel_max * uy))
+
+
+def _draw_nip(ax, layout, i: int, roller: NipRoller, labels) -> None:
+    from matplotlib.patches import Circle as CirclePatch
+
+    centre, radius = nip_second_roll(layout, i, roller)
+    ax.add_patch(CirclePatch(centre, radius, facecolor="0.85" if roller.second_roll == "together" else "white",
+                             edgecolor="black", linewidth=1.0, hatch="//", gid=f"second roll {roller.name}"))
+    ax.plot(*centre, marker="+", color="black", markersize=4)
+    labels.append(ax.annotate(f"second roll\n({roller.second_roll})", centre, fontsize=7, ha="center",
+                              va="bottom", xytext=(0, 8), textcoords="offset points"))
+
+
+def _draw_guide(ax, circle, roller: LinearDancer, labels) -> None:
+    low, high = linear_dancer_guide(circle, roller)
+    ax.plot([low[0], high[0]], [low[1], high[1]], color="tab:red", linewidth=3.0, alpha=0.7,
+            gid=f"guide {roller.name}")
+    # the stops: short bars across the guide, a roller's diameter long
+    dx, dy = high[0] - low[0], high[1] - low[1]
+    norm = math.hypot(dx, dy)
+    px, py = -dy / norm * circle.radius, dx / norm * circle.radius
+    for end in (low, high):
+        ax.plot([end[0] - px, end[0] + px], [end[1] - py, end[1] + py], color="tab:red", linewidth=2.0,
+                gid=f"stop {roller.name}")
+    labels.append(ax.annotate(f"guide, stops {roller.travel_min * 1e3:.3g} / {roller.travel_max * 1e3:.3g} mm",
+                              high, fontsize=7, color="tab:red", xytext=(4, 4), textcoords="offset points"))
+
+
 def _draw(loaded):
     """The drawing and whether it is to scale; the labels placed apart (:func:`place_labels`)."""
     from matplotlib.patches import Circle as CirclePatch
@@ -110,7 +174,7 @@ def _draw(loaded):
     for i, (circle, roller) in enumerate(zip(layout.circles, line.rollers)):
         filled = isinstance(roller, (WoundRoll, DrivenRoller))
         ax.add_patch(CirclePatch(circle.centre, circle.radius, facecolor="0.85" if filled else "white",
-                                 edgecolor="black", linewidth=1.0))
+                                 edgecolor="black", linewidth=1.0, gid=f"roller {roller.name}"))
         ax.plot(*circle.centre, marker="+", color="black", markersize=4)
         if to_scale and 0 < i < len(layout.circles) - 1:
             # the web on the roller: from where the incoming span arrives to where the next leaves
@@ -132,12 +196,21 @@ def _draw(loaded):
             ax.plot(*pivot, marker="o", color="tab:red", markersize=6)
             labels.append(ax.annotate("pivot", pivot, fontsize=7, color="tab:red", xytext=(4, 4),
                                       textcoords="offset points"))
+        if isinstance(roller, NipRoller):
+            _draw_nip(ax, layout, i, roller, labels)
+        if isinstance(roller, LinearDancer):
+            _draw_guide(ax, circle, roller, labels)
 
     margin = 0.08 * extent
     biggest = max(c.radius for c in layout.circles)
     ax.set_xlim(min(xs) - margin - biggest, max(xs) + margin + biggest)
     if to_scale:
-        ax.set_ylim(min(ys) - biggest - margin, max(ys) + biggest + margin)
+        low, high = min(ys) - biggest - margin, max(ys) + biggest + margin
+        for i, roller in enumerate(line.rollers):  # a second roll may stand above or below the rest
+            if isinstance(roller, NipRoller):
+                centre, radius = nip_second_roll(layout, i, roller)
+                low, high = min(low, centre[1] - radius - margin), max(high, centre[1] + radius + margin)
+        ax.set_ylim(low, high)
     else:  # a row of rollers: leave room for the labels above and below
         ax.set_ylim(-0.12 * extent, 0.12 * extent)
     ax.set_xlabel("x [m]")
@@ -153,4 +226,4 @@ def _draw(loaded):
     return fig, to_scale
 
 
-__all__ = ["draw_figure", "draw_line", "place_labels"]
+__all__ = ["draw_figure", "draw_line", "linear_dancer_guide", "nip_second_roll", "place_labels"]

@@ -15,6 +15,7 @@ from pathlib import Path
 
 from .drawing import draw_line
 from .elements import Dancer, DrivenRoller, LinearDancer, WoundRoll
+from .kinds.nip import NipRoller
 from .plot_style import figure as _figure_with_canvas
 from .plot_style import legend_outside, with_fonts
 from .result import Result
@@ -148,11 +149,15 @@ def plot_carriages(result: Result, path: str | Path) -> Path | None:
                         Path(path))
 
 
+#: The roller kinds that may carry a motor (a nip's drives the pair from its first roll's shaft).
+DRIVES = (WoundRoll, DrivenRoller, NipRoller)
+
+
 def currents_figure(result: Result):
     """The figure of :func:`plot_currents` (not saved), or None if no roller has a motor current."""
     frame = result.to_pandas()
     drives = [r.name for r in result.compiled.line.rollers
-              if isinstance(r, (WoundRoll, DrivenRoller)) and f"current {r.name} [A]" in frame]
+              if isinstance(r, DRIVES) and f"current {r.name} [A]" in frame]
     if not drives:
         return None
     time = frame["time [s]"].to_numpy()

@@ -69,7 +69,8 @@ def _point_columns(units) -> tuple[list[Column], list[Column], list[Column]]:
         Column("roller", text=True), Column("status", text=True),
         Column("t in", force, "tension of the incoming span"), Column("t out", force, "tension of the outgoing span"),
         Column("wrap", "deg"), Column("mu", "-", "web-roller friction (in brackets: what the air film leaves)"),
-        Column("cap", torque, "traction capacity R t_low (e^(mu theta) - 1), the most torque the web can give"),
+        Column("cap", torque, "traction capacity R (g mu N + t_low (e^(mu theta) - 1)), the most torque the web "
+               "can give (g mu N: a nip's grip, 0 elsewhere)"),
         Column("drag", torque, "torque the web must supply"), Column("SF", "-", _SF),
     ]
     limits = [

@@ -206,7 +206,8 @@ CONTACT = Part(
         ("RO_WEB_SPEED_OUT", "web speed leaving the roller, into the span it goes to [m/s]"),
         ("RO_SLIP_MODE", "-1 web slower than roller, 0 stick, +1 web faster"),
         ("RO_SLIP_VELOCITY", "web speed arriving minus roller surface speed [m/s]"),
-        ("RO_CAPACITY", "traction capacity R t_low (e^{mu_s theta} - 1) [N m]"),
+        ("RO_CAPACITY", "traction capacity R (g mu_s N + t_low (e^{mu_s theta} - 1)) [N m]; the grip g mu_s N only "
+                        "at a nip (kinds/nip.py), 0 elsewhere"),
         ("RO_MARGIN", "capacity minus the torque the web transmits, R |t_out - t_in| [N m]"),
         ("RO_FRICTION_FORCE", "friction force between web and roller [N]"),
         ("RO_CAPSTAN_NOW_STATIC", "e^{mu_s,eff theta} now (variable-COF rollers)"),

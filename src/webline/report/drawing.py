@@ -1,4 +1,5 @@
-"""The line's web path as a plotly figure: rollers, wraps, spans, dancer arms, names.
+"""The line's web path as a plotly figure: rollers, wraps, spans, dancer arms, a nip's
+second roll, a linear dancer's guide, names.
 
 The same drawing as :func:`webline.plots.draw_line` (to scale where the file places
 rollers by position, else a schematic with the rollers in a row), made zoomable.
@@ -8,7 +9,9 @@ from __future__ import annotations
 
 import math
 
-from ..elements import Dancer, DrivenRoller, WoundRoll
+from ..drawing import linear_dancer_guide, nip_second_roll
+from ..elements import Dancer, DrivenRoller, LinearDancer, WoundRoll
+from ..kinds.nip import NipRoller
 
 _WEB = dict(color="#1f77b4", width=2.5)
 
@@ -55,6 +58,20 @@ def line_drawing(line, layout=None):
             fig.add_trace(go.Scatter(x=[pivot[0], circle.centre[0]], y=[pivot[1], circle.centre[1]],
                                      mode="lines+markers", line=dict(color="crimson", width=4), showlegend=False,
                                      marker=dict(size=[8, 0]), hoverinfo="text", text=f"{roller.name}: arm pivot"))
+        if isinstance(roller, NipRoller):
+            centre, radius = nip_second_roll(layout, i, roller)
+            fig.add_trace(go.Scatter(
+                x=[centre[0] + radius * math.cos(a) for a in ring], y=[centre[1] + radius * math.sin(a) for a in ring],
+                fill="toself", fillcolor="#d9d9d9" if roller.second_roll == "together" else "white",
+                line=dict(color="black", width=1, dash="dot"), mode="lines", showlegend=False, hoverinfo="text",
+                text=f"{roller.name}: second roll ({roller.second_roll}), radius {radius * 1e3:.4g} mm"))
+        if isinstance(roller, LinearDancer):
+            low, high = linear_dancer_guide(circle, roller)
+            fig.add_trace(go.Scatter(
+                x=[low[0], high[0]], y=[low[1], high[1]], mode="lines+markers", showlegend=False,
+                line=dict(color="crimson", width=4), marker=dict(symbol="line-ns", size=14, line=dict(width=3)),
+                hoverinfo="text", text=f"{roller.name}: guide, stops at {roller.travel_min * 1e3:.4g} and "
+                                       f"{roller.travel_max * 1e3:.4g} mm"))
     fig.add_trace(go.Scatter(x=web_x, y=web_y, mode="lines", line=_WEB, name="web", showlegend=False,
                              hoverinfo="skip"))
     fig.add_trace(go.Scatter(

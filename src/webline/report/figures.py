@@ -1,4 +1,5 @@
-"""The interactive figures of a run (plotly): speeds, tensions, dancer, currents, slip.
+"""The interactive figures of a run (plotly): speeds, tensions, tension zones, slack, dancer,
+currents, slip.
 
 Each trace keeps every extreme of its series: a long run is thinned to at most
 :data:`MAX_POINTS` points per trace by keeping, in each of ``MAX_POINTS / 2`` equal
@@ -10,9 +11,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..elements import Dancer, DrivenRoller, LinearDancer, WoundRoll
+from ..elements import Dancer, LinearDancer
+from ..plots import DRIVES
 from ..result import Result
-from ..units import DEG
+from ..units import DEG, INCH
 from .display import DisplayUnits, Unit
 
 #: Points per trace at most (two per bucket: its minimum and its maximum).
@@ -89,6 +91,13 @@ def run_figures(result: Result, units: DisplayUnits) -> list[tuple[str, object, 
                           [(r.name, result.speed(r.name)) for r in line.rollers]))
     add("tensions", _figure(result, "Tension of the spans", "tension", units.tension, units.tension_other,
                             [(s.name, result.tension(s.name)) for s in line.spans]))
+    zones = zone_tensions_figure(result, units)
+    if zones is not None:
+        add("tension-zones", zones)
+    slack = slack_figure(result, units)
+    if slack is not None:
+        add("slack", slack, "Spans that went slack (zero tension) during the run; summary.json \"slack\" lists "
+                            "the intervals.")
     dancers = [r for r in line.rollers if isinstance(r, Dancer)]
     if dancers:
         add("dancer", _figure(result, "Angle of the dancer arm", "angle", Unit("deg", DEG), Unit("rad", 1.0),
@@ -98,13 +107,56 @@ def run_figures(result: Result, units: DisplayUnits) -> list[tuple[str, object, 
         add("carriage", _figure(result, "Position of the linear dancer's carriage", "position", Unit("mm", 1e-3),
                                 Unit("m", 1.0), [(d.name, result.state(d.name, "carriage position")) for d in carriages]))
     columns = result.to_pandas()
-    motors = [r for r in line.rollers if isinstance(r, (WoundRoll, DrivenRoller))
-              and f"current {r.name} [A]" in columns]
+    motors = [r for r in line.rollers if isinstance(r, DRIVES) and f"current {r.name} [A]" in columns]
     if motors:
         add("currents", _figure(result, "Current of the motors", "current", Unit("A", 1.0), None,
                                 [(r.name, result.current(r.name)) for r in motors]))
     out.extend(slip_figures(result, units))
     return out
+
+
+def zone_tensions_figure(result: Result, units: DisplayUnits):
+    """Span tensions with one panel per tension zone (:mod:`webline.zones`), each on its own
+    scale, as ``tension_zones.png``; ``(figure, thinned)``, or None for a line of one zone
+    (the tension figure already shows it)."""
+    from plotly.subplots import make_subplots
+
+    from ..zones import tension_zones, what_sets
+
+    zones = tension_zones(result.compiled.line)
+    if len(zones) < 2:
+        return None
+    scenario = result.compiled.scenario
+    fig = make_subplots(rows=len(zones), cols=1, shared_xaxes=True, vertical_spacing=0.25 / len(zones),
+                        subplot_titles=[f"{z.name} (set by {what_sets(z, scenario)})" for z in zones])
+    thinned = False
+    for row, zone in enumerate(zones, start=1):
+        start = len(fig.data)
+        for name in zone.span_names:
+            thinned |= _series(fig, result.time, result.tension(name), name, units.tension, units.tension_other,
+                               "tension")
+        for trace in fig.data[start:]:
+            trace.update(xaxis=f"x{row if row > 1 else ''}", yaxis=f"y{row if row > 1 else ''}")
+        fig.update_yaxes(title_text=f"tension [{units.tension.name}]", row=row, col=1)
+    _layout(fig, f"Span tensions by tension zone, own scale each: {scenario.name}",
+            f"tension [{units.tension.name}]", height=120 + 230 * len(zones))
+    fig.update_xaxes(title_text="")
+    fig.update_xaxes(title_text="time [s]", row=len(zones), col=1)
+    fig.update_annotations(font_size=11, xanchor="left", x=0.0)
+    fig.update_layout(margin=dict(t=90))  # room for the first zone's title below the figure's
+    return fig, thinned
+
+
+def slack_figure(result: Result, units: DisplayUnits):
+    """Slack length of each span that went slack (physics-notes 10), in inches beside lbf and
+    millimetres beside newtons; ``(figure, thinned)``, or None if no span went slack."""
+    spans = [s.name for s in result.compiled.line.spans if result.slack_length(s.name).max() > 0.0]
+    if not spans:
+        return None
+    inch, mm = Unit("in", INCH), Unit("mm", 1e-3)
+    shown, other = (inch, mm) if units.tension.name == "lbf" else (mm, inch)
+    return _figure(result, "Slack length of the spans", "slack", shown, other,
+                   [(name, result.slack_length(name)) for name in spans])
 
 
 def slip_figures(result: Result, units: DisplayUnits) -> list[tuple[str, object, str]]:
@@ -147,4 +199,4 @@ def slip_figures(result: Result, units: DisplayUnits) -> list[tuple[str, object,
     return [("slip-velocity", velocity, note + events_note + thinned_note), ("slip-modes", modes, note + events_note)]
 
 
-__all__ = ["MAX_POINTS", "MODE_NAMES", "run_figures", "slip_figures", "thin"]
+__all__ = ["MAX_POINTS", "MODE_NAMES", "run_figures", "slack_figure", "slip_figures", "thin", "zone_tensions_figure"]
