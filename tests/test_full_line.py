@@ -1,8 +1,9 @@
 """The full-line example (examples/full-line, docs/whole-lines.md): its three scenarios run
-to the end with the web taut and the web inventory exact, each zone's steady tension is
-what sets it (closed forms), and a sweep varies its parameters by name.
+to the end with the web taut and the web inventory exact, each zone's tension is what sets
+it (closed forms: the dancer's loading, the load-cell loop's set point, the nip's draw, the
+rewind's taper T(R)), `webline audit` reads them, and a sweep varies their set points by name.
 
-The runs take the default step (half the stability limit, 5 ms): 7,000 - 10,000 steps
+The runs take the default step (half the stability limit, 5 ms): 6,800 - 10,000 steps
 each, seconds with a compiled general kernel (shared with the rest of the suite)."""
 
 from __future__ import annotations
@@ -39,7 +40,7 @@ def stored_web(line, result) -> np.ndarray:
 @pytest.mark.parametrize("name", SCENARIOS)
 def test_each_scenario_runs_to_the_end_with_the_web_taut(runs, name):
     """Exit OK: the run finishes its whole duration; tension never negative in any span (the
-    e-stop included: 400 FPM to rest in 0.3 s)."""
+    e-stop included: 400 FPM to rest in 0.05 s)."""
     line, result = runs[name]
     assert result.statistics.status == "finished", result.statistics.message
     assert result.time[-1] == pytest.approx(load_scenario(FULL_LINE / f"{name}.toml")[1].duration)
@@ -51,7 +52,7 @@ def test_each_scenario_runs_to_the_end_with_the_web_taut(runs, name):
 def test_the_web_inventory_is_exact(runs, name):
     """Physics-notes 7: the unstretched web in the spans changes by the web paid out at the
     unwind minus the web wound on at the rewind, through the dancer's moving spans and the
-    e-stop's slipping nip roller. Each side is integrated by the same RK4 steps; the residual
+    e-stop's slipping rollers. Each side is integrated by the same RK4 steps; the residual
     is the round-off of quadratures plus the integration error of a nonlinear invariant (the
     dancer's sin(gamma)): below 1e-10 of the web paid out, as for the EWL (tests/test_core_engine.py)."""
     line, result = runs[name]
@@ -63,32 +64,52 @@ def test_the_web_inventory_is_exact(runs, name):
     assert np.max(np.abs((stored - stored[0]) - (paid - taken))) < 1e-10 * paid[-1]
 
 
-def test_the_estop_slips_the_nip_stand_in_and_restores_stick(runs):
-    """The inventory check above passes through slip: the e-stop slips nip 10 (70 deg of wrap)
-    and it sticks again at rest."""
-    _, result = runs["estop"]
-    events = [e for e in result.slip_events() if e["roller"] == "nip 10"]
-    assert events and events[-1]["to"] == 0
-    assert np.all(result.slip_mode("nip 10")[result.time > 31.0] == 0)
+def tension_difference_and_nip_capacity(line, result):
+    """|t_9 - t_10| across nip 10 and the most the nip holds, G_s + min(t) (e^(mu theta) - 1) [N]
+    (physics-notes 10; the nip's grip G_s = (mu1 + mu2) N with both rolls together)."""
+    nip = line.element("nip 10")
+    t_in, t_out = result.tension("span 9"), result.tension("span 10")
+    capacity = nip.grip_static + np.minimum(t_in, t_out) * math.expm1(nip.cof * nip.wrap)
+    return np.abs(t_in - t_out), capacity
+
+
+def test_the_estop_slips_the_rollers_the_nip_holds_and_no_span_goes_slack(runs):
+    """The 0.05 s stop asks more deceleration than the web's grip gives the idlers and the pull
+    rolls: they slip and stick again at rest; the inventory check above passes through it. The
+    nip holds: the tension difference across it stays below its grip (closed form above), and it
+    never slips. No span goes slack: no slack events (the spans' virtual tension never < 0)."""
+    line, result = runs["estop"]
+    slipped = {e["roller"] for e in result.slip_events()}
+    assert {"pull 5", "pull 6", "idler 9", "idler 12"} <= slipped
+    assert "nip 10" not in slipped
+    difference, capacity = tension_difference_and_nip_capacity(line, result)
+    assert np.all(difference < capacity)
+    at_rest = result.time > 31.0
+    assert all(np.all(result.slip_mode(r.name)[at_rest] == 0) for r in line.rollers if r.name in slipped)
+    assert result.slack_events() == []
+
+
+def taper(line, scenario, result) -> np.ndarray:
+    """The rewind's taper set point T(R) = T0 (1 - k (1 - R_core / R)) at the true radius [N]
+    (physics-notes 10), an independent evaluation of the law the file states."""
+    control = scenario.control["rewind 13"]
+    core = line.element("rewind 13").core_radius
+    return control.tension * (1 - control.taper * (1 - core / result.radius("rewind 13")))
 
 
 def test_steady_zone_tensions_are_what_sets_each_zone(runs):
     """At the end of the start-up's 24 s hold at 400 FPM, each zone's tension has its closed form:
 
     - zone 1: the dancer at rest holds arm_in t_in + arm_out t_out = f_q (paper {8} at gamma = 0),
-      f_q loaded for 20 lbf;
+      f_q loaded for 20 lbf; algebraic once the transients decay: 1e-5;
     - everywhere: one unstretched web flux, v_{k+1} (1 - t_k/EA) the same for every span
-      (physics-notes 7, steady state);
-    - zone 3: the steady draw, 1 - t_9/EA = (1 - t_5/EA) / 1.0006, the nip's speed ratio over
-      pull 6's (physics-notes 7 applied across the zone);
-    - zone 4: the rewind's torque balance, J(R) domega/dt = T R - t_12 R - B omega with
-      domega/dt = -omega^2 h / (2 pi R) at constant surface speed (physics-notes 2).
-
-    Tolerances: the speed loops settle a draw in a time of the order of a second
-    (startup.toml's estimate), and the 24 s hold leaves their speed ratios within about 1e-6
-    of their references, which moves a zone tension by EA x 1e-6 = 0.037 N: 2e-6 relative in
-    flux, 0.08 N in t_9.
-    The dancer and the rewind balance are algebraic once the transients decay: 1e-5."""
+      (physics-notes 7, steady state), which is zone 3's draw over pull 6 and zone 4's over the
+      nip; zone 4's spans, whose tension falls with the taper, store web at L/EA |dt/dt|, which is
+      added back: 2e-6 relative (the speed loops' settling, startup.toml's estimate);
+    - zone 3: load cell 8's reading is the loop's 25 lbf set point, held by the integral of the
+      tension error. A steadily drifting need of trim r leaves an error r / ki_tension; the need
+      drifts with the unwind's shrinking roll by well under 2e-6 m/s per second: 0.02 N.
+    """
     line, result = runs["startup"]
     ea = line.web.EA
     final = {s.name: float(result.tension(s.name)[-1]) for s in line.spans}
@@ -97,85 +118,123 @@ def test_steady_zone_tensions_are_what_sets_each_zone(runs):
         dancer.moment_arm_in + dancer.moment_arm_out)
     assert held == pytest.approx(20 * LBF, rel=1e-5)
     rollers = line.rollers
-    flux = [float(result.speed(rollers[k + 1].name)[-1]) * (1 - final[s.name] / ea) for k, s in enumerate(line.spans)]
+    last_second = np.searchsorted(result.time, result.time[-1] - 1.0)
+    flux, stored_rate = [], 0.0
+    for k, s in enumerate(line.spans):
+        # zone 4's tension falls with the taper, so its spans store web at L/EA |dt/dt| (physics-notes 7):
+        # the flux out of each is the flux in less that; added back, every span carries the same flux
+        tension = result.tension(s.name)
+        rate = (tension[-1] - tension[last_second]) / (result.time[-1] - result.time[last_second])
+        stored_rate += -float(result.span_length(s.name)[-1]) / ea * rate
+        flux.append(float(result.speed(rollers[k + 1].name)[-1]) * (1 - final[s.name] / ea) + stored_rate)
     assert (max(flux) - min(flux)) / np.mean(flux) < 2e-6
-    assert final["span 9"] == pytest.approx(ea * (1 - (1 - final["span 5"] / ea) / 1.0006), abs=0.08)
-    assert final["span 9"] > 24.9 * LBF  # the draw was chosen for 25 lbf at the nip
-    rewind = line.element("rewind 13")
-    radius = float(result.radius("rewind 13")[-1])
-    omega = float(result.speed("rewind 13")[-1]) / radius
-    inertia = rewind.core_inertia + rewind.motor.reflected_inertia + math.pi / 2 * line.web.density * \
-        line.web.width * (radius**4 - rewind.core_radius**4)  # physics-notes 2
-    viscous = rewind.bearing.viscous + rewind.motor.damping
-    domega = -omega**2 * line.web.thickness / (2 * math.pi * radius)
-    expected = 16 * LBF - viscous * omega / radius - inertia * domega / radius
-    assert final["span 12"] == pytest.approx(expected, rel=1e-5)
+    reading = result.columns()["load cell reading load cell 8 [N]"]
+    assert reading[-1] == pytest.approx(25 * LBF, abs=0.02)
+    # the cell on the wrap bisector reads the mean of its two spans (docs/file-formats.md)
+    assert reading[-1] == pytest.approx(0.5 * (final["span 7"] + final["span 8"]), abs=1e-3)
 
 
-def test_zones_isolate_the_splice(runs):
+def test_the_rewind_holds_its_taper_while_the_roll_grows(runs):
+    """Zone 4: the winder's indirect torque T(R) R from the computed diameter, with inertia and
+    friction compensation, holds the last span at the taper T(R) within 1 % (issue 15) through
+    the ramp and the hold, while the roll grows; the taper's own fall over the run is larger
+    than that, so a constant tension would not pass."""
+    line, scenario = load_scenario(FULL_LINE / "startup.toml")
+    _, result = runs["startup"]
+    running = result.time > 2.0  # the drive's computed diameter is held below 0.05 m/s (the profile's first second)
+    wanted = taper(line, scenario, result)[running]
+    wound = result.tension("span 12")[running]
+    assert result.radius("rewind 13")[-1] > 1.15 * result.radius("rewind 13")[0]  # 2 in to 2.39 in
+    assert np.max(np.abs(wound / wanted - 1)) < 0.01
+    assert wanted[0] / wanted[-1] - 1 > 0.02
+
+
+def test_zones_isolate_the_splice_and_the_set_point_step(runs):
     """The unwind's splice pulse (30 s) moves zone 1's tension by pounds; the S-wrap's speed-held
     rolls pass a fraction of it to the process zone: zone 3's largest excursion in the 4 s after
     the splice is below a third of zone 1's (a speed-held roller isolates only as far as its speed
-    loop holds: it is no nip)."""
+    loop holds). Load cell 8's +3 lbf set-point step (38 s) is reached in the 12 s after it (the
+    loop's slowest mode, near its 0.67 rad/s integral corner, has decayed e^-8; 0.05 N), and the nip
+    keeps it out of zone 4: the rewind's span stays within 1 % of its taper T(R) through it."""
     _, result = runs["splice-step"]
     window = (result.time > 29.9) & (result.time < 34.0)
     before = np.searchsorted(result.time, 29.9)
 
-    def excursion(span):
+    def excursion(span, window, before):
         tension = result.tension(span)
         return float(np.max(np.abs(tension[window] - tension[before])))
 
-    assert excursion("span 1") > 2 * LBF
-    assert excursion("span 9") < excursion("span 1") / 3
+    assert excursion("span 1", window, before) > 2 * LBF
+    assert excursion("span 9", window, before) < excursion("span 1", window, before) / 3
+    reading = result.columns()["load cell reading load cell 8 [N]"]
+    assert reading[-1] == pytest.approx(28 * LBF, abs=0.05)
+    line, scenario = load_scenario(FULL_LINE / "splice-step.toml")
+    after = result.time > 37.9
+    held = result.tension("span 12")[after] / taper(line, scenario, result)[after] - 1
+    assert np.max(np.abs(held)) < 0.01  # the step passed on would be 3 lbf in 16: 19 %
 
 
-def test_a_sweep_varies_full_line_parameters_by_name(tmp_path):
+def test_webline_audit_reads_each_scenario_and_the_nips_grip():
+    """`webline audit` runs on each scenario; it gives nip 10 the grip of two rolls turning
+    together, (mu1 + mu2) N = (0.24 + 0.5) x 40 lbf (physics-notes 10)."""
+    import json
+
+    from typer.testing import CliRunner
+
+    from webline.cli import app
+
+    for name in SCENARIOS:
+        done = CliRunner().invoke(app, ["audit", str(FULL_LINE / f"{name}.toml"), "--json"], catch_exceptions=False)
+        assert done.exit_code == 0, done.output
+        nip = next(r for r in json.loads(done.stdout)["points"][0]["rollers"] if r["name"] == "nip 10")
+        assert nip["nip_grip"] == pytest.approx((0.24 + 0.5) * 40 * LBF, rel=1e-12)
+
+
+def test_a_sweep_varies_full_line_set_points_by_name(tmp_path):
     """docs/sweeps.md's parameter paths reach any element's controller by the element's name:
-    the nip's draw ("nip 10.control.speed_ratio") and the rewind's tension
-    ("rewind 13.control.tension"), zipped. Each scenario's zone 3 takes its own steady draw
-    (closed form above; 0.08 N for the speed loops' settling) and zone 4 rises with the rewind's
-    tension by the step given (the drag terms are the same to 1e-3 N at the same speed: 0.05 N)."""
+    load cell 8's set point ("nip 10.control.setpoint") and the rewind's T0 ("rewind 13.control
+    .tension"), zipped. Each run's load cell reads its own set point (0.02 N, as above); the
+    rewind's span scales with T0 (the same radius and speeds in both: the ratio of the two
+    T(R) is T0's, to the 1e-3 the compensations' absolute terms allow)."""
     from webline.sweep import InlineExecutor, load_results, read_sweep, run_sweep
 
     sweep = tmp_path / "sweep.toml"
     sweep.write_text(f'''
-name = "full line draw and rewind tension"
+name = "full line set points"
 scenario = "{(FULL_LINE / "startup.toml").as_posix()}"
 combine = "zip"
 
 [[parameter]]
-name = "nip 10.control.speed_ratio"
-values = [1.0004, 1.0008]          # assumed: draws for about 23.4 and 26.7 lbf at the nip
+name = "nip 10.control.setpoint"
+values = ["22 lbf", "27 lbf"]      # assumed: a 5 lbf spread of the process tension
 
 [[parameter]]
 name = "rewind 13.control.tension"
-values = ["14 lbf", "18 lbf"]      # assumed: a 4 lbf spread of the winding tension
+values = ["16 lbf", "19 lbf"]      # assumed: a 3 lbf spread of the winding tension
 
 [keep]
 figures = ["final_tension"]
-spans = ["span 5", "span 9", "span 12"]
+spans = ["span 7", "span 8", "span 12"]
 ''')
     plan = read_sweep(sweep)
     run_sweep(plan, tmp_path / "out", executor=InlineExecutor(1))
     table = load_results(tmp_path / "out")
     assert list(table["status"]) == ["finished", "finished"]
-    line = plan.build(0)[0]
-    ea = line.web.EA
     rows = table.to_dict("records")
-    for row, ratio in zip(rows, (1.0004, 1.0008)):
-        assert row["nip 10.control.speed_ratio [-]"] == ratio, sorted(row)
-        t5, t9 = row["final tension span 5 [N]"], row["final tension span 9 [N]"]
-        assert t9 == pytest.approx(ea * (1 - (1 - t5 / ea) / ratio), abs=0.08)
-    step = rows[1]["final tension span 12 [N]"] - rows[0]["final tension span 12 [N]"]
-    assert step == pytest.approx(4 * LBF, abs=0.05)
+    for row, setpoint in zip(rows, (22, 27)):
+        mean = 0.5 * (row["final tension span 7 [N]"] + row["final tension span 8 [N]"])
+        assert mean == pytest.approx(setpoint * LBF, abs=0.02), sorted(row)
+    ratio = rows[1]["final tension span 12 [N]"] / rows[0]["final tension span 12 [N]"]
+    assert ratio == pytest.approx(19 / 16, rel=1e-3)
 
 
 @pytest.mark.slow  # the kernel generated for this topology compiles for minutes on a cold cache
 def test_the_generated_kernel_runs_the_full_line_bit_for_bit(monkeypatch):
     """The full line is a topology no other test has (driven rollers inside the line, two wound
     rolls, a load-cell idler): the kernel generated for it (which long runs and the benchmark
-    use) gives the general kernel's numbers bit for bit, through the e-stop's slip of nip 10
-    (the generated kernel's slow path) (tests/test_specialised_kernel.py's comparison)."""
+    use) gives the general kernel's numbers bit for bit, through the e-stop's slip of the pull
+    rolls and idlers (the generated kernel's slow path), with the nip, the load-cell loop and the
+    winder's taper (tests/test_specialised_kernel.py's comparison)."""
     from test_specialised_kernel import assert_identical, both
 
     from webline.compile import compile_line
@@ -186,5 +245,5 @@ def test_the_generated_kernel_runs_the_full_line_bit_for_bit(monkeypatch):
     ri, _, si, _, gp, _, _, di, _ = compiled.kernel_args()
     assert specialisable(ri, si, gp, di, compiled.y0.size)  # else both runs were the general kernel's
     general, specialised = both(monkeypatch, line, scenario)
-    assert any(e["roller"] == "nip 10" for e in general.slip_events())
+    assert any(e["roller"] == "pull 5" for e in general.slip_events())
     assert_identical(general, specialised)

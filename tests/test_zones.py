@@ -12,7 +12,7 @@ from webline import Scenario, SpeedProfile, simulate
 from webline.examples.ewl import ewl_line
 from webline.files import load_line, load_scenario
 from webline.plots import plot_zone_tensions, zone_tensions_figure
-from webline.zones import tension_zones, what_sets, zone_of_span
+from webline.zones import sets_speed, tension_zones, what_sets, zone_of_span
 
 from conftest import ideal_control, idler_section
 
@@ -32,8 +32,8 @@ def test_the_ewl_is_one_zone():
     assert what_sets(zone) == "the loading of dancer 4"
 
 
-def test_the_full_line_has_four_zones_split_at_its_driven_rollers():
-    """examples/full-line: the S-wrap's two rolls and the nip's stand-in split the line into the
+def test_the_full_line_has_four_zones_split_at_its_driven_rollers_and_its_nip():
+    """examples/full-line: the S-wrap's two rolls and the nip (a speed-setting kind) split the line into the
     dancer's zone, the S-wrap's inner span, the process zone and the rewind's zone; every span
     is in exactly one zone, in web order."""
     line = load_line(FULL_LINE / "line.toml")
@@ -47,15 +47,35 @@ def test_the_full_line_has_four_zones_split_at_its_driven_rollers():
     assert [r.name for r in zones[2].rollers] == ["idler 7", "load cell 8", "idler 9"]
     assert zone_of_span(line, "span 8").number == 3
     assert zones[2].name == "zone 3: pull 6 to nip 10"
+    assert line.element("nip 10").kind == "nip" and sets_speed(line.element("nip 10"))
 
 
 def test_what_sets_each_zone_of_the_full_line():
-    """With the start-up's controllers: the dancer loads zone 1, the draws of speed-controlled
-    rollers set zones 2 and 3 (the nip's ratio 1.0006), the rewind's torque zone 4."""
+    """With the start-up's controllers: the dancer loads zone 1, the draw of the speed-held S-wrap
+    rolls sets zone 2, load cell 8's loop on the nip's speed zone 3 (the cell inside the zone),
+    the rewind's taper tension zone 4."""
     line, scenario = load_scenario(FULL_LINE / "startup.toml")
     said = [what_sets(z, scenario) for z in tension_zones(line)]
     assert said == ["the loading of dancer 3", "the draw 1 / 1 of pull 6 over pull 5",
-                    "the draw 1.0006 / 1 of nip 10 over pull 6", "the torque of rewind 13"]
+                    "the load-cell loop of load cell 8 on nip 10", "the taper tension of rewind 13"]
+
+
+def test_what_sets_names_a_winder_without_taper_and_a_direct_one():
+    """A winder_tension rewind without taper holds its winder tension; with a load cell in its
+    zone (direct control) the answer says the cell trims it. A load-cell loop whose cell sits in
+    another zone does not set this one."""
+    import dataclasses
+
+    from webline.control import WinderTension
+
+    line, scenario = load_scenario(FULL_LINE / "startup.toml")
+    zone = tension_zones(line)[3]
+    flat = dataclasses.replace(scenario, control={**scenario.control, "rewind 13": WinderTension(tension=70.0)})
+    assert what_sets(zone, flat) == "the winder tension of rewind 13"
+    direct = dataclasses.replace(scenario, control={**scenario.control, "rewind 13": WinderTension(
+        tension=70.0, taper=0.3, load_cell="load cell 8", kp=0.01)})
+    assert what_sets(zone, direct) == "the taper tension of rewind 13, trimmed by load cell 8"
+    assert what_sets(tension_zones(line)[1], scenario) == "the draw 1 / 1 of pull 6 over pull 5"
 
 
 def test_a_section_between_two_driven_rollers_is_one_zone():

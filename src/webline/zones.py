@@ -1,7 +1,7 @@
 """Tension zones: the runs of spans between the rollers that set the web's speed.
 
 A web line's tension is set zone by zone. A roller that imposes its surface speed on the
-web (a driven roller: a lead or pull roll, an S-wrap's roll, later a nip) separates the
+web (a driven roller: a lead or pull roll, an S-wrap's roll, a nip) separates the
 spans on its two sides: upstream of it the web's tension is set by what happens
 upstream, downstream by what happens downstream, as long as the web does not slip on
 it. A zone is such a run of spans, from the line's first roller or a speed-setting
@@ -13,9 +13,11 @@ docs/models.md "Tension zones"): a dancer in the zone holds its loading tension;
 between two speed-setting rollers takes the steady draw
 ``1 - t_out/EA = (v_in / v_out) (1 - t_in/EA)`` (physics-notes 7: the unstretched web
 flux ``v (1 - e)`` is the same through every span of the zone; ``t_in`` the tension the web
-brings into the zone, ``t_out`` the tension of the zone's last span); a zone ending at a
-torque-controlled wound roll takes the tension that torque holds. :func:`what_sets` says
-which, for a line and its scenario.
+brings into the zone, ``t_out`` the tension of the zone's last span); a zone with a load
+cell whose reading trims a bounding roller's speed (``tension_trim``) holds that loop's set
+point through its integral action; a zone ending at a torque-controlled wound roll takes
+the tension that torque holds, and at a ``winder_tension`` roll the taper T(R) of its
+radius. :func:`what_sets` says which, for a line and its scenario.
 
 Used by the per-zone tension plot of a run (:func:`webline.plots.plot_zone_tensions`).
 """
@@ -27,9 +29,9 @@ from dataclasses import dataclass
 from .elements import Dancer, Roller, Span, Unwind, WoundRoll
 from .line import Line
 
-#: Kinds of roller that set the web's speed and so bound tension zones (``Kind.name``).
-#: MERGER: add "nip" here when the nip roller kind lands (issue 15).
-SPEED_SETTING_KINDS: tuple[str, ...] = ("driven",)
+#: Kinds of roller that set the web's speed and so bound tension zones (``Kind.name``): a
+#: driven roller and a nip (its grip holds the web to its surface speed, physics-notes 10).
+SPEED_SETTING_KINDS: tuple[str, ...] = ("driven", "nip")
 
 
 @dataclass(frozen=True)
@@ -108,12 +110,22 @@ def what_sets(zone: TensionZone, scenario=None) -> str:
         Its controllers say how the bounding rollers are driven; without it the answer
         names the rollers only.
     """
-    from .control import ConstantCurrent, DancerTrim, IdealSpeed, ShaftTorque, SpeedLoop, TorqueControl
+    from .control import (ConstantCurrent, DancerTrim, IdealSpeed, ShaftTorque, SpeedLoop, TensionTrim,
+                          TorqueControl, WinderTension)
 
     if zone.dancers:
         return f"the loading of {zone.dancers[0].name}"
     control = dict(getattr(scenario, "control", {}) or {})
     up, down = control.get(zone.upstream.name), control.get(zone.downstream.name)
+    inside = {roller.name for roller in zone.rollers}
+    for roller, drive in ((zone.downstream, down), (zone.upstream, up)):
+        if isinstance(drive, TensionTrim) and drive.load_cell in inside:
+            return f"the load-cell loop of {drive.load_cell} on {roller.name}"
+    for roller, drive in ((zone.downstream, down), (zone.upstream, up)):
+        if isinstance(drive, WinderTension) and isinstance(roller, WoundRoll):
+            law = "taper" if drive.taper or drive.table is not None else "winder"
+            trim = f", trimmed by {drive.load_cell}" if drive.direct else ""
+            return f"the {law} tension of {roller.name}{trim}"
     torque_kinds = (TorqueControl, ShaftTorque, ConstantCurrent)
     if isinstance(down, torque_kinds) and isinstance(zone.downstream, WoundRoll):
         return f"the torque of {zone.downstream.name}"
