@@ -8,7 +8,6 @@ each, seconds with a compiled general kernel (shared with the rest of the suite)
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
@@ -33,26 +32,32 @@ def runs():
 
 
 def stored_web(line, result) -> np.ndarray:
-    """Unstretched web held in the spans, sum of L_k (1 - t_k / EA_k) [m] (physics-notes 7)."""
-    return sum(result.span_length(s.name) * (1 - result.tension(s.name) / line.span_EA(s)) for s in line.spans)
+    """Unstretched web held in the spans, sum of L_k (1 - t_k / EA_k) + S_k [m] (physics-notes 7; a
+    slack span holds its length and its slack S_k, physics-notes 10)."""
+    return sum(result.span_length(s.name) * (1 - result.tension(s.name) / line.span_EA(s))
+               + result.slack_length(s.name) for s in line.spans)
 
 
 @pytest.mark.parametrize("name", SCENARIOS)
 def test_each_scenario_runs_to_the_end_with_the_web_taut(runs, name):
     """Exit OK: the run finishes its whole duration; tension never negative in any span (the
-    e-stop included: 400 FPM to rest in 0.05 s)."""
+    e-stop included: 400 FPM to rest in 0.02 s, its slack zone at zero tension). Only the e-stop
+    lists slack events."""
     line, result = runs[name]
     assert result.statistics.status == "finished", result.statistics.message
     assert result.time[-1] == pytest.approx(load_scenario(FULL_LINE / f"{name}.toml")[1].duration)
     lowest = min(float(result.tension(s.name).min()) for s in line.spans)
-    assert lowest > 0.0
+    assert lowest >= 0.0
+    assert (len(result.slack_events()) > 0) == (name == "estop")
+    if name != "estop":
+        assert lowest > 0.0
 
 
 @pytest.mark.parametrize("name", SCENARIOS)
 def test_the_web_inventory_is_exact(runs, name):
     """Physics-notes 7: the unstretched web in the spans changes by the web paid out at the
     unwind minus the web wound on at the rewind, through the dancer's moving spans and the
-    e-stop's slipping rollers. Each side is integrated by the same RK4 steps; the residual
+    e-stop's slipping rollers and slack spans. Each side is integrated by the same RK4 steps; the residual
     is the round-off of quadratures plus the integration error of a nonlinear invariant (the
     dancer's sin(gamma)): below 1e-10 of the web paid out, as for the EWL (tests/test_core_engine.py)."""
     line, result = runs[name]
@@ -64,29 +69,29 @@ def test_the_web_inventory_is_exact(runs, name):
     assert np.max(np.abs((stored - stored[0]) - (paid - taken))) < 1e-10 * paid[-1]
 
 
-def tension_difference_and_nip_capacity(line, result):
-    """|t_9 - t_10| across nip 10 and the most the nip holds, G_s + min(t) (e^(mu theta) - 1) [N]
-    (physics-notes 10; the nip's grip G_s = (mu1 + mu2) N with both rolls together)."""
-    nip = line.element("nip 10")
-    t_in, t_out = result.tension("span 9"), result.tension("span 10")
-    capacity = nip.grip_static + np.minimum(t_in, t_out) * math.expm1(nip.cof * nip.wrap)
-    return np.abs(t_in - t_out), capacity
-
-
-def test_the_estop_slips_the_rollers_the_nip_holds_and_no_span_goes_slack(runs):
-    """The 0.05 s stop asks more deceleration than the web's grip gives the idlers and the pull
-    rolls: they slip and stick again at rest; the inventory check above passes through it. The
-    nip holds: the tension difference across it stays below its grip (closed form above), and it
-    never slips. No span goes slack: no slack events (the spans' virtual tension never < 0)."""
+def test_the_estop_sends_zone_4_slack_and_runs_on(runs):
+    """The 0.02 s stop (nearly a step of the reference) puts every speed-held drive at its 30 A
+    current limit; the rewind, braked with the profile by its inertia compensation, stops faster
+    than the nip can: the rewind's zone (spans 10 - 12) goes slack and taut again, twice, and the
+    run goes on to its end. Each listed slack interval is one where the span carries no tension and
+    holds slack (sampled inside it), ends taut well before the run's end, and the web inventory
+    above passes through it. The rollers that slipped stick again at rest."""
     line, result = runs["estop"]
+    for drive in ("unwind 1", "pull 5", "pull 6", "nip 10"):
+        assert np.max(np.abs(result.current(drive))) == pytest.approx(30.0, rel=1e-12)  # the clip at current_limit
+    events = result.slack_events()
+    assert {e["span"] for e in events} == {"span 10", "span 11", "span 12"}
+    for event in events:
+        assert 30.0 < event["slack at [s]"] < event["taut at [s]"] < 31.0
+        inside = (result.time > event["slack at [s]"]) & (result.time < event["taut at [s]"])
+        if inside.any():
+            assert np.all(result.tension(event["span"])[inside] == 0.0)
+            assert np.all(result.slack_length(event["span"])[inside] > 0.0)
+    assert max(e["max slack [m]"] for e in events) > 1e-3  # millimetres of slack, not round-off
     slipped = {e["roller"] for e in result.slip_events()}
-    assert {"pull 5", "pull 6", "idler 9", "idler 12"} <= slipped
-    assert "nip 10" not in slipped
-    difference, capacity = tension_difference_and_nip_capacity(line, result)
-    assert np.all(difference < capacity)
+    assert {"pull 5", "pull 6", "nip 10", "idler 12"} <= slipped
     at_rest = result.time > 31.0
-    assert all(np.all(result.slip_mode(r.name)[at_rest] == 0) for r in line.rollers if r.name in slipped)
-    assert result.slack_events() == []
+    assert all(np.all(result.slip_mode(name)[at_rest] == 0) for name in slipped)
 
 
 def taper(line, scenario, result) -> np.ndarray:
@@ -233,8 +238,8 @@ def test_the_generated_kernel_runs_the_full_line_bit_for_bit(monkeypatch):
     """The full line is a topology no other test has (driven rollers inside the line, two wound
     rolls, a load-cell idler): the kernel generated for it (which long runs and the benchmark
     use) gives the general kernel's numbers bit for bit, through the e-stop's slip of the pull
-    rolls and idlers (the generated kernel's slow path), with the nip, the load-cell loop and the
-    winder's taper (tests/test_specialised_kernel.py's comparison)."""
+    rolls, the nip and the idlers (the generated kernel's slow path) and its slack zone, with the
+    load-cell loop and the winder's taper (tests/test_specialised_kernel.py's comparison)."""
     from test_specialised_kernel import assert_identical, both
 
     from webline.compile import compile_line
