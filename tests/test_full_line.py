@@ -248,9 +248,9 @@ def test_the_generated_kernel_runs_the_full_line_bit_for_bit(monkeypatch):
     line, scenario = load_scenario(FULL_LINE / "estop.toml")
     compiled = compile_line(line, scenario)
     ri, _, si, _, gp, _, _, di, _ = compiled.kernel_args()
-    if not specialisable(ri, si, gp, di, compiled.y0.size):  # else both runs would be the general kernel's
-        pytest.skip("the generator does not write tension_trim / winder_tension (GENERATED_CONTROLS): "
-                    "the general kernel runs the full line")
+    # else both runs would be the general kernel's (the generator writes the nip, the load-cell
+    # loop and the winder's taper: GENERATED_CONTROLS)
+    assert specialisable(ri, si, gp, di, compiled.y0.size)
     general, specialised = both(monkeypatch, line, scenario)
     assert any(e["roller"] == "pull 5" for e in general.slip_events())
     assert_identical(general, specialised)
