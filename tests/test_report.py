@@ -311,7 +311,8 @@ def test_a_line_of_one_zone_and_no_slack_has_neither_figure(report_run):
 
 
 def test_zone_figure_has_a_panel_per_zone_with_its_spans_in_lbf(whole_line):
-    """Two zones, each its own panel titled by its bounding rollers; a panel's traces are its
+    """Three zones (the driven nip bounds one, as a driven roller does: zones.SPEED_SETTING_KINDS),
+    each its own panel titled by its bounding rollers; a panel's traces are its
     spans' tensions from the run divided by the lbf (4.4482216152605 N exactly), float32 on
     the page (1e-6 relative)."""
     result, page, html = whole_line
@@ -319,14 +320,15 @@ def test_zone_figure_has_a_panel_per_zone_with_its_spans_in_lbf(whole_line):
     assert names.index("tensions") < names.index("tension-zones") < names.index("slack")
     fig = page.figures["tension-zones"]
     titles = [a.text for a in fig.layout.annotations]
-    assert len(titles) == 2
-    assert titles[0].startswith("zone 1: roller A to roller B") and titles[1].startswith("zone 2: roller B to roller C")
+    assert len(titles) == 3
+    assert titles[0].startswith("zone 1: roller A to roller B") and titles[1].startswith("zone 2: roller B to nip")
+    assert titles[2].startswith("zone 3: nip to roller C")
     panels = {trace.name: trace.yaxis for trace in fig.data}
-    assert panels == {"span a": "y", "span b": "y2", "span c": "y2"}
+    assert panels == {"span a": "y", "span b": "y2", "span c": "y3"}
     for trace in fig.data:
         index = np.searchsorted(result.time, np.asarray(trace.x))
         np.testing.assert_allclose(trace.y, result.tension(trace.name)[index] / LBF, rtol=1e-6)
-    assert fig.layout.yaxis.title.text == fig.layout.yaxis2.title.text == "tension [lbf]"
+    assert fig.layout.yaxis.title.text == fig.layout.yaxis2.title.text == fig.layout.yaxis3.title.text == "tension [lbf]"
 
 
 def test_slack_figure_shows_the_span_that_went_slack_in_inches(whole_line):
