@@ -12,7 +12,7 @@ import math
 from .jit import numba
 
 from .layout import (
-    GP_ENTRY_TENSION, GP_EXIT_TENSION, GP_SPEED_RUNAWAY, GP_TENSION_RUNAWAY, KIND_DANCER, KIND_REWIND, KIND_UNWIND,
+    GP_ENTRY_TENSION, GP_SPEED_RUNAWAY, GP_TENSION_RUNAWAY, KIND_DANCER, KIND_REWIND, KIND_UNWIND,
     RI_GAMMA, RI_KIND, RI_OMEGA, RI_RADIUS, RI_SLIP_MODEL, RI_WEB_SPEED, RO_BRAKE_METER, RP_REG_SPEED, RO_CAPACITY,
     RO_FRICTION_FORCE, RO_LOAD_X, RO_LOAD_Y, RO_MARGIN, RO_NORMAL_FORCE, RO_RADIUS, RO_SLIP_MODE, RO_SLIP_VELOCITY,
     RO_SPEED, RO_TORQUE, RO_WEB_SPEED, RP_ANGLE_LIMIT, RP_CORE_RADIUS, RP_MU_STATIC, SI_TENSION, SLIP_SFDR,
@@ -23,7 +23,7 @@ from .layout import (
 from .equations.span import span_tension
 from .friction import band_brake_meter
 from .layout import KIND_LINEAR_DANCER, RI_CARRIAGE, RP_TRAVEL_MAX, RP_TRAVEL_MIN  # the linear dancer's stops
-from .rhs import line_rhs
+from .rhs import felt_tensions_around, line_rhs, tension_beyond_last
 from .slip import capstan_static, nip_grip_static, sliding_friction_force, web_force_on_roller
 
 
@@ -32,29 +32,8 @@ def span_tensions_around(i, y, si, gp, ri):
     """Tensions of roller i's incoming and outgoing spans; at the ends the section
     boundary's (the entry tension, 0 for an unwind; the exit tension, 0 for a rewind).
     A slack span's is 0 (its state, the virtual tension, is negative: physics-notes 10)."""
-    n_s = si.shape[0]
     t_in = span_tension(y[si[i - 1, SI_TENSION]]) if i > 0 else gp[GP_ENTRY_TENSION]
-    if i < n_s:
-        t_out = span_tension(y[si[i, SI_TENSION]])
-    elif ri[i, RI_KIND] == KIND_REWIND:
-        t_out = 0.0
-    else:
-        t_out = gp[GP_EXIT_TENSION]
-    return t_in, t_out
-
-
-@numba.njit(cache=True, error_model="numpy", inline="always")
-def felt_tensions_around(i, so, gp, ri):
-    """:func:`span_tensions_around` as the rollers feel them after a right-hand side: the
-    spans' ``SO_TENSION`` (>= 0; a Kelvin-Voigt span's includes its damper)."""
-    n_s = so.shape[0]
-    t_in = so[i - 1, SO_TENSION] if i > 0 else gp[GP_ENTRY_TENSION]
-    if i < n_s:
-        t_out = so[i, SO_TENSION]
-    elif ri[i, RI_KIND] == KIND_REWIND:
-        t_out = 0.0
-    else:
-        t_out = gp[GP_EXIT_TENSION]
+    t_out = span_tension(y[si[i, SI_TENSION]]) if i < si.shape[0] else tension_beyond_last(i, gp, ri)
     return t_in, t_out
 
 

@@ -63,6 +63,23 @@ from .slip import (
 )
 
 
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def tension_beyond_last(i, gp, ri):
+    """The tension beyond the last roller, pulling it forward: 0 for a rewind (the web is
+    wound on), else the section boundary's exit tension."""
+    return 0.0 if ri[i, RI_KIND] == KIND_REWIND else gp[GP_EXIT_TENSION]
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def felt_tensions_around(i, so, gp, ri):
+    """Roller i's incoming and outgoing tensions as the rollers feel them in a right-hand
+    side: the spans' ``SO_TENSION`` (>= 0; a Kelvin-Voigt span's includes its damper), and
+    at the ends the section boundary's (entry tension; :func:`tension_beyond_last`)."""
+    t_in = so[i - 1, SO_TENSION] if i > 0 else gp[GP_ENTRY_TENSION]
+    t_out = so[i, SO_TENSION] if i < so.shape[0] else tension_beyond_last(i, gp, ri)
+    return t_in, t_out
+
+
 @numba.njit(cache=True, error_model="numpy")
 def slip_fluxes(y, ri, rp, si, sp, gp, ro, so, slip_mode):
     """Web flux and speeds over rollers whose web moves independently of them.
@@ -243,13 +260,7 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
         kind = ri[i, RI_KIND]
         control = ri[i, RI_CONTROL]
         radius = ro[i, RO_RADIUS]
-        t_in = so[i - 1, SO_TENSION] if i > 0 else gp[GP_ENTRY_TENSION]  # what the web carries, >= 0
-        if i < n_s:
-            t_out = so[i, SO_TENSION]
-        elif kind == KIND_REWIND:
-            t_out = 0.0
-        else:
-            t_out = gp[GP_EXIT_TENSION]
+        t_in, t_out = felt_tensions_around(i, so, gp, ri)  # what the web carries, >= 0
         k_omega = ri[i, RI_OMEGA]
         omega = y[k_omega]
 
