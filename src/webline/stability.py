@@ -60,7 +60,12 @@ def rhs_arguments(compiled: CompiledLine, y: np.ndarray, t: float = 0.0) -> tupl
     direction = np.sign(y[compiled.ri[:, K.RI_OMEGA]]).astype(np.float64)
     ro = np.zeros((n_r, K.N_RO))
     so = np.zeros((n_s, K.N_SO))
-    return (t, y, np.empty(n), *compiled.kernel_args(), stuck, direction, slip_mode, ro, so)
+    from .kernel.rhs import needed_parts  # numba: imported when a line's step is estimated
+
+    # without the code of elements the line lacks: the compile a generated kernel's save
+    # points share (webline.kernel.specialise)
+    parts = needed_parts(compiled.ri, compiled.gp)
+    return (t, y, np.empty(n), *compiled.kernel_args(), stuck, direction, slip_mode, ro, so, parts)
 
 
 def jacobian(compiled: CompiledLine, y: np.ndarray, t: float = 0.0) -> np.ndarray:

@@ -340,21 +340,20 @@ def emit_tension_control(src: Source, e, put, i: int, ri, si, y, dy, t, v, a, ta
     # winder tension: the drive's radius (true, or computed from speeds), T(R), the indirect
     # torque and the direct trim
     k_diameter = ri[i, K.RI_DIAMETER]
-    drive_radius, drive_inv_j = radius, inv_j
+    drive_radius, drive_j = radius, f"DJ{i}{tag}"
     if k_diameter >= 0:
-        drive_radius, drive_inv_j = f"DR{i}{tag}", f"DIJ{i}{tag}"
+        drive_radius = f"DR{i}{tag}"
         e(f"{drive_radius} = {y(k_diameter)}")
         put(k_diameter, f"computed_radius_rate({drive_radius}, {v}, {omega}, {p(K.RP_DIAMETER_INV_TAU)}, "
                         f"{p(K.RP_DIAMETER_HOLD)})")
-        e(f"{drive_inv_j} = inverse_inertia({drive_radius}, {p(K.RP_WOUND_COEF)}, {p(K.RP_INV_INERTIA)}, "
-          f"{p(K.RP_INERTIA)}, {p(K.RP_CORE_RADIUS)})")
+    e(f"{drive_j} = wound_inertia({drive_radius}, {p(K.RP_WOUND_COEF)}, {p(K.RP_INERTIA)}, {p(K.RP_CORE_RADIUS)})")
     e(f"if {p(K.RP_TABLE_N)} > 0.0:")
     e(f"    set_tension = {_table(src, i, drive_radius)}")
     e("else:")
     e(f"    set_tension = taper_tension({p(K.RP_TAPER_TENSION)}, {p(K.RP_TAPER)}, {p(K.RP_CORE_RADIUS)}, "
       f"{drive_radius})")
     sense = "-1.0" if ri[i, K.RI_KIND] == K.KIND_UNWIND else "1.0"
-    e(f"torque_w = winder_torque({sense}, set_tension, {drive_radius}, 1.0 / {drive_inv_j}, {a}, {p(K.RP_VISCOUS)}, "
+    e(f"torque_w = winder_torque({sense}, set_tension, {drive_radius}, {drive_j}, {a}, {p(K.RP_VISCOUS)}, "
       f"{p(K.RP_COULOMB)}, {omega}, {v}, {p(K.RP_RADIUS_RATE)}, {p(K.RP_INERTIA_COMP)}, {p(K.RP_FRICTION_COMP)})")
     e(f"feedforward = torque_w * {p(K.RP_INV_TORQUE_PER_AMP)}")
     if cell < 0:

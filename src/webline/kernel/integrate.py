@@ -22,7 +22,7 @@ from .layout import (
 )
 from .profile import profile_speed_accel
 from .outputs import (  # noqa: F401  (re-exported: the generated kernels and the adaptive driver use them)
-    check_outputs, check_state, record_roller_outputs, refresh_outputs, span_tensions_around,
+    check_outputs, check_state, record_roller_outputs, refresh_outputs, save_row, span_tensions_around,
 )
 from .rhs import line_rhs_at
 from .switching import (  # noqa: F401  (re-exported, as above)
@@ -61,10 +61,7 @@ def general_step(
     status, element = check_state(y, ri, rp, si, gp, ro)
     if n % save_every == 0 or status != STATUS_OK:
         record_roller_outputs(t, y, ri, rp, si, gp, ro, stuck, slip_mode, so)
-        out_t[row] = t
-        out_y[row, :] = y
-        out_roller[row, :, :] = ro
-        out_span[row, :, :] = so
+        save_row(row, t, y, ro, so, out_t, out_y, out_roller, out_span)
         row += 1
     if status != STATUS_OK or n == n_steps:
         return status, element, row, v0, a0

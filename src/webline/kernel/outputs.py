@@ -23,7 +23,7 @@ from .layout import (
 from .equations.span import span_tension
 from .friction import band_brake_meter
 from .layout import KIND_LINEAR_DANCER, RI_CARRIAGE, RP_TRAVEL_MAX, RP_TRAVEL_MIN  # the linear dancer's stops
-from .rhs import felt_tensions_around, line_rhs, tension_beyond_last
+from .rhs import ALL_PARTS, felt_tensions_around, line_rhs, tension_beyond_last
 from .slip import capstan_static, nip_grip_static, sliding_friction_force, web_force_on_roller
 
 
@@ -122,7 +122,8 @@ def record_roller_outputs(t, y, ri, rp, si, gp, ro, stuck, slip_mode, so):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def refresh_outputs(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, slip_mode, ro, so):
+def refresh_outputs(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, slip_mode, ro, so,
+                    parts=ALL_PARTS):
     """The per-roller and per-span outputs at a save point, as the general kernel has
     them there: its right-hand side at (t, y), then :func:`record_roller_outputs`.
     The generated kernels keep their intermediates in scalars and call this (out of
@@ -131,14 +132,36 @@ def refresh_outputs(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck,
     It calls :func:`webline.kernel.rhs.line_rhs`, the compiled function the stability
     estimate uses too, rather than inlining the right-hand side: a run then compiles the
     general right-hand side once, not once per caller (the profile at t it evaluates is
-    the one the caller has: the same function of the same t)."""
-    line_rhs(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, slip_mode, ro, so)
+    the one the caller has: the same function of the same t). ``parts``: as
+    :func:`webline.kernel.rhs.line_rhs_at` (a generated kernel passes its line's)."""
+    line_rhs(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, slip_mode, ro, so, parts)
     record_roller_outputs(t, y, ri, rp, si, gp, ro, stuck, slip_mode, so)
 
 
 @numba.njit(cache=True, error_model="numpy")
-def check_outputs(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, slip_mode, ro, so):
+def check_outputs(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, slip_mode, ro, so,
+                  parts=ALL_PARTS):
     """:func:`check_state` on the general kernel's outputs at (t, y): the generated
     kernels call it when their own branch-free test flags a possible failure."""
-    line_rhs(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, slip_mode, ro, so)
+    line_rhs(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, slip_mode, ro, so, parts)
     return check_state(y, ri, rp, si, gp, ro)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def save_row(row, t, y, ro, so, out_t, out_y, out_roller, out_span):
+    """Row ``row`` of the saved outputs: the time, the state and the per-roller and
+    per-span outputs (the caller has refreshed ``ro`` and ``so`` at (t, y)).
+
+    Element by element, not ``out_y[row, :] = y``: numba compiles a slice assignment
+    from an array with its shape-mismatch error message (``str``/``join`` of the
+    shapes), several seconds of compile per caller for an error that cannot happen
+    here (the output arrays are allocated from the same sizes)."""
+    out_t[row] = t
+    for j in range(y.shape[0]):
+        out_y[row, j] = y[j]
+    for i in range(ro.shape[0]):
+        for c in range(ro.shape[1]):
+            out_roller[row, i, c] = ro[i, c]
+    for k in range(so.shape[0]):
+        for c in range(so.shape[1]):
+            out_span[row, k, c] = so[k, c]

@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 
 from .jit import numba
+import numpy as np
 
 from .layout import (
     CTRL_CURRENT, CTRL_DANCER_TRIM, CTRL_IDEAL, CTRL_NONE, CTRL_SHAFT_TORQUE, CTRL_SPEED_PI, CTRL_TORQUE,
@@ -78,6 +79,28 @@ def felt_tensions_around(i, so, gp, ri):
     t_in = so[i - 1, SO_TENSION] if i > 0 else gp[GP_ENTRY_TENSION]
     t_out = so[i, SO_TENSION] if i < so.shape[0] else tension_beyond_last(i, gp, ri)
     return t_in, t_out
+
+
+#: ``parts`` of :func:`line_rhs_at` for a line with every optional part's code (the default).
+ALL_PARTS = 1
+
+
+def needed_parts(ri, gp):
+    """``parts`` for this line's right-hand side: None when the line has none of the
+    optional elements (a slip model, a nip's force profile, a linear dancer, a tension
+    control, a filtered load cell), else :data:`ALL_PARTS`.
+
+    numba prunes a branch on whether an argument is None before it types the function,
+    so ``line_rhs_at(..., None)`` is compiled without the code of those elements (the
+    slip fluxes alone take seconds to compile): the first run of a plain line such as
+    the EWL compiles about a quarter less. This is the one place that decides it, from
+    the same tables whose entries the branches test, so a line that has one of them
+    always gets the code that runs it."""
+    needed = (gp[GP_ANY_SLIP] != 0.0 or gp[GP_NIP_PROFILE] != 0.0
+              or bool(np.any(ri[..., RI_KIND] == KIND_LINEAR_DANCER))
+              or bool(np.any((ri[..., RI_CONTROL] == CTRL_TENSION_TRIM) | (ri[..., RI_CONTROL] == CTRL_WINDER_TENSION)))
+              or bool(np.any(ri[..., RI_CELL_FILTER] >= 0)))
+    return ALL_PARTS if needed else None
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -150,7 +173,8 @@ def slipping_friction_force(i, t_in, t_out, y, dy, ri, rp, ro, slip_mode):
 # side at each of its call sites: five in the general step alone); a call per stage costs
 # little beside the right-hand side itself.
 @numba.njit(cache=True, error_model="numpy")
-def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so):
+def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so,
+                parts=ALL_PARTS):
     """Evaluate dy/dt at (t, y) given the line speed and acceleration at t.
 
     The integrator evaluates the profile once per distinct time (three per RK4 step,
@@ -160,6 +184,9 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
     sign of the Coulomb torque's opposition), fixed for the whole RK4 step.
     ``ro[:, RO_TORQUE]`` receives every roller's net torque excluding Coulomb
     friction, which the mode update uses to decide breakaway.
+
+    ``parts``: None compiles it without the optional elements' code (for a line that
+    has none of them: :func:`needed_parts`); left out, with all of it.
     """
     n_r = ri.shape[0]
     n_s = si.shape[0]
@@ -192,14 +219,14 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
         length = sp[k, SP_LENGTH]
         rate = 0.0
         up = si[k, SI_DANCER_UP]
-        if up >= 0 and ri[up, RI_KIND] == KIND_LINEAR_DANCER:  # a carriage: by guide_out x
+        if parts is not None and up >= 0 and ri[up, RI_KIND] == KIND_LINEAR_DANCER:  # a carriage: by guide_out x
             length, rate = carriage_lengthening(length, rate, rp[up, RP_GUIDE_OUT], y[ri[up, RI_CARRIAGE]],
                                                 y[ri[up, RI_CARRIAGE_RATE]])
         elif up >= 0:
             length, rate = dancer_lengthening(length, rate, rp[up, RP_ARM_OUT], ro[up, RO_SIN_GAMMA],
                                               ro[up, RO_COS_GAMMA], y[ri[up, RI_GAMMA_RATE]])
         down = si[k, SI_DANCER_DOWN]
-        if down >= 0 and ri[down, RI_KIND] == KIND_LINEAR_DANCER:
+        if parts is not None and down >= 0 and ri[down, RI_KIND] == KIND_LINEAR_DANCER:
             length, rate = carriage_lengthening(length, rate, rp[down, RP_GUIDE_IN], y[ri[down, RI_CARRIAGE]],
                                                 y[ri[down, RI_CARRIAGE_RATE]])
         elif down >= 0:
@@ -231,9 +258,9 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
         ro[i, RO_WEB_SPEED_OUT] = speed
         strain_up = strain_down
     any_slip = gp[GP_ANY_SLIP] != 0.0
-    if gp[GP_NIP_PROFILE] != 0.0:
+    if parts is not None and gp[GP_NIP_PROFILE] != 0.0:
         nip_forces_now(t, ri, di, df, ro)  # a nip's force profile: N(t), dN/dt (kinds/nip.py)
-    if any_slip:
+    if parts is not None and any_slip:
         slip_fluxes(y, ri, rp, si, sp, gp, ro, so, slip_mode)
 
     # Span tensions, paper {5} / {9} / {10} in flux form (physics-notes 7), on the virtual
@@ -269,7 +296,7 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
         # the arc (physics-notes 4); the SFDR model drives it by sliding friction
         # Ind mu_d F_n R instead (paper {17}).
         friction_force = t_out - t_in
-        if any_slip and (slip_mode[i] != 0 or ri[i, RI_WEB_SPEED] >= 0):
+        if parts is not None and any_slip and (slip_mode[i] != 0 or ri[i, RI_WEB_SPEED] >= 0):
             friction_force = slipping_friction_force(i, t_in, t_out, y, dy, ri, rp, ro, slip_mode)
         torque = shaft_torque(radius, friction_force, rp[i, RP_VISCOUS], omega)
         # Scheduled loads at t: applied torques (disturbances) add to the torque; the
@@ -323,7 +350,7 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
             elif control == CTRL_CURRENT:
                 # Open-loop current, saturated at the drive's limit: shaft torque K_m u / GR.
                 current = constant_current(rp[i, RP_HOLD_TENSION], rp[i, RP_CURRENT_LIMIT])
-            elif control == CTRL_TENSION_TRIM or control == CTRL_WINDER_TENSION:
+            elif parts is not None and (control == CTRL_TENSION_TRIM or control == CTRL_WINDER_TENSION):
                 # Tension control (issue 15): draw control or winder tension (kernel/tension_control.py).
                 current, reference = tension_control_current(i, control, kind, t, v_line, a_line, y, dy, ri, rp, so,
                                                              radius, speed, omega, inv_inertia)
@@ -359,7 +386,7 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
                 gamma, gamma_rate, t_in, t_out, ro[i, RO_SIN_GAMMA], ro[i, RO_COS_GAMMA], rp[i, RP_PIVOT_DAMPING],
                 rp[i, RP_SPRING], rp[i, RP_LOADING], rp[i, RP_ARM_IN], rp[i, RP_ARM_OUT], rp[i, RP_GRAVITY],
                 rp[i, RP_ARM_INERTIA])
-        elif kind == KIND_LINEAR_DANCER:
+        elif parts is not None and kind == KIND_LINEAR_DANCER:
             # The carriage: m x'' = F - (guide_in t_in + guide_out t_out) - c x' - k x + m g_x
             # (kinds/linear_dancer.py; each tension's force is its span's dL/dx, physics-notes 2).
             actuator = rp[i, RP_ACTUATOR_FORCE]
@@ -374,17 +401,18 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
                 rp[i, RP_CARRIAGE_MASS])
 
         # Tension control (issue 15): a load cell's first-order filter.
-        if ri[i, RI_CELL_FILTER] >= 0:
+        if parts is not None and ri[i, RI_CELL_FILTER] >= 0:
             load_cell_filter(i, t_in, t_out, y, dy, ri, rp)
 
 
 @numba.njit(cache=True, error_model="numpy")
-def line_rhs(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, slip_mode, ro, so):
+def line_rhs(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, slip_mode, ro, so,
+             parts=ALL_PARTS):
     """Evaluate dy/dt at (t, y); fill the per-roller (ro) and per-span (so) outputs.
 
     ``stuck`` and ``direction`` are the per-step friction modes (held by stiction;
     sign of the Coulomb torque's opposition). ``ro[:, RO_TORQUE]`` receives every
-    roller's net torque excluding Coulomb friction.
+    roller's net torque excluding Coulomb friction. ``parts``: as :func:`line_rhs_at`.
     """
     v_line, a_line = profile_speed_accel(t, knot_t, knot_v, gp[GP_ROUNDING])
-    line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
+    line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so, parts)

@@ -52,14 +52,18 @@ import numpy as np
 
 from . import layout as K
 from .generate_rhs import Source, coulomb_rollers, emit_rhs, tensions_around
+from .rhs import needed_parts
 
 #: Bump when the generator's output changes in a way the source hash would not show.
-GENERATOR_VERSION = 14  # 11: slack spans and Kelvin-Voigt spans (physics-notes 10); 12: the linear dancer; 13: the nip
-# 14: the tension controls and the filtered load cells (issue 15)
+GENERATOR_VERSION = 16  # 11: slack spans and Kelvin-Voigt spans (physics-notes 10); 12: the linear dancer; 13: the nip
+# 14: the tension controls and the filtered load cells (issue 15); 15: k2 + k3 carried as one sum;
+# 16: save points and failure checks call the right-hand side without the parts the line lacks
 
-#: Stages 2 to 4 of RK4 as one copy of the right-hand side in a loop (True), or one copy
-#: per stage: the same numbers; the loop halves the kernel's source (and its compile).
-STAGES_IN_A_LOOP = True
+#: Copies of the right-hand side in the step loop: 1, the four RK4 stages in one loop over
+#: it; 2, the first stage apart and stages 2 to 4 in a loop; 4, one per stage. The same
+#: numbers; fewer copies make a shorter kernel, and its compile time grows with its
+#: length (1 compiles in about half the time of 2, benchmarks/bench_cold_start.py).
+RHS_COPIES = 1
 
 #: Runs this long (or longer) use the generated kernel by default: at about 0.5 us
 #: saved per step, 100,000 steps are worth a compilation that is then cached.
@@ -134,7 +138,8 @@ def _slip_rollers(ri, gp) -> list[int]:
 def topology_key(ri, si, gp, di, n_y) -> tuple:
     """Everything the generated source depends on (not the parameter values)."""
     return (GENERATOR_VERSION, n_y, ri.tobytes(), ri.shape, si.tobytes(), si.shape,
-            int(gp[K.GP_INFLOW]), int(gp[K.GP_OUTFLOW]), gp[K.GP_ANY_SLIP] != 0.0, tuple(sorted(set(di[:, K.DI_ROLLER].tolist()))))
+            int(gp[K.GP_INFLOW]), int(gp[K.GP_OUTFLOW]), gp[K.GP_ANY_SLIP] != 0.0, tuple(sorted(set(di[:, K.DI_ROLLER].tolist()))),
+            needed_parts(ri, gp))
 
 
 def generate_source(ri, si, gp, di, n_y) -> str:
@@ -191,6 +196,16 @@ def generate_source(ri, si, gp, di, n_y) -> str:
     b = body.emit
     for j in range(n_y):
         b(1, f"x{j} = y0[{j}]")
+    if RHS_COPIES == 1:  # the one copy of the right-hand side (emitted in the loop below)
+        stage_rhs = Source()
+        stage_rhs.params = src.params
+        written = emit_rhs(stage_rhs, 3, ri, si, gp, disturbed, lambda j: f"z{j}", lambda j: f"p{j}",
+                           "t_stage", "v_stage", "a_stage", "")
+        zero_rate.update(j for j in range(n_y) if j not in written)
+        live = [j for j in range(n_y) if j not in zero_rate]
+        # numba wants a variable the loop assigns defined before it (stage 0 sets them)
+        for j in live:
+            b(1, f"p{j} = k1_{j} = k2_{j} = 0.0")
     for i in coulomb:
         b(1, f"st{i} = 0")
         b(1, f"dr{i} = 0.0")
@@ -233,63 +248,118 @@ def generate_source(ri, si, gp, di, n_y) -> str:
             b(3, f"dr{i} = direction[{i}]")
         b(3, "slipping = " + " or ".join(f"slip_mode[{i}] != 0" for i in slip_rollers))
         b(3, "continue")
-    # The first stage, written once: evaluated, the friction modes decided from it, and
-    # evaluated again when one changed (the general step's order). One copy of the
-    # right-hand side instead of two keeps the kernel small (its compile time grows
-    # with its length).
-    b(2, "for k1_pass in range(2):")
-    rhs(3, y, lambda j: f"k1_{j}", "t", "v0", "a0", "")
-    b(3, "if k1_pass == 1:")
-    b(4, "break")
-    friction_modes(3, "t")
-    b(3, "if not changed:")
-    b(4, "break")
-    # check_state's conditions, without branches; any hit (or a non-finite state) is
-    # re-checked by the general check_state, which names the status and the element
-    # (a slack span, tension < 0, is none: physics-notes 10).
-    total = " + ".join(["0.0"] + [y(j) for j in range(n_y)])
-    bad = []
-    for k in range(si.shape[0]):
-        tension = y(si[k, K.SI_TENSION])
-        bad += [f"({tension} > {src.gp(K.GP_TENSION_RUNAWAY)})"]
-    for i in range(n_r):
-        bad.append(f"(abs(V{i}) > {src.gp(K.GP_SPEED_RUNAWAY)})")
-        if ri[i, K.RI_KIND] == K.KIND_UNWIND:
-            bad.append(f"({y(ri[i, K.RI_RADIUS])} <= {src.rp(i, K.RP_CORE_RADIUS)})")
-        if ri[i, K.RI_KIND] == K.KIND_DANCER:
-            bad.append(f"(abs({y(ri[i, K.RI_GAMMA])}) >= {src.rp(i, K.RP_ANGLE_LIMIT)})")
-        if ri[i, K.RI_KIND] == K.KIND_LINEAR_DANCER:  # a carriage at a stop of its guide
-            position = y(ri[i, K.RI_CARRIAGE])
-            bad += [f"({position} <= {src.rp(i, K.RP_TRAVEL_MIN)})", f"({position} >= {src.rp(i, K.RP_TRAVEL_MAX)})"]
-    b(2, f"total = {total}")
-    b(2, "bad = " + " | ".join(bad))
-    b(2, "status = STATUS_OK")
-    b(2, "if bad or not math.isfinite(total):")
-    store_state(3)
-    b(3, "status, element = check_outputs(t, y, k_work, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, "
-         "direction, slip_mode, ro, so)")
-    b(2, "if n % save_every == 0 or status != STATUS_OK:")
-    store_state(3)
-    b(3, "refresh_outputs(t, y, k_work, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, slip_mode, ro, "
-         "so)")
-    b(3, "out_t[row] = t")
-    b(3, "out_y[row, :] = y")
-    b(3, "out_roller[row, :, :] = ro")
-    b(3, "out_span[row, :, :] = so")
-    b(3, "row += 1")
-    b(2, "if status != STATUS_OK:")
-    b(3, "return status, n, element, row")
-    b(2, "if n == n_steps:")
-    b(3, "break")
-    b(2, "t_half = t + half")
-    b(2, "t_next = t0 + (n + 1) * dt")
-    b(2, "v_half, a_half = profile_speed_accel(t_half, knot_t, knot_v, rounding)")
-    b(2, "v0, a0 = profile_speed_accel(t_next, knot_t, knot_v, rounding)")
-    live = [j for j in range(n_y) if j not in zero_rate]
-    if STAGES_IN_A_LOOP:
+    def check_and_save(ind, on_last):
+        """check_state's conditions, without branches; any hit (or a non-finite state)
+        is re-checked by the general check_state, which names the status and the
+        element (a slack span, tension < 0, is none: physics-notes 10); then the save
+        point, the return on a failure and ``on_last`` (lines) at the last step."""
+        total = " + ".join(["0.0"] + [y(j) for j in range(n_y)])
+        bad = []
+        for k in range(si.shape[0]):
+            tension = y(si[k, K.SI_TENSION])
+            bad += [f"({tension} > {src.gp(K.GP_TENSION_RUNAWAY)})"]
+        for i in range(n_r):
+            bad.append(f"(abs(V{i}) > {src.gp(K.GP_SPEED_RUNAWAY)})")
+            if ri[i, K.RI_KIND] == K.KIND_UNWIND:
+                bad.append(f"({y(ri[i, K.RI_RADIUS])} <= {src.rp(i, K.RP_CORE_RADIUS)})")
+            if ri[i, K.RI_KIND] == K.KIND_DANCER:
+                bad.append(f"(abs({y(ri[i, K.RI_GAMMA])}) >= {src.rp(i, K.RP_ANGLE_LIMIT)})")
+            if ri[i, K.RI_KIND] == K.KIND_LINEAR_DANCER:  # a carriage at a stop of its guide
+                position = y(ri[i, K.RI_CARRIAGE])
+                bad += [f"({position} <= {src.rp(i, K.RP_TRAVEL_MIN)})", f"({position} >= {src.rp(i, K.RP_TRAVEL_MAX)})"]
+        b(ind, f"total = {total}")
+        b(ind, "bad = " + " | ".join(bad))
+        b(ind, "status = STATUS_OK")
+        b(ind, "if bad or not math.isfinite(total):")
+        store_state(ind + 1)
+        # the general right-hand side without the code of elements this line lacks (the
+        # stability estimate's compile of it, shared: rhs.needed_parts)
+        parts = "ALL_PARTS" if needed_parts(ri, gp) is not None else "None"
+        b(ind + 1, "status, element = check_outputs(t, y, k_work, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, "
+                   f"direction, slip_mode, ro, so, {parts})")
+        b(ind, "if n % save_every == 0 or status != STATUS_OK:")
+        store_state(ind + 1)
+        b(ind + 1, "refresh_outputs(t, y, k_work, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, "
+                   f"slip_mode, ro, so, {parts})")
+        b(ind + 1, "save_row(row, t, y, ro, so, out_t, out_y, out_roller, out_span)")
+        b(ind + 1, "row += 1")
+        b(ind, "if status != STATUS_OK:")
+        b(ind + 1, "return status, n, element, row")
+        b(ind, "if n == n_steps:")
+        for line in on_last:
+            b(ind + 1, line)
+        b(ind, "t_half = t + half")
+        b(ind, "t_next = t0 + (n + 1) * dt")
+        b(ind, "v_half, a_half = profile_speed_accel(t_half, knot_t, knot_v, rounding)")
+        b(ind, "v0, a0 = profile_speed_accel(t_next, knot_t, knot_v, rounding)")
+
+    if RHS_COPIES == 1:
+        # All four stages in one loop over one copy of the right-hand side (its compile
+        # time grows with the kernel's length, and this is most of it). Stage 0 is k1 at
+        # the state itself: evaluated, the friction modes decided from it, and evaluated
+        # again when one changed (the general step's order), then the check and the save
+        # point; stage s = 1, 2, 3 takes the state x + h_s k_s (h = dt/2, dt/2, dt) and
+        # gives k_{s+1} (the last one stays in p_). k2 and k3 enter the update only as
+        # their sum, so one variable carries k2, then k2 + k3: the same sum rounded once.
+        b(2, "stage = 0")
+        b(2, "first_pass = True")
+        b(2, "finished = False")
+        b(2, "factor = 0.0")
+        b(2, "t_stage = t")
+        b(2, "v_stage = v0")
+        b(2, "a_stage = a0")
+        b(2, "while True:")
+        b(3, "if stage == 0:")
+        for j in range(n_y):
+            b(4, f"z{j} = x{j}")
+        b(3, "else:")
+        for j in live:
+            b(4, f"z{j} = x{j} + factor * p{j}")
+        body.lines.extend(stage_rhs.lines)
+        b(3, "if stage == 0:")
+        b(4, "if first_pass:")
+        b(5, "first_pass = False")
+        friction_modes(5, "t")
+        b(5, "if changed:")
+        b(6, "continue")
+        for j in live:
+            b(4, f"k1_{j} = p{j}")
+        check_and_save(4, ["finished = True", "break"])
+        b(4, "factor = half")
+        b(4, "t_stage = t_half")
+        b(4, "v_stage = v_half")
+        b(4, "a_stage = a_half")
+        b(3, "elif stage == 1:")
+        for j in live:
+            b(4, f"k2_{j} = p{j}")
+        b(3, "elif stage == 2:")
+        for j in live:
+            b(4, f"k2_{j} += p{j}")
+        b(4, "factor = dt")
+        b(4, "t_stage = t_next")
+        b(4, "v_stage = v0")
+        b(4, "a_stage = a0")
+        b(3, "else:")
+        b(4, "break")
+        b(3, "stage += 1")
+        b(2, "if finished:")
+        b(3, "break")
+    else:
+        # The first stage, written once: evaluated, the friction modes decided from it,
+        # and evaluated again when one changed (the general step's order).
+        b(2, "for k1_pass in range(2):")
+        rhs(3, y, lambda j: f"k1_{j}", "t", "v0", "a0", "")
+        b(3, "if k1_pass == 1:")
+        b(4, "break")
+        friction_modes(3, "t")
+        b(3, "if not changed:")
+        b(4, "break")
+        check_and_save(2, ["break"])
+        live = [j for j in range(n_y) if j not in zero_rate]
+    if RHS_COPIES == 2:
         # Stages 2 to 4, the right-hand side written once in a loop over them: stage s
-        # takes the state x + h_s k_{s-1} (h = dt/2, dt/2, dt) and gives k_s (kept as k2_,
-        # k3_; the last one stays in p_).
+        # takes the state x + h_s k_{s-1} (h = dt/2, dt/2, dt) and gives k_s (the last one
+        # stays in p_); k2 then k2 + k3 in one variable (as above).
         for j in live:
             b(2, f"p{j} = k1_{j}")
         b(2, "for stage in range(3):")
@@ -306,8 +376,8 @@ def generate_source(ri, si, gp, di, n_y) -> str:
             b(4, f"k2_{j} = p{j}")
         b(3, "elif stage == 1:")
         for j in live:
-            b(4, f"k3_{j} = p{j}")
-    else:  # one copy per stage
+            b(4, f"k2_{j} += p{j}")
+    elif RHS_COPIES == 4:  # one copy per stage
         for stage_k, (factor, source, out, tt, vv, aa) in enumerate([
                 ("half", "k1_", "k2_", "t_half", "v_half", "a_half"),
                 ("half", "k2_", "k3_", "t_half", "v_half", "a_half"),
@@ -315,8 +385,10 @@ def generate_source(ri, si, gp, di, n_y) -> str:
             for j in live:
                 b(2, f"z{j} = x{j} + {factor} * {source}{j}")
             rhs(2, lambda j: f"z{j}", lambda j, out=out: f"{out}{j}", tt, vv, aa, f"_{stage_k + 2}")
+        for j in live:
+            b(2, f"k2_{j} += k3_{j}")
     for j in live:
-        b(2, f"x{j} += sixth * (k1_{j} + 2.0 * (k2_{j} + k3_{j}) + p{j})")
+        b(2, f"x{j} += sixth * (k1_{j} + 2.0 * k2_{j} + p{j})")
     # stop_at_zero_crossing: clamp a roller whose speed crossed zero against its friction
     for i in coulomb:
         omega = y(ri[i, K.RI_OMEGA])
@@ -347,6 +419,7 @@ def generate_source(ri, si, gp, di, n_y) -> str:
              "from webline.kernel.equations.modes import cone_exit, cone_exit_with_grip, friction_mode",
              "from webline.kernel.equations.roller import (",
              "    angular_acceleration, inverse_inertia, radius_rate, set_speed_acceleration, shaft_torque,",
+             "    wound_inertia,",
              ")",
              "from webline.kernel.equations.span import (",
              "    dancer_lengthening, span_strain, tension_rate, tension_rate_moving, upwind_flux,",
@@ -356,8 +429,9 @@ def generate_source(ri, si, gp, di, n_y) -> str:
              "    band_drag, bearing_friction, breakaway, has_dry_friction, in_window, window_level,",
              ")",
              "from webline.kernel.integrate import general_step",
-             "from webline.kernel.outputs import check_outputs, refresh_outputs",
+             "from webline.kernel.outputs import check_outputs, refresh_outputs, save_row",
              "from webline.kernel.profile import profile_speed_accel",
+             "from webline.kernel.rhs import ALL_PARTS",
              "", f"STATUS_OK = {K.STATUS_OK}", "", "",
              '@numba.njit(cache=True, error_model="numpy", nogil=True)  # nogil: as integrate_rk4_general',
              "def integrate_rk4_specialised(",

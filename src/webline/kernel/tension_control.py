@@ -27,7 +27,7 @@ from .equations.controls import (
     cell_filter_rate, cell_force, computed_radius_rate, feedforward_current, speed_loop_current, table_tension,
     taper_tension, trim_integrates, winder_torque,
 )
-from .equations.roller import inverse_inertia
+from .equations.roller import wound_inertia
 
 #: Columns of a control table (kinds/controllers.py, TABLE_POINTS).
 _TABLE_POINTS = RP_TABLE_Y0 - RP_TABLE_X0
@@ -92,19 +92,18 @@ def tension_control_current(i, control, kind, t, v_line, a_line, y, dy, ri, rp, 
     # (taper or table), the indirect torque and the direct trim.
     k_diameter = ri[i, RI_DIAMETER]
     drive_radius = radius
-    drive_inv_inertia = inv_inertia
     if k_diameter >= 0:
         drive_radius = y[k_diameter]
         dy[k_diameter] = computed_radius_rate(drive_radius, v_line, omega, rp[i, RP_DIAMETER_INV_TAU],
                                               rp[i, RP_DIAMETER_HOLD])
-        drive_inv_inertia = inverse_inertia(drive_radius, rp[i, RP_WOUND_COEF], rp[i, RP_INV_INERTIA],
-                                            rp[i, RP_INERTIA], rp[i, RP_CORE_RADIUS])
+    # J(R) at the radius the drive knows, for the inertia compensation
+    drive_inertia = wound_inertia(drive_radius, rp[i, RP_WOUND_COEF], rp[i, RP_INERTIA], rp[i, RP_CORE_RADIUS])
     if rp[i, RP_TABLE_N] > 0.0:
         tension = _table(i, drive_radius, rp)
     else:
         tension = taper_tension(rp[i, RP_TAPER_TENSION], rp[i, RP_TAPER], rp[i, RP_CORE_RADIUS], drive_radius)
     sense = -1.0 if kind == KIND_UNWIND else 1.0
-    torque = winder_torque(sense, tension, drive_radius, 1.0 / drive_inv_inertia, a_line, rp[i, RP_VISCOUS],
+    torque = winder_torque(sense, tension, drive_radius, drive_inertia, a_line, rp[i, RP_VISCOUS],
                            rp[i, RP_COULOMB], omega, v_line, rp[i, RP_RADIUS_RATE], rp[i, RP_INERTIA_COMP],
                            rp[i, RP_FRICTION_COMP])
     feedforward = torque * rp[i, RP_INV_TORQUE_PER_AMP]

@@ -93,8 +93,9 @@ def winder_torque(sense, tension, radius, inertia, line_acceleration, viscous, c
     speed would switch at every zero crossing (chatter at standstill)."""
     torque = sense * tension * radius
     if inertia_comp != 0.0:
-        growth = sense * radius_rate_coef * line_speed * line_speed / (radius * radius * radius)
-        torque += inertia * (line_acceleration / radius - growth)
+        inverse_radius = 1.0 / radius  # one division for both terms (the kernel's cost is its divisions)
+        growth = sense * radius_rate_coef * line_speed * line_speed * (inverse_radius * inverse_radius * inverse_radius)
+        torque += inertia * (line_acceleration * inverse_radius - growth)
     if friction_comp != 0.0:
         torque += viscous * omega
         if line_speed > 0.0:

@@ -17,14 +17,21 @@ def shaft_torque(radius, surface_force, viscous, omega):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def inverse_inertia(radius, wound_coef, constant_inverse, constant_inertia, core_radius):
-    """1 / J(R), J(R) = J_const + (pi/2) rho w (R^4 - R_core^4) (physics-notes 2);
-    ``wound_coef`` = 0 for a roller that winds nothing (its reciprocal is precomputed)."""
-    if wound_coef == 0.0:
-        return constant_inverse
+def wound_inertia(radius, wound_coef, constant_inertia, core_radius):
+    """J(R) = J_const + (pi/2) rho w (R^4 - R_core^4) (physics-notes 2; ``wound_coef`` =
+    (pi/2) rho w, 0 for a roller that winds nothing)."""
     r2 = radius * radius
     c2 = core_radius * core_radius
-    return 1.0 / (constant_inertia + wound_coef * (r2 * r2 - c2 * c2))
+    return constant_inertia + wound_coef * (r2 * r2 - c2 * c2)
+
+
+@numba.njit(cache=True, error_model="numpy")
+def inverse_inertia(radius, wound_coef, constant_inverse, constant_inertia, core_radius):
+    """1 / J(R) (:func:`wound_inertia`); for a roller that winds nothing, its precomputed
+    reciprocal ``constant_inverse``."""
+    if wound_coef == 0.0:
+        return constant_inverse
+    return 1.0 / wound_inertia(radius, wound_coef, constant_inertia, core_radius)
 
 
 @numba.njit(cache=True, error_model="numpy")
