@@ -31,7 +31,9 @@ rather than that modelling difference, errors are measured over the hold at 400 
    reported in steps/s and in state-steps/s, steps/s times the number of states the
    engine integrates: the speed per state, the figure issue 15 compares ("the full-line
    example runs at the speed of the EWL per state"); the ratio full line / EWL ends the
-   line ``full line: ...``.
+   line ``full line: ...``. ``--full-line-only --processes N`` repeats that comparison in
+   N fresh processes and prints the median and range of the ratios: one process's ratio
+   moves by tens of percent with where its code and data land (docs/performance.md).
 
 Ends with one line: ``steps/s: <N>  speedup vs scipy: <R>  vs hand-written: <H>`` (R
 against the faster scipy method, H = N / the hand-written kernel's steps/s), after the
@@ -152,13 +154,38 @@ def full_line_comparison(ewl, ewl_scenario, repeats: int = 5) -> str:
             f"({rates['ewl'][1]} states)  ratio per state: {ratio:.2f} (stick_slip: {slip_ratio:.2f})")
 
 
+def across_processes(count: int, duration: float) -> str:
+    """:func:`full_line_comparison` in ``count`` fresh processes; each one's ratio per state,
+    then the median and the range of the ratios."""
+    import re
+    import statistics
+    import subprocess
+
+    ratios = []
+    for k in range(count):
+        done = subprocess.run([sys.executable, __file__, "--full-line-only", "--duration", str(duration)],
+                              capture_output=True, text=True, check=True)
+        last = done.stdout.strip().splitlines()[-1]
+        ratios.append(float(re.search(r"ratio per state: ([0-9.]+)", last).group(1)))
+        print(f"process {k + 1}: {last}", flush=True)
+    return (f"full line / EWL per state over {count} processes: median {statistics.median(ratios):.2f}, "
+            f"range {min(ratios):.2f} - {max(ratios):.2f}")
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=120.0, help="simulated time [s]")
     parser.add_argument("--skip-scipy", action="store_true", help="time webline only")
     parser.add_argument("--skip-full-line", action="store_true", help="leave out the full line beside the EWL")
     parser.add_argument("--full-line-only", action="store_true", help="time the full line beside the EWL only")
+    parser.add_argument("--processes", type=int, default=1, metavar="N",
+                        help="with --full-line-only: the comparison in N fresh processes, one after the other, "
+                             "each ratio printed, then their median and range (a process's code and data "
+                             "placement moves its speed by tens of percent on this machine class)")
     args = parser.parse_args(argv)
+    if args.full_line_only and args.processes > 1:
+        print(across_processes(args.processes, args.duration))
+        return
     line = ewl_line()
     scenario = ewl_startup_scenario(dt=1e-4, duration=args.duration, output_interval=0.01)
     if args.full_line_only:

@@ -59,6 +59,7 @@ def test_a_line_with_an_optional_element_gets_all_the_code(case):
         "linear dancer": linear_dancer_line,
     }[case]()
     assert needed_parts(compiled.ri, compiled.gp) == ALL_PARTS
+    assert not any(a is None for a in rhs_arguments(compiled, compiled.y0))  # left out: the default, all the code
 
 
 def test_a_plain_line_is_pruned_and_the_pruned_rhs_is_the_full_one_bit_for_bit():
@@ -67,10 +68,10 @@ def test_a_plain_line_is_pruned_and_the_pruned_rhs_is_the_full_one_bit_for_bit()
     for speed in (0.0, 2.03):  # at rest, and at 400 FPM
         y = operating_state(compiled, speed)
         pruned = rhs_arguments(compiled, y, t=5.0)
-        full = rhs_arguments(compiled, y, t=5.0)[:-1] + (ALL_PARTS,)
+        full = rhs_arguments(compiled, y, t=5.0)[:-1]  # parts left out: all the code, as the general kernels
         assert pruned[-1] is None
         line_rhs(*pruned)
         line_rhs(*full)
         # dy, ro and so of each
-        for a, b in zip((pruned[2], pruned[-3], pruned[-2]), (full[2], full[-3], full[-2])):
+        for a, b in zip((pruned[2], pruned[-3], pruned[-2]), (full[2], full[-2], full[-1])):
             np.testing.assert_array_equal(a, b)

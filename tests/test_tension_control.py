@@ -273,6 +273,28 @@ def test_indirect_winder_torque_is_the_closed_form():
         assert args[-3][1, K.RO_CURRENT] * 0.7 / gear == pytest.approx(expected - removed, rel=1e-12)
 
 
+def test_an_unfiltered_cell_reads_the_tension_the_web_carries_while_a_span_is_slack():
+    """The cell measures the web's force on its roller: a slack span pulls with zero, not
+    with its virtual tension z < 0 (physics-notes 10). On the wrap bisector the reading is
+    the mean of the carried tensions, (0 + T0) / 2, so the trim's speed reference moves by
+    kp_t (T0 - T0 / 2); reading z instead would move it by kp_t (T0 - (z + T0) / 2)."""
+    from webline.stability import operating_state
+
+    compiled = compile_line(_draw_line(time_constant=None, current_limit=1e6),
+                            draw_scenario(SpeedProfile([(0.0, V0)]), 1.0))
+    assert compiled.ri[1, K.RI_CELL_FILTER] < 0  # roller 1, the cell: unfiltered, no filter state
+    y = operating_state(compiled, V0)
+    slack = -30.0  # N: span a's virtual tension, the web slack there
+    y[compiled.si[0, K.SI_TENSION]] = slack
+    args = rhs_arguments(compiled, y, 0.0)
+    line_rhs(*args)
+    ro = args[-2]
+    shift = abs(ro[2, K.RO_SPEED_REF] - V0)  # roller 2, the pull roller
+    # rounding of V0 + kp_t e (a few ulps of V0) is the only difference allowed
+    assert shift == pytest.approx(KP_T * (T0 - 0.5 * T0), rel=1e-9)
+    assert shift != pytest.approx(KP_T * (T0 - 0.5 * (slack + T0)), rel=1e-3)
+
+
 # --- files ------------------------------------------------------------------------------
 
 def _files(tmp_path, control: str, cell: str = 'kind = "load_cell"\ntime_constant = "20 ms"\n'

@@ -62,10 +62,11 @@ def rhs_arguments(compiled: CompiledLine, y: np.ndarray, t: float = 0.0) -> tupl
     so = np.zeros((n_s, K.N_SO))
     from .kernel.rhs import needed_parts  # numba: imported when a line's step is estimated
 
-    # without the code of elements the line lacks: the compile a generated kernel's save
-    # points share (webline.kernel.specialise)
-    parts = needed_parts(compiled.ri, compiled.gp)
-    return (t, y, np.empty(n), *compiled.kernel_args(), stuck, direction, slip_mode, ro, so, parts)
+    # A line without optional elements: None, the right-hand side without their code (the
+    # compile a generated kernel's save points share: webline.kernel.specialise). Else the
+    # argument is left out, as every other caller leaves it: one compile of all the code.
+    parts = () if needed_parts(compiled.ri, compiled.gp) is not None else (None,)
+    return (t, y, np.empty(n), *compiled.kernel_args(), stuck, direction, slip_mode, ro, so, *parts)
 
 
 def jacobian(compiled: CompiledLine, y: np.ndarray, t: float = 0.0) -> np.ndarray:

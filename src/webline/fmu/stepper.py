@@ -34,7 +34,7 @@ from ..errors import LineDefinitionError, SimulationError
 from ..kernel import layout as K
 from ..kernel.integrate import general_step, update_friction_modes
 from ..kernel.profile import profile_speed_accel
-from ..kernel.rhs import line_rhs_at
+from ..kernel.rhs import ALL_PARTS, line_rhs_at
 from ..line import Line
 from ..scenario import Scenario
 
@@ -46,7 +46,7 @@ def start_modes(t, y, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, directi
     """The modes at the start of a run, as the engine sets them before its first step."""
     v0, a0 = profile_speed_accel(t, knot_t, knot_v, gp[K.GP_ROUNDING])
     k1 = np.empty(y.shape[0])
-    line_rhs_at(t, v0, a0, y, k1, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
+    line_rhs_at(t, v0, a0, y, k1, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so, ALL_PARTS)
     update_friction_modes(t, y, ri, rp, ro, stuck, direction)
     for i in range(ri.shape[0]):
         ro[i, K.RO_CAPSTAN_NOW_STATIC] = rp[i, K.RP_CAPSTAN_STATIC]

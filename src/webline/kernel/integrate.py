@@ -24,7 +24,7 @@ from .profile import profile_speed_accel
 from .outputs import (  # noqa: F401  (re-exported: the generated kernels and the adaptive driver use them)
     check_outputs, check_state, record_roller_outputs, refresh_outputs, save_row, span_tensions_around,
 )
-from .rhs import line_rhs_at
+from .rhs import ALL_PARTS, line_rhs_at
 from .switching import (  # noqa: F401  (re-exported, as above)
     project_slipping_run, stop_at_zero_crossing, update_friction_modes, update_stick_slip_modes,
     whitworth_projection,
@@ -52,12 +52,12 @@ def general_step(
     n_y = y.shape[0]
     any_slip = gp[GP_ANY_SLIP] != 0.0
     rounding = gp[GP_ROUNDING]
-    line_rhs_at(t, v0, a0, y, k1, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
+    line_rhs_at(t, v0, a0, y, k1, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so, ALL_PARTS)
     changed = False
     if any_slip:
         changed = update_stick_slip_modes(t, y, ri, rp, si, sp, gp, so, ro, slip_mode, events, event_count)
     if update_friction_modes(t, y, ri, rp, ro, stuck, direction) or changed:
-        line_rhs_at(t, v0, a0, y, k1, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
+        line_rhs_at(t, v0, a0, y, k1, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so, ALL_PARTS)
     status, element = check_state(y, ri, rp, si, gp, ro)
     if n % save_every == 0 or status != STATUS_OK:
         record_roller_outputs(t, y, ri, rp, si, gp, ro, stuck, slip_mode, so)
@@ -71,13 +71,15 @@ def general_step(
     v0, a0 = profile_speed_accel(t_next, knot_t, knot_v, rounding)
     for j in range(n_y):
         stage[j] = y[j] + half * k1[j]
-    line_rhs_at(t_half, v_half, a_half, stage, k2, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
+    line_rhs_at(t_half, v_half, a_half, stage, k2,
+        ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so, ALL_PARTS)
     for j in range(n_y):
         stage[j] = y[j] + half * k2[j]
-    line_rhs_at(t_half, v_half, a_half, stage, k3, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
+    line_rhs_at(t_half, v_half, a_half, stage, k3,
+        ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so, ALL_PARTS)
     for j in range(n_y):
         stage[j] = y[j] + dt * k3[j]
-    line_rhs_at(t_next, v0, a0, stage, k4, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
+    line_rhs_at(t_next, v0, a0, stage, k4, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so, ALL_PARTS)
     for j in range(n_y):
         y[j] += sixth * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j])
     stop_at_zero_crossing(y, ri, stuck, direction)
@@ -211,7 +213,7 @@ def integrate_rk4_substepped(
 
     rounding = gp[GP_ROUNDING]
     v0, a0 = profile_speed_accel(t0, knot_t, knot_v, rounding)
-    line_rhs_at(t0, v0, a0, y, k1, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so)
+    line_rhs_at(t0, v0, a0, y, k1, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so, ALL_PARTS)
     update_friction_modes(t0, y, ri, rp, ro, stuck, direction)
     for i in range(n_r):
         ro[i, RO_CAPSTAN_NOW_STATIC] = rp[i, RP_CAPSTAN_STATIC]

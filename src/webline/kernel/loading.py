@@ -18,7 +18,16 @@ def _signature(dispatcher, args) -> tuple | None:
     typeof = getattr(dispatcher, "typeof_pyval", None)
     if typeof is None:  # NUMBA_DISABLE_JIT=1: a plain function, nothing to compile
         return None
-    return tuple(typeof(a) for a in args)
+    signature = tuple(typeof(a) for a in args)
+    # parameters left out take their defaults, typed as numba's own call does (Omitted)
+    defaults = dispatcher.py_func.__defaults__ or ()
+    n_params = dispatcher.py_func.__code__.co_argcount
+    if len(signature) < n_params:
+        from numba.core import types
+
+        first_default = n_params - len(defaults)
+        signature += tuple(types.Omitted(defaults[k - first_default]) for k in range(len(signature), n_params))
+    return signature
 
 
 def readiness(dispatcher, args) -> str:

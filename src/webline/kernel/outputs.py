@@ -142,7 +142,8 @@ def refresh_outputs(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck,
 def check_outputs(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, slip_mode, ro, so,
                   parts=ALL_PARTS):
     """:func:`check_state` on the general kernel's outputs at (t, y): the generated
-    kernels call it when their own branch-free test flags a possible failure."""
+    kernels call it when their own branch-free test flags a possible failure (``parts``: as
+    :func:`refresh_outputs`)."""
     line_rhs(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, slip_mode, ro, so, parts)
     return check_state(y, ri, rp, si, gp, ro)
 

@@ -81,14 +81,19 @@ def felt_tensions_around(i, so, gp, ri):
     return t_in, t_out
 
 
-#: ``parts`` of :func:`line_rhs_at` for a line with every optional part's code (the default).
+#: ``parts`` of :func:`line_rhs_at` with every optional element's code: its default. numba
+#: types a left-out argument passed on, and this global given, alike (``Literal[int](1)``),
+#: so the general step (which gives it) and the plain callers (which leave it out of
+#: line_rhs, refresh_outputs, check_outputs: each passes its own on) share one compile of
+#: the whole right-hand side.
 ALL_PARTS = 1
 
 
 def needed_parts(ri, gp):
     """``parts`` for this line's right-hand side: None when the line has none of the
     optional elements (a slip model, a nip's force profile, a linear dancer, a tension
-    control, a filtered load cell), else :data:`ALL_PARTS`.
+    control, a filtered load cell), else :data:`ALL_PARTS` (for which callers leave the
+    argument out: :data:`ALL_PARTS`).
 
     numba prunes a branch on whether an argument is None before it types the function,
     so ``line_rhs_at(..., None)`` is compiled without the code of those elements (the
@@ -186,7 +191,9 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
     friction, which the mode update uses to decide breakaway.
 
     ``parts``: None compiles it without the optional elements' code (for a line that
-    has none of them: :func:`needed_parts`); left out, with all of it.
+    has none of them: :func:`needed_parts`); :data:`ALL_PARTS`, the default, with all of
+    it. The general step gives :data:`ALL_PARTS` (a short run of a plain line compiles
+    both forms: the stability estimate's pruned one and the general step's whole one).
     """
     n_r = ri.shape[0]
     n_s = si.shape[0]

@@ -60,9 +60,9 @@ GENERATOR_VERSION = 16  # 11: slack spans and Kelvin-Voigt spans (physics-notes 
 # 16: save points and failure checks call the right-hand side without the parts the line lacks
 
 #: Copies of the right-hand side in the step loop: 1, the four RK4 stages in one loop over
-#: it; 2, the first stage apart and stages 2 to 4 in a loop; 4, one per stage. The same
-#: numbers; fewer copies make a shorter kernel, and its compile time grows with its
-#: length (1 compiles in about half the time of 2, benchmarks/bench_cold_start.py).
+#: it; 4, one per stage (an unrolled loop, for comparison). The same numbers; one copy
+#: makes the shorter kernel, whose compile time grows with its length (docs/performance.md,
+#: Cold start).
 RHS_COPIES = 1
 
 #: Runs this long (or longer) use the generated kernel by default: at about 0.5 us
@@ -274,13 +274,14 @@ def generate_source(ri, si, gp, di, n_y) -> str:
         store_state(ind + 1)
         # the general right-hand side without the code of elements this line lacks (the
         # stability estimate's compile of it, shared: rhs.needed_parts)
-        parts = "ALL_PARTS" if needed_parts(ri, gp) is not None else "None"
+        # (left out, all of it: the same compile as every other caller's)
+        parts = "" if needed_parts(ri, gp) is not None else ", None"
         b(ind + 1, "status, element = check_outputs(t, y, k_work, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, "
-                   f"direction, slip_mode, ro, so, {parts})")
+                   f"direction, slip_mode, ro, so{parts})")
         b(ind, "if n % save_every == 0 or status != STATUS_OK:")
         store_state(ind + 1)
         b(ind + 1, "refresh_outputs(t, y, k_work, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, "
-                   f"slip_mode, ro, so, {parts})")
+                   f"slip_mode, ro, so{parts})")
         b(ind + 1, "save_row(row, t, y, ro, so, out_t, out_y, out_roller, out_span)")
         b(ind + 1, "row += 1")
         b(ind, "if status != STATUS_OK:")
@@ -356,28 +357,7 @@ def generate_source(ri, si, gp, di, n_y) -> str:
         b(4, "break")
         check_and_save(2, ["break"])
         live = [j for j in range(n_y) if j not in zero_rate]
-    if RHS_COPIES == 2:
-        # Stages 2 to 4, the right-hand side written once in a loop over them: stage s
-        # takes the state x + h_s k_{s-1} (h = dt/2, dt/2, dt) and gives k_s (the last one
-        # stays in p_); k2 then k2 + k3 in one variable (as above).
-        for j in live:
-            b(2, f"p{j} = k1_{j}")
-        b(2, "for stage in range(3):")
-        b(3, "last = stage == 2")
-        b(3, "factor = dt if last else half")
-        b(3, "t_stage = t_next if last else t_half")
-        b(3, "v_stage = v0 if last else v_half")
-        b(3, "a_stage = a0 if last else a_half")
-        for j in live:
-            b(3, f"z{j} = x{j} + factor * p{j}")
-        rhs(3, lambda j: f"z{j}", lambda j: f"p{j}", "t_stage", "v_stage", "a_stage", "_s")
-        b(3, "if stage == 0:")
-        for j in live:
-            b(4, f"k2_{j} = p{j}")
-        b(3, "elif stage == 1:")
-        for j in live:
-            b(4, f"k2_{j} += p{j}")
-    elif RHS_COPIES == 4:  # one copy per stage
+    if RHS_COPIES == 4:  # one copy per stage
         for stage_k, (factor, source, out, tt, vv, aa) in enumerate([
                 ("half", "k1_", "k2_", "t_half", "v_half", "a_half"),
                 ("half", "k2_", "k3_", "t_half", "v_half", "a_half"),
@@ -431,7 +411,6 @@ def generate_source(ri, si, gp, di, n_y) -> str:
              "from webline.kernel.integrate import general_step",
              "from webline.kernel.outputs import check_outputs, refresh_outputs, save_row",
              "from webline.kernel.profile import profile_speed_accel",
-             "from webline.kernel.rhs import ALL_PARTS",
              "", f"STATUS_OK = {K.STATUS_OK}", "", "",
              '@numba.njit(cache=True, error_model="numpy", nogil=True)  # nogil: as integrate_rk4_general',
              "def integrate_rk4_specialised(",
