@@ -1,5 +1,5 @@
 """The right-hand side compiled without the code of elements a line lacks
-(``webline.kernel.rhs.needed_parts``; issue 14's cold start).
+(``webline.kernel.parts.needed_parts``; issue 14's cold start).
 
 numba prunes a branch on whether an argument is None before it types a function, so
 ``line_rhs(..., None)`` is the general right-hand side without the slip models, the nip's
@@ -27,7 +27,8 @@ from webline import IdealSpeed, Line, Scenario, Span, SpeedProfile
 from webline.compile import compile_line
 from webline.elements import LinearDancer
 from webline.files import load_scenario
-from webline.kernel.rhs import ALL_PARTS, line_rhs, needed_parts
+from webline.kernel.parts import ALL_PARTS, needed_parts
+from webline.kernel.rhs import line_rhs
 from webline.stability import operating_state, rhs_arguments
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"

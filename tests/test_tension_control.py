@@ -252,7 +252,7 @@ def test_indirect_winder_torque_is_the_closed_form():
     t = 1.0
     args = rhs_arguments(compiled, y, t)
     line_rhs(*args)
-    ro = args[-3]  # (..., ro, so, parts): rhs_arguments' order
+    ro = args[-2]
     inertia = 0.02 + motor_inertia / gear**2 + 0.5 * math.pi * WEB.density * WEB.width * (radius**4 - core**4)
     set_tension = tension0 * (1.0 - taper * (1.0 - core / radius))
     # the roll's angular acceleration at omega_ref = v/R: a / R minus its growth at constant
@@ -270,7 +270,7 @@ def test_indirect_winder_torque_is_the_closed_form():
                                                control={"feed": IdealSpeed(), "rewind": control}))
         args = rhs_arguments(compiled, y, t)
         line_rhs(*args)
-        assert args[-3][1, K.RO_CURRENT] * 0.7 / gear == pytest.approx(expected - removed, rel=1e-12)
+        assert args[-2][1, K.RO_CURRENT] * 0.7 / gear == pytest.approx(expected - removed, rel=1e-12)
 
 
 def test_an_unfiltered_cell_reads_the_tension_the_web_carries_while_a_span_is_slack():

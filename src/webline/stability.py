@@ -60,7 +60,7 @@ def rhs_arguments(compiled: CompiledLine, y: np.ndarray, t: float = 0.0) -> tupl
     direction = np.sign(y[compiled.ri[:, K.RI_OMEGA]]).astype(np.float64)
     ro = np.zeros((n_r, K.N_RO))
     so = np.zeros((n_s, K.N_SO))
-    from .kernel.rhs import needed_parts  # numba: imported when a line's step is estimated
+    from .kernel.parts import needed_parts
 
     # A line without optional elements: None, the right-hand side without their code (the
     # compile a generated kernel's save points share: webline.kernel.specialise). Else the

@@ -16,7 +16,7 @@ from __future__ import annotations
 import math
 
 from .jit import numba
-import numpy as np
+from .parts import ALL_PARTS
 
 from .layout import (
     CTRL_CURRENT, CTRL_DANCER_TRIM, CTRL_IDEAL, CTRL_NONE, CTRL_SHAFT_TORQUE, CTRL_SPEED_PI, CTRL_TORQUE,
@@ -79,33 +79,6 @@ def felt_tensions_around(i, so, gp, ri):
     t_in = so[i - 1, SO_TENSION] if i > 0 else gp[GP_ENTRY_TENSION]
     t_out = so[i, SO_TENSION] if i < so.shape[0] else tension_beyond_last(i, gp, ri)
     return t_in, t_out
-
-
-#: ``parts`` of :func:`line_rhs_at` with every optional element's code: its default. numba
-#: types a left-out argument passed on, and this global given, alike (``Literal[int](1)``),
-#: so the general step (which gives it) and the plain callers (which leave it out of
-#: line_rhs, refresh_outputs, check_outputs: each passes its own on) share one compile of
-#: the whole right-hand side.
-ALL_PARTS = 1
-
-
-def needed_parts(ri, gp):
-    """``parts`` for this line's right-hand side: None when the line has none of the
-    optional elements (a slip model, a nip's force profile, a linear dancer, a tension
-    control, a filtered load cell), else :data:`ALL_PARTS` (for which callers leave the
-    argument out: :data:`ALL_PARTS`).
-
-    numba prunes a branch on whether an argument is None before it types the function,
-    so ``line_rhs_at(..., None)`` is compiled without the code of those elements (the
-    slip fluxes alone take seconds to compile): the first run of a plain line such as
-    the EWL compiles about a quarter less. This is the one place that decides it, from
-    the same tables whose entries the branches test, so a line that has one of them
-    always gets the code that runs it."""
-    needed = (gp[GP_ANY_SLIP] != 0.0 or gp[GP_NIP_PROFILE] != 0.0
-              or bool(np.any(ri[..., RI_KIND] == KIND_LINEAR_DANCER))
-              or bool(np.any((ri[..., RI_CONTROL] == CTRL_TENSION_TRIM) | (ri[..., RI_CONTROL] == CTRL_WINDER_TENSION)))
-              or bool(np.any(ri[..., RI_CELL_FILTER] >= 0)))
-    return ALL_PARTS if needed else None
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -191,9 +164,10 @@ def line_rhs_at(t, v_line, a_line, y, dy, ri, rp, si, sp, gp, di, df, stuck, dir
     friction, which the mode update uses to decide breakaway.
 
     ``parts``: None compiles it without the optional elements' code (for a line that
-    has none of them: :func:`needed_parts`); :data:`ALL_PARTS`, the default, with all of
-    it. The general step gives :data:`ALL_PARTS` (a short run of a plain line compiles
-    both forms: the stability estimate's pruned one and the general step's whole one).
+    has none of them: :func:`webline.kernel.parts.needed_parts`); ``ALL_PARTS``, the
+    default, with all of it. The general step gives ``ALL_PARTS`` (a short run of a plain
+    line compiles both forms: the stability estimate's pruned one and the general step's
+    whole one).
     """
     n_r = ri.shape[0]
     n_s = si.shape[0]

@@ -52,18 +52,12 @@ import numpy as np
 
 from . import layout as K
 from .generate_rhs import Source, coulomb_rollers, emit_rhs, tensions_around
-from .rhs import needed_parts
+from .parts import needed_parts
 
 #: Bump when the generator's output changes in a way the source hash would not show.
 GENERATOR_VERSION = 16  # 11: slack spans and Kelvin-Voigt spans (physics-notes 10); 12: the linear dancer; 13: the nip
 # 14: the tension controls and the filtered load cells (issue 15); 15: k2 + k3 carried as one sum;
 # 16: save points and failure checks call the right-hand side without the parts the line lacks
-
-#: Copies of the right-hand side in the step loop: 1, the four RK4 stages in one loop over
-#: it; 4, one per stage (an unrolled loop, for comparison). The same numbers; one copy
-#: makes the shorter kernel, whose compile time grows with its length (docs/performance.md,
-#: Cold start).
-RHS_COPIES = 1
 
 #: Runs this long (or longer) use the generated kernel by default: at about 0.5 us
 #: saved per step, 100,000 steps are worth a compilation that is then cached.
@@ -138,8 +132,8 @@ def _slip_rollers(ri, gp) -> list[int]:
 def topology_key(ri, si, gp, di, n_y) -> tuple:
     """Everything the generated source depends on (not the parameter values)."""
     return (GENERATOR_VERSION, n_y, ri.tobytes(), ri.shape, si.tobytes(), si.shape,
-            int(gp[K.GP_INFLOW]), int(gp[K.GP_OUTFLOW]), gp[K.GP_ANY_SLIP] != 0.0, tuple(sorted(set(di[:, K.DI_ROLLER].tolist()))),
-            needed_parts(ri, gp))
+            int(gp[K.GP_INFLOW]), int(gp[K.GP_OUTFLOW]), gp[K.GP_ANY_SLIP] != 0.0,
+            tuple(sorted(set(di[:, K.DI_ROLLER].tolist()))), needed_parts(ri, gp))
 
 
 def generate_source(ri, si, gp, di, n_y) -> str:
@@ -160,10 +154,6 @@ def generate_source(ri, si, gp, di, n_y) -> str:
     # and the update: the general kernel adds 0.0 to them, which changes nothing for
     # these non-negative states, so the numbers stay identical.
     zero_rate: set[int] = set()
-
-    def rhs(ind, state, out, t, v, a, tag):
-        written = emit_rhs(body, ind, ri, si, gp, disturbed, state, out, t, v, a, tag)
-        zero_rate.update(j for j in range(n_y) if j not in written)
 
     def friction_modes(ind, t):
         """update_friction_modes: stiction and the Coulomb sign for the coming step."""
@@ -196,16 +186,16 @@ def generate_source(ri, si, gp, di, n_y) -> str:
     b = body.emit
     for j in range(n_y):
         b(1, f"x{j} = y0[{j}]")
-    if RHS_COPIES == 1:  # the one copy of the right-hand side (emitted in the loop below)
-        stage_rhs = Source()
-        stage_rhs.params = src.params
-        written = emit_rhs(stage_rhs, 3, ri, si, gp, disturbed, lambda j: f"z{j}", lambda j: f"p{j}",
-                           "t_stage", "v_stage", "a_stage", "")
-        zero_rate.update(j for j in range(n_y) if j not in written)
-        live = [j for j in range(n_y) if j not in zero_rate]
-        # numba wants a variable the loop assigns defined before it (stage 0 sets them)
-        for j in live:
-            b(1, f"p{j} = k1_{j} = k2_{j} = 0.0")
+    # the one copy of the right-hand side (emitted in the loop below)
+    stage_rhs = Source()
+    stage_rhs.params = src.params
+    written = emit_rhs(stage_rhs, 3, ri, si, gp, disturbed, lambda j: f"z{j}", lambda j: f"p{j}",
+                       "t_stage", "v_stage", "a_stage", "")
+    zero_rate.update(j for j in range(n_y) if j not in written)
+    live = [j for j in range(n_y) if j not in zero_rate]
+    # numba wants a variable the loop assigns defined before it (stage 0 sets them)
+    for j in live:
+        b(1, f"p{j} = k1_{j} = k2_{j} = 0.0")
     for i in coulomb:
         b(1, f"st{i} = 0")
         b(1, f"dr{i} = 0.0")
@@ -266,7 +256,8 @@ def generate_source(ri, si, gp, di, n_y) -> str:
                 bad.append(f"(abs({y(ri[i, K.RI_GAMMA])}) >= {src.rp(i, K.RP_ANGLE_LIMIT)})")
             if ri[i, K.RI_KIND] == K.KIND_LINEAR_DANCER:  # a carriage at a stop of its guide
                 position = y(ri[i, K.RI_CARRIAGE])
-                bad += [f"({position} <= {src.rp(i, K.RP_TRAVEL_MIN)})", f"({position} >= {src.rp(i, K.RP_TRAVEL_MAX)})"]
+                bad += [f"({position} <= {src.rp(i, K.RP_TRAVEL_MIN)})",
+                        f"({position} >= {src.rp(i, K.RP_TRAVEL_MAX)})"]
         b(ind, f"total = {total}")
         b(ind, "bad = " + " | ".join(bad))
         b(ind, "status = STATUS_OK")
@@ -294,79 +285,56 @@ def generate_source(ri, si, gp, di, n_y) -> str:
         b(ind, "v_half, a_half = profile_speed_accel(t_half, knot_t, knot_v, rounding)")
         b(ind, "v0, a0 = profile_speed_accel(t_next, knot_t, knot_v, rounding)")
 
-    if RHS_COPIES == 1:
-        # All four stages in one loop over one copy of the right-hand side (its compile
-        # time grows with the kernel's length, and this is most of it). Stage 0 is k1 at
-        # the state itself: evaluated, the friction modes decided from it, and evaluated
-        # again when one changed (the general step's order), then the check and the save
-        # point; stage s = 1, 2, 3 takes the state x + h_s k_s (h = dt/2, dt/2, dt) and
-        # gives k_{s+1} (the last one stays in p_). k2 and k3 enter the update only as
-        # their sum, so one variable carries k2, then k2 + k3: the same sum rounded once.
-        b(2, "stage = 0")
-        b(2, "first_pass = True")
-        b(2, "finished = False")
-        b(2, "factor = 0.0")
-        b(2, "t_stage = t")
-        b(2, "v_stage = v0")
-        b(2, "a_stage = a0")
-        b(2, "while True:")
-        b(3, "if stage == 0:")
-        for j in range(n_y):
-            b(4, f"z{j} = x{j}")
-        b(3, "else:")
-        for j in live:
-            b(4, f"z{j} = x{j} + factor * p{j}")
-        body.lines.extend(stage_rhs.lines)
-        b(3, "if stage == 0:")
-        b(4, "if first_pass:")
-        b(5, "first_pass = False")
-        friction_modes(5, "t")
-        b(5, "if changed:")
-        b(6, "continue")
-        for j in live:
-            b(4, f"k1_{j} = p{j}")
-        check_and_save(4, ["finished = True", "break"])
-        b(4, "factor = half")
-        b(4, "t_stage = t_half")
-        b(4, "v_stage = v_half")
-        b(4, "a_stage = a_half")
-        b(3, "elif stage == 1:")
-        for j in live:
-            b(4, f"k2_{j} = p{j}")
-        b(3, "elif stage == 2:")
-        for j in live:
-            b(4, f"k2_{j} += p{j}")
-        b(4, "factor = dt")
-        b(4, "t_stage = t_next")
-        b(4, "v_stage = v0")
-        b(4, "a_stage = a0")
-        b(3, "else:")
-        b(4, "break")
-        b(3, "stage += 1")
-        b(2, "if finished:")
-        b(3, "break")
-    else:
-        # The first stage, written once: evaluated, the friction modes decided from it,
-        # and evaluated again when one changed (the general step's order).
-        b(2, "for k1_pass in range(2):")
-        rhs(3, y, lambda j: f"k1_{j}", "t", "v0", "a0", "")
-        b(3, "if k1_pass == 1:")
-        b(4, "break")
-        friction_modes(3, "t")
-        b(3, "if not changed:")
-        b(4, "break")
-        check_and_save(2, ["break"])
-        live = [j for j in range(n_y) if j not in zero_rate]
-    if RHS_COPIES == 4:  # one copy per stage
-        for stage_k, (factor, source, out, tt, vv, aa) in enumerate([
-                ("half", "k1_", "k2_", "t_half", "v_half", "a_half"),
-                ("half", "k2_", "k3_", "t_half", "v_half", "a_half"),
-                ("dt", "k3_", "p", "t_next", "v0", "a0")]):
-            for j in live:
-                b(2, f"z{j} = x{j} + {factor} * {source}{j}")
-            rhs(2, lambda j: f"z{j}", lambda j, out=out: f"{out}{j}", tt, vv, aa, f"_{stage_k + 2}")
-        for j in live:
-            b(2, f"k2_{j} += k3_{j}")
+    # All four stages in one loop over one copy of the right-hand side (its compile
+    # time grows with the kernel's length, and this is most of it). Stage 0 is k1 at
+    # the state itself: evaluated, the friction modes decided from it, and evaluated
+    # again when one changed (the general step's order), then the check and the save
+    # point; stage s = 1, 2, 3 takes the state x + h_s k_s (h = dt/2, dt/2, dt) and
+    # gives k_{s+1} (the last one stays in p_). k2 and k3 enter the update only as
+    # their sum, so one variable carries k2, then k2 + k3: the same sum rounded once.
+    b(2, "stage = 0")
+    b(2, "first_pass = True")
+    b(2, "finished = False")
+    b(2, "factor = 0.0")
+    b(2, "t_stage = t")
+    b(2, "v_stage = v0")
+    b(2, "a_stage = a0")
+    b(2, "while True:")
+    b(3, "if stage == 0:")
+    for j in range(n_y):
+        b(4, f"z{j} = x{j}")
+    b(3, "else:")
+    for j in live:
+        b(4, f"z{j} = x{j} + factor * p{j}")
+    body.lines.extend(stage_rhs.lines)
+    b(3, "if stage == 0:")
+    b(4, "if first_pass:")
+    b(5, "first_pass = False")
+    friction_modes(5, "t")
+    b(5, "if changed:")
+    b(6, "continue")
+    for j in live:
+        b(4, f"k1_{j} = p{j}")
+    check_and_save(4, ["finished = True", "break"])
+    b(4, "factor = half")
+    b(4, "t_stage = t_half")
+    b(4, "v_stage = v_half")
+    b(4, "a_stage = a_half")
+    b(3, "elif stage == 1:")
+    for j in live:
+        b(4, f"k2_{j} = p{j}")
+    b(3, "elif stage == 2:")
+    for j in live:
+        b(4, f"k2_{j} += p{j}")
+    b(4, "factor = dt")
+    b(4, "t_stage = t_next")
+    b(4, "v_stage = v0")
+    b(4, "a_stage = a0")
+    b(3, "else:")
+    b(4, "break")
+    b(3, "stage += 1")
+    b(2, "if finished:")
+    b(3, "break")
     for j in live:
         b(2, f"x{j} += sixth * (k1_{j} + 2.0 * k2_{j} + p{j})")
     # stop_at_zero_crossing: clamp a roller whose speed crossed zero against its friction
