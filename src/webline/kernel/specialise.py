@@ -238,6 +238,7 @@ def generate_source(ri, si, gp, di, n_y) -> str:
             b(3, f"dr{i} = direction[{i}]")
         b(3, "slipping = " + " or ".join(f"slip_mode[{i}] != 0" for i in slip_rollers))
         b(3, "continue")
+
     def check_and_save(ind, on_last):
         """check_state's conditions, without branches; any hit (or a non-finite state)
         is re-checked by the general check_state, which names the status and the
@@ -263,9 +264,9 @@ def generate_source(ri, si, gp, di, n_y) -> str:
         b(ind, "status = STATUS_OK")
         b(ind, "if bad or not math.isfinite(total):")
         store_state(ind + 1)
-        # the general right-hand side without the code of elements this line lacks (the
-        # stability estimate's compile of it, shared: rhs.needed_parts)
-        # (left out, all of it: the same compile as every other caller's)
+        # a plain line: the general right-hand side without the optional elements' code,
+        # the stability estimate's compile of it (parts.needed_parts); else the argument
+        # left out, all of it, the same compile as every other caller's
         parts = "" if needed_parts(ri, gp) is not None else ", None"
         b(ind + 1, "status, element = check_outputs(t, y, k_work, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, "
                    f"direction, slip_mode, ro, so{parts})")
