@@ -14,9 +14,12 @@
    ``--baseline COMMIT`` adds check as that commit's code runs it (e.g. before the
    stability cache and the common units: ``--baseline 53029e2``), interleaved too.
 2. ``webline run examples/ewl/startup.toml`` with a fresh, empty numba cache directory
-   (``NUMBA_CACHE_DIR``): the cold run, every kernel compiled; then the same command
-   again with that cache: the warm run, every kernel loaded. Printed: both wall times,
-   their ratio, the run's own ``compile time`` and ``load time`` from summary.json, and
+   (``NUMBA_CACHE_DIR``): the cold run, every kernel compiled, first with
+   ``WEBLINE_COMPILE_AHEAD=0`` (everything in the one process: the baseline), then as
+   shipped (the generated loop in a second process, :mod:`webline.compile_ahead`), each
+   into its own empty cache; then the same command again with the second cache: the warm
+   run, every kernel loaded. Printed: the wall times, the ratios cold / one-process cold
+   and cold / warm, the run's own ``compile time`` and ``load time`` from summary.json, and
    the compile seconds of each kernel, from numba's ``numba:compile`` events (inclusive:
    a kernel's time includes the functions it calls that compiled with it).
 3. With ``--demo``: ``git clone`` of this checkout's HEAD into a temporary folder, and
@@ -202,17 +205,25 @@ def main() -> None:
 
 
 def runs(folder: Path, env: dict, figures: dict[str, float]) -> None:
-    """The cold EWL run into the empty numba cache, then the warm one."""
+    """The cold EWL run into an empty numba cache with everything compiled in the one
+    process (the baseline), the cold run as shipped (the generated loop compiled in a
+    second process, webline.compile_ahead) into another, then the warm one."""
+    one_process = {**env, "NUMBA_CACHE_DIR": str(folder / "alone-cache" / "numba"), "WEBLINE_COMPILE_AHEAD": "0"}
+    alone, alone_stats, _ = run_recorded(folder, folder / "alone", one_process)
+    print(f"cold run, one process (baseline)   {alone:7.1f} s wall; compile time "
+          f"{alone_stats['compile time [s]']:.1f} s, engine {alone_stats['wall time [s]']:.2f} s   ({load()})")
     cold, cold_stats, spans = run_recorded(folder, folder / "cold", env)
     figures["cold EWL run"] = cold
     print(f"cold run (empty numba cache)       {cold:7.1f} s wall; compile time {cold_stats['compile time [s]']:.1f} s,"
           f" engine {cold_stats['wall time [s]']:.2f} s   ({load()})")
+    print(f"cold / cold in one process         {cold / alone:7.2f}")
     warm, warm_stats, warm_spans = run_recorded(folder, folder / "warm", env)
     print(f"warm run (the cache of the cold)   {warm:7.1f} s wall; load time {warm_stats['load time [s]']:.2f} s,"
           f" compile time {warm_stats['compile time [s]']:.2f} s, engine {warm_stats['wall time [s]']:.2f} s"
           f"   ({load()})")
     print(f"cold / warm                        {cold / warm:7.1f}")
-    print("compile seconds per kernel (cold run; indented: compiled inside the one above)")
+    print("compile seconds per kernel (cold run; indented: compiled inside the one above; the generated loop,\n"
+          "compiled in the second process, is not among them: the run's compile time includes its wait for it)")
     for name, seconds, depth in kernel_table(spans):
         print(f"  {'  ' * depth}{name:<60} {seconds:7.2f} s")
     if warm_spans:

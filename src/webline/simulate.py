@@ -22,7 +22,7 @@ from .run_warnings import reversal_warnings
 from .scenario import Scenario
 from .run_failures import FAILURES as _FAILURES, MAX_SLIP_EVENTS, failure_element as _failure_element, failure_message
 from .solvers import RK4, Adaptive
-from . import stability
+from . import compile_ahead, stability
 from .stability import StepAccuracyWarning, estimate_accuracy_step, estimate_stable_step
 
 #: Longest fixed-step run accepted (about an hour of compute at the engine's speed).
@@ -306,35 +306,47 @@ def _run_rk4(line: Line, scenario: Scenario, solver: RK4, *, max_memory, on_stag
     from .kernel.integrate import rk4_engine  # numba: imported after the size guards' quick refusals
 
     preparation = Preparation(on_stage)
-    if check_stability:
-        from .kernel.rhs import line_rhs
+    ahead, generating = None, 0.0
+    if check_stability and scenario.dt is not None and compile_ahead.wanted():
+        # the generated loop compiled in a second process while this one compiles the
+        # stability estimate's right-hand side and the outputs (webline.compile_ahead)
+        ahead, generating = compile_ahead.start_for_run(compiled, scenario.dt, *step_plan(scenario, scenario.dt))
+    try:
+        if check_stability:
+            from .kernel.rhs import line_rhs
 
-        preparation.make_ready(line_rhs, stability.rhs_arguments(compiled, compiled.y0))
-        plan = plan_step(compiled, stacklevel=4)  # the warning points at simulate's caller
-        dt, max_dt = plan.dt, plan.max_stable_dt
-    else:
-        dt, max_dt = scenario.dt, None
-        if dt is None:
-            raise LineDefinitionError("scenario", "dt", "must be given when check_stability=False")
-        plan = StepPlan(dt, math.nan, None, 1, 1, "given")
-    n_steps, save_every = step_plan(scenario, dt)
-    n_rows = n_steps // save_every + 2
-    n_r, n_s, n_y = compiled.ri.shape[0], compiled.si.shape[0], compiled.y0.shape[0]
-    check_run_size(scenario, n_steps, save_every, dt, per_row, max_memory=max_memory)
-    out_t = np.zeros(n_rows)
-    out_y = np.zeros((n_rows, n_y))
-    out_roller = np.zeros((n_rows, n_r, K.N_RO))
-    out_span = np.zeros((n_rows, n_s, K.N_SO))
+            preparation.make_ready(line_rhs, stability.rhs_arguments(compiled, compiled.y0))
+            plan = plan_step(compiled, stacklevel=4)  # the warning points at simulate's caller
+            dt, max_dt = plan.dt, plan.max_stable_dt
+        else:
+            dt, max_dt = scenario.dt, None
+            if dt is None:
+                raise LineDefinitionError("scenario", "dt", "must be given when check_stability=False")
+            plan = StepPlan(dt, math.nan, None, 1, 1, "given")
+        n_steps, save_every = step_plan(scenario, dt)
+        n_rows = n_steps // save_every + 2
+        n_r, n_s, n_y = compiled.ri.shape[0], compiled.si.shape[0], compiled.y0.shape[0]
+        check_run_size(scenario, n_steps, save_every, dt, per_row, max_memory=max_memory)
+        out_t = np.zeros(n_rows)
+        out_y = np.zeros((n_rows, n_y))
+        out_roller = np.zeros((n_rows, n_r, K.N_RO))
+        out_span = np.zeros((n_rows, n_s, K.N_SO))
 
-    events = np.zeros((MAX_SLIP_EVENTS, 4))
-    event_count = np.zeros(1, dtype=np.int64)
-    fine_steps = np.zeros(1, dtype=np.int64)
-    started = wallclock.perf_counter()
-    kernel, arguments = rk4_engine(  # the call integrate_rk4 makes, generating the topology's kernel if it has one
-        compiled.y0, 0.0, dt, n_steps, save_every, *compiled.kernel_args(),
-        out_t, out_y, out_roller, out_span, events, event_count, plan.substeps, plan.substeps_held, fine_steps,
-    )
-    preparation.make_ready(kernel, arguments, wallclock.perf_counter() - started)
+        events = np.zeros((MAX_SLIP_EVENTS, 4))
+        event_count = np.zeros(1, dtype=np.int64)
+        fine_steps = np.zeros(1, dtype=np.int64)
+        started = wallclock.perf_counter()
+        kernel, arguments = rk4_engine(  # the call integrate_rk4 makes, generating the topology's kernel if it has one
+            compiled.y0, 0.0, dt, n_steps, save_every, *compiled.kernel_args(),
+            out_t, out_y, out_roller, out_span, events, event_count, plan.substeps, plan.substeps_held, fine_steps,
+        )
+        generating += wallclock.perf_counter() - started
+        if ahead is not None and ahead.kernel is kernel:
+            ahead.finish(preparation)
+        preparation.make_ready(kernel, arguments, generating)
+    finally:
+        if ahead is not None:
+            ahead.stop()
     if on_stage is not None:
         on_stage("running")
     start = wallclock.perf_counter()

@@ -32,7 +32,7 @@ import numpy as np
 from ..compile import CompiledLine, compile_line
 from ..errors import LineDefinitionError, SimulationError
 from ..kernel import layout as K
-from ..kernel.integrate import general_step, update_friction_modes
+from ..kernel.integrate import general_step, start_capstan_limits, update_friction_modes
 from ..kernel.profile import profile_speed_accel
 from ..kernel.rhs import ALL_PARTS, line_rhs_at
 from ..line import Line
@@ -48,9 +48,7 @@ def start_modes(t, y, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, directi
     k1 = np.empty(y.shape[0])
     line_rhs_at(t, v0, a0, y, k1, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so, ALL_PARTS)
     update_friction_modes(t, y, ri, rp, ro, stuck, direction)
-    for i in range(ri.shape[0]):
-        ro[i, K.RO_CAPSTAN_NOW_STATIC] = rp[i, K.RP_CAPSTAN_STATIC]
-        ro[i, K.RO_CAPSTAN_NOW_KINETIC] = rp[i, K.RP_CAPSTAN_KINETIC]
+    start_capstan_limits(ro, rp)
 
 
 @numba.njit(cache=True, error_model="numpy")

@@ -17,19 +17,19 @@ from .jit import numba
 import numpy as np
 
 from .layout import (
-    GP_ANY_SLIP, GP_ROUNDING, N_RO, N_SO, RI_SLIP_MODEL, RO_CAPSTAN_NOW_KINETIC, RO_CAPSTAN_NOW_STATIC,
-    RP_CAPSTAN_KINETIC, RP_CAPSTAN_STATIC, SLIP_SFDR, SLIP_WHITWORTH, STATUS_OK,
+    GP_ANY_SLIP, GP_ROUNDING, N_RO, N_SO, RI_SLIP_MODEL, SLIP_SFDR, SLIP_WHITWORTH, STATUS_OK,
 )
 from .profile import profile_speed_accel
 from .outputs import (  # noqa: F401  (re-exported: the generated kernels and the adaptive driver use them)
     check_outputs, check_state, record_roller_outputs, refresh_outputs, save_row, span_tensions_around,
+    start_capstan_limits,
 )
 from .rhs import ALL_PARTS, line_rhs_at
 from .switching import (  # noqa: F401  (re-exported, as above)
     project_slipping_run, stop_at_zero_crossing, update_friction_modes, update_stick_slip_modes,
     whitworth_projection,
 )
-from .specialise import SPECIALISE_FROM_STEPS, specialised_kernel
+from .generated import SPECIALISE_FROM_STEPS, specialised_kernel
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -215,9 +215,7 @@ def integrate_rk4_substepped(
     v0, a0 = profile_speed_accel(t0, knot_t, knot_v, rounding)
     line_rhs_at(t0, v0, a0, y, k1, ri, rp, si, sp, gp, di, df, stuck, direction, slip_mode, ro, so, ALL_PARTS)
     update_friction_modes(t0, y, ri, rp, ro, stuck, direction)
-    for i in range(n_r):
-        ro[i, RO_CAPSTAN_NOW_STATIC] = rp[i, RP_CAPSTAN_STATIC]
-        ro[i, RO_CAPSTAN_NOW_KINETIC] = rp[i, RP_CAPSTAN_KINETIC]
+    start_capstan_limits(ro, rp)
 
     for n in range(n_steps + 1):
         t = t0 + n * dt

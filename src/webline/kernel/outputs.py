@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from .jit import numba
 
 from .layout import (
@@ -16,6 +18,7 @@ from .layout import (
     RI_GAMMA, RI_KIND, RI_OMEGA, RI_RADIUS, RI_SLIP_MODEL, RI_WEB_SPEED, RO_BRAKE_METER, RP_REG_SPEED, RO_CAPACITY,
     RO_FRICTION_FORCE, RO_LOAD_X, RO_LOAD_Y, RO_MARGIN, RO_NORMAL_FORCE, RO_RADIUS, RO_SLIP_MODE, RO_SLIP_VELOCITY,
     RO_SPEED, RO_TORQUE, RO_WEB_SPEED, RP_ANGLE_LIMIT, RP_CORE_RADIUS, RP_MU_STATIC, SI_TENSION, SLIP_SFDR,
+    N_RO, N_SO, RO_CAPSTAN_NOW_KINETIC, RO_CAPSTAN_NOW_STATIC, RP_CAPSTAN_KINETIC, RP_CAPSTAN_STATIC,
     SLIP_WHITWORTH, STATUS_CORE_REACHED, STATUS_DANCER_STOP, STATUS_NOT_FINITE, STATUS_OK, STATUS_RUNAWAY_SPEED,
     STATUS_RUNAWAY_TENSION,
 )
@@ -165,3 +168,58 @@ def save_row(row, t, y, ro, so, out_t, out_y, out_roller, out_span):
     for k in range(so.shape[0]):
         for c in range(so.shape[1]):
             out_span[row, k, c] = so[k, c]
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def start_capstan_limits(ro, rp):
+    """The capstan limits in force at the start of a run, each roller's own (``ro``'s
+    working columns, which a slip model with a varying COF moves during the run)."""
+    for i in range(ro.shape[0]):
+        ro[i, RO_CAPSTAN_NOW_STATIC] = rp[i, RP_CAPSTAN_STATIC]
+        ro[i, RO_CAPSTAN_NOW_KINETIC] = rp[i, RP_CAPSTAN_KINETIC]
+
+
+@numba.njit(cache=True, error_model="numpy")
+def save_state_row(row, t, y, stuck, direction, out_t, out_y, out_stuck, out_direction):
+    """Row ``row`` of a run that computes its outputs afterwards (:func:`fill_outputs`): the
+    time, the state and each roller's friction mode (stuck, Coulomb sign), all the
+    outputs at a save point depend on in a line without slip models."""
+    out_t[row] = t
+    for j in range(y.shape[0]):
+        out_y[row, j] = y[j]
+    for i in range(stuck.shape[0]):
+        out_stuck[row, i] = stuck[i]
+        out_direction[row, i] = direction[i]
+
+
+@numba.njit(cache=True, error_model="numpy")
+def fill_outputs(rows, out_t, out_y, out_stuck, out_direction, ri, rp, si, sp, gp, knot_t, knot_v, di, df,
+                 out_roller, out_span, parts=ALL_PARTS):
+    """The per-roller and per-span outputs of rows ``0 .. rows - 1``, from the saved time,
+    state and friction modes (:func:`save_state_row`): :func:`refresh_outputs` on each row
+    in order, the calls a kernel makes at its save points, on the same arrays and values,
+    so the numbers are the same bit for bit.
+
+    For a line without slip models (no slip mode, no carried slip velocity), where the
+    outputs at a save point are a function of these alone. A generated kernel for such a
+    line saves only them and calls this after its loop: its loop then needs no general
+    right-hand side, and compiles apart from it (:mod:`webline.compile_ahead`)."""
+    n_r, n_y = ri.shape[0], out_y.shape[1]
+    y = np.empty(n_y)
+    dy = np.empty(n_y)
+    ro = np.zeros((n_r, N_RO))
+    so = np.zeros((si.shape[0], N_SO))
+    stuck = np.zeros(n_r, dtype=np.int64)
+    direction = np.zeros(n_r)
+    slip_mode = np.zeros(n_r, dtype=np.int64)
+    start_capstan_limits(ro, rp)
+    for row in range(rows):
+        for j in range(n_y):
+            y[j] = out_y[row, j]
+        for i in range(n_r):
+            stuck[i] = out_stuck[row, i]
+            direction[i] = out_direction[row, i]
+        t = out_t[row]
+        refresh_outputs(t, y, dy, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, slip_mode, ro, so,
+                        parts)
+        save_row(row, t, y, ro, so, out_t, out_y, out_roller, out_span)

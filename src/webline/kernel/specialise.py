@@ -20,7 +20,8 @@ scalar locals instead of values read from arrays; only indexing is resolved at
 generation time, and what remains written here is the RK4 update and the order of the
 calls, the general step's. Anything the generator has no equations for is refused by
 :func:`specialisable` (``GENERATED_*``), so it runs the general kernel. Save points, failures and the per-roller outputs are computed by the general code
-itself (:func:`webline.kernel.outputs.refresh_outputs`), on the same state.
+itself (:func:`webline.kernel.outputs.refresh_outputs`, :func:`~webline.kernel.outputs.check_state`),
+on the same state.
 
 Scope: lines whose rollers adhere or use the ``stick_slip`` / ``dwivedula_pagilla``
 models with constant capstan limits (no air film, no slip-speed dependent COF);
@@ -36,17 +37,16 @@ the general kernel's own step (:func:`webline.kernel.integrate.general_step`: mo
 update, first stage, check, save, four stages, clamp, projection) and loads them back.
 The generated module is written to a cache folder (named by a hash
 of its source, so layout edits regenerate it) and compiled by numba with
-``cache=True`` like every other kernel.
+``cache=True`` like every other kernel (:mod:`webline.kernel.generated`).
+
+Without slip models the loop saves only the time, the state and the friction modes, and
+:func:`webline.kernel.outputs.fill_outputs` computes the outputs of those rows after it
+(the same calls on the same values): the loop then calls no general right-hand side, so
+it compiles on its own, in a second process while this one compiles the stability
+estimate's right-hand side (:mod:`webline.compile_ahead`).
 """
 
 from __future__ import annotations
-
-import hashlib
-import importlib.util
-import os
-import sys
-import tempfile
-from pathlib import Path
 
 import numpy as np
 
@@ -55,15 +55,15 @@ from .generate_rhs import Source, coulomb_rollers, emit_rhs, tensions_around
 from .parts import needed_parts
 
 #: Bump when the generator's output changes in a way the source hash would not show.
-GENERATOR_VERSION = 16  # 11: slack spans and Kelvin-Voigt spans (physics-notes 10); 12: the linear dancer; 13: the nip
+GENERATOR_VERSION = 17  # 11: slack spans and Kelvin-Voigt spans (physics-notes 10); 12: the linear dancer; 13: the nip
 # 14: the tension controls and the filtered load cells (issue 15); 15: k2 + k3 carried as one sum;
-# 16: save points and failure checks call the right-hand side without the parts the line lacks
+# 16: save points and failure checks call the right-hand side without the parts the line lacks;
+# 17: without slip models the outputs are computed after the loop (outputs.fill_outputs)
 
 #: Runs this long (or longer) use the generated kernel by default: at about 0.5 us
 #: saved per step, 100,000 steps are worth a compilation that is then cached.
 SPECIALISE_FROM_STEPS = 100_000
 
-_loaded: dict[str, object] = {}
 
 
 #: What the generator writes equations for (:mod:`webline.kernel.generate_rhs`). Any other
@@ -143,6 +143,10 @@ def generate_source(ri, si, gp, di, n_y) -> str:
     n_r = ri.shape[0]
     coulomb = coulomb_rollers(ri)
     slip_rollers = _slip_rollers(ri, gp)
+    # Without slip models a save point's outputs are a function of the time, the state and
+    # the friction modes: the loop saves those, and outputs.fill_outputs computes the rest
+    # after it, so the loop compiles without the general right-hand side (compile_ahead).
+    after = not slip_rollers
     disturbed = set(int(d) for d in di[:, K.DI_ROLLER])
     src = Source()
     body = Source()
@@ -243,7 +247,8 @@ def generate_source(ri, si, gp, di, n_y) -> str:
         """check_state's conditions, without branches; any hit (or a non-finite state)
         is re-checked by the general check_state, which names the status and the
         element (a slack span, tension < 0, is none: physics-notes 10); then the save
-        point, the return on a failure and ``on_last`` (lines) at the last step."""
+        point (the outputs too, or only what they depend on when they are computed
+        after the loop), the return on a failure and ``on_last`` (lines) at the last step."""
         total = " + ".join(["0.0"] + [y(j) for j in range(n_y)])
         bad = []
         for k in range(si.shape[0]):
@@ -264,17 +269,27 @@ def generate_source(ri, si, gp, di, n_y) -> str:
         b(ind, "status = STATUS_OK")
         b(ind, "if bad or not math.isfinite(total):")
         store_state(ind + 1)
-        # a plain line: the general right-hand side without the optional elements' code,
-        # the stability estimate's compile of it (parts.needed_parts); else the argument
-        # left out, all of it, the same compile as every other caller's
-        parts = "" if needed_parts(ri, gp) is not None else ", None"
-        b(ind + 1, "status, element = check_outputs(t, y, k_work, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, "
-                   f"direction, slip_mode, ro, so{parts})")
+        if after:
+            # check_state reads the state and the rollers' speeds only: the speeds this
+            # stage just computed, the right-hand side's at (t, y) (the same expressions)
+            for i in range(n_r):
+                b(ind + 1, f"ro[{i}, {K.RO_SPEED}] = V{i}")
+            b(ind + 1, "status, element = check_state(y, ri, rp, si, gp, ro)")
+        else:
+            # a plain line: the general right-hand side without the optional elements' code,
+            # the stability estimate's compile of it (parts.needed_parts); else the argument
+            # left out, all of it, the same compile as every other caller's
+            parts = "" if needed_parts(ri, gp) is not None else ", None"
+            b(ind + 1, "status, element = check_outputs(t, y, k_work, ri, rp, si, sp, gp, knot_t, knot_v, di, df, "
+                       f"stuck, direction, slip_mode, ro, so{parts})")
         b(ind, "if n % save_every == 0 or status != STATUS_OK:")
         store_state(ind + 1)
-        b(ind + 1, "refresh_outputs(t, y, k_work, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, "
-                   f"slip_mode, ro, so{parts})")
-        b(ind + 1, "save_row(row, t, y, ro, so, out_t, out_y, out_roller, out_span)")
+        if after:  # the outputs after the loop (fill_outputs)
+            b(ind + 1, "save_state_row(row, t, y, stuck, direction, out_t, out_y, out_stuck, out_direction)")
+        else:
+            b(ind + 1, "refresh_outputs(t, y, k_work, ri, rp, si, sp, gp, knot_t, knot_v, di, df, stuck, direction, "
+                       f"slip_mode, ro, so{parts})")
+            b(ind + 1, "save_row(row, t, y, ro, so, out_t, out_y, out_roller, out_span)")
         b(ind + 1, "row += 1")
         b(ind, "if status != STATUS_OK:")
         b(ind + 1, "return status, n, element, row")
@@ -378,31 +393,40 @@ def generate_source(ri, si, gp, di, n_y) -> str:
              "    band_drag, bearing_friction, breakaway, has_dry_friction, in_window, window_level,",
              ")",
              "from webline.kernel.integrate import general_step",
-             "from webline.kernel.outputs import check_outputs, refresh_outputs, save_row",
+             "from webline.kernel.outputs import (",
+             "    check_outputs, check_state, fill_outputs, refresh_outputs, save_row, save_state_row,",
+             "    start_capstan_limits,",
+             ")",
              "from webline.kernel.profile import profile_speed_accel",
              "", f"STATUS_OK = {K.STATUS_OK}", "", "",
-             '@numba.njit(cache=True, error_model="numpy", nogil=True)  # nogil: as integrate_rk4_general',
-             "def integrate_rk4_specialised(",
-             "    y0, t0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,",
-             "    out_t, out_y, out_roller, out_span, events, event_count,",
-             "):",
-             "    # arrays of the general kernel, used at save points and failures only",
-             "    n_r = ri.shape[0]",
-             "    y = y0.copy()",
-             f"    k_work = np.empty({n_y})",
-             f"    w_stage = np.empty({n_y})  # the general step's stage arrays (slow path)",
-             f"    w_k1 = np.empty({n_y})",
-             f"    w_k2 = np.empty({n_y})",
-             f"    w_k3 = np.empty({n_y})",
-             f"    w_k4 = np.empty({n_y})",
-             f"    ro = np.zeros((n_r, {K.N_RO}))",
-             f"    so = np.zeros((si.shape[0], {K.N_SO}))",
+             '@numba.njit(cache=True, error_model="numpy", nogil=True)  # nogil: as integrate_rk4_general']
+    opening = ["    n_r = ri.shape[0]", "    y = y0.copy()"]
+    if after:
+        head += ["def integrate_states(",
+                 "    y0, t0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,",
+                 "    out_t, out_y, out_stuck, out_direction,",
+                 "):",
+                 "    # arrays, used at save points and failures only (ro: the speeds check_state reads)",
+                 *opening]
+    else:
+        head += ["def integrate_rk4_specialised(",
+                 "    y0, t0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,",
+                 "    out_t, out_y, out_roller, out_span, events, event_count,",
+                 "):",
+                 "    # arrays of the general kernel, used at save points and failures only",
+                 *opening,
+                 f"    k_work = np.empty({n_y})",
+                 f"    w_stage = np.empty({n_y})  # the general step's stage arrays (slow path)",
+                 f"    w_k1 = np.empty({n_y})",
+                 f"    w_k2 = np.empty({n_y})",
+                 f"    w_k3 = np.empty({n_y})",
+                 f"    w_k4 = np.empty({n_y})",
+                 f"    so = np.zeros((si.shape[0], {K.N_SO}))",
+                 "    slip_mode = np.zeros(n_r, dtype=np.int64)"]
+    head += [f"    ro = np.zeros((n_r, {K.N_RO}))",
              "    stuck = np.zeros(n_r, dtype=np.int64)",
              "    direction = np.zeros(n_r)",
-             "    slip_mode = np.zeros(n_r, dtype=np.int64)",
-             "    for i in range(n_r):",
-             f"        ro[i, {K.RO_CAPSTAN_NOW_STATIC}] = rp[i, {K.RP_CAPSTAN_STATIC}]",
-             f"        ro[i, {K.RO_CAPSTAN_NOW_KINETIC}] = rp[i, {K.RP_CAPSTAN_KINETIC}]",
+             "    start_capstan_limits(ro, rp)",
              "    half = 0.5 * dt",
              "    sixth = dt / 6.0",
              "    row = 0",
@@ -411,72 +435,38 @@ def generate_source(ri, si, gp, di, n_y) -> str:
              "    # parameter values, read once (the topology is in the code, the values are not)"]
     for name, expr in sorted(src.params.items()):
         head.append(f"    {name} = {expr}")
-    tail = ["", "", "# the batch loop of the sweeps over this kernel (one template: webline.kernel.batch)",
+    tail = _run_after_loop(needed_parts(ri, gp)) if after else []
+    tail += ["", "", "# the batch loop of the sweeps over this kernel (one template: webline.kernel.batch)",
             'run_batch_specialised = batch_loop(integrate_rk4_specialised, "run_batch_" + __name__)']
     return "\n".join(head + body.lines + tail) + "\n"
 
 
-def _kernel_dir() -> Path:
-    env = os.environ.get("WEBLINE_KERNEL_DIR")
-    if env:
-        return Path(env)
-    numba_cache = os.environ.get("NUMBA_CACHE_DIR")
-    if numba_cache:
-        return Path(numba_cache) / "webline-kernels"
-    # next to numba's own cache of the kernel files when no cache folder is set
-    here = Path(__file__).resolve().parent / "__pycache__" / "webline-kernels"
-    try:
-        here.mkdir(parents=True, exist_ok=True)
-        if os.access(here, os.W_OK):
-            return here
-    except OSError:
-        pass
-    return Path(tempfile.gettempdir()) / "webline-kernels"
-
-
-def specialised_kernel(ri, si, gp, di, n_y):
-    """The generated kernel for this line's topology, or None if it is not covered."""
-    module = _module(ri, si, gp, di, n_y)
-    return None if module is None else module.integrate_rk4_specialised
-
-
-def specialised_batch_kernel(ri, si, gp, di, n_y, n_steps):
-    """The generated batch loop for a stack of scenarios (leading axis: scenario), or
-    None: when the scenarios do not all share one covered topology, when
-    ``WEBLINE_KERNEL=general``, or (by default) when the stack has fewer than
-    ``SPECIALISE_FROM_STEPS`` scenario-steps in all."""
-    choice = os.environ.get("WEBLINE_KERNEL", "auto")
-    if choice == "general" or (choice != "specialised" and int(np.sum(n_steps)) < SPECIALISE_FROM_STEPS):
-        return None
-    key = topology_key(ri[0], si[0], gp[0], di[0], n_y)
-    if any(topology_key(ri[s], si[s], gp[s], di[s], n_y) != key for s in range(1, ri.shape[0])):
-        return None
-    module = _module(ri[0], si[0], gp[0], di[0], n_y)
-    return None if module is None else module.run_batch_specialised
-
-
-def _module(ri, si, gp, di, n_y):
-    if not specialisable(ri, si, gp, di, n_y):
-        return None
-    key = topology_key(ri, si, gp, di, n_y)
-    module = _loaded.get(key)
-    if module is not None:
-        return module
-    source = generate_source(ri, si, gp, di, n_y)
-    digest = hashlib.sha256(source.encode()).hexdigest()[:16]
-    folder = _kernel_dir()
-    folder.mkdir(parents=True, exist_ok=True)
-    path = folder / f"rk4_{digest}.py"
-    if not path.exists() or path.read_text() != source:
-        temporary = path.with_suffix(f".{os.getpid()}.tmp")
-        temporary.write_text(source)
-        os.replace(temporary, path)  # atomic: concurrent processes see a whole file
-    name = f"webline_generated_rk4_{digest}"
-    module = sys.modules.get(name)
-    if module is None:
-        spec = importlib.util.spec_from_file_location(name, path)
-        module = importlib.util.module_from_spec(spec)
-        sys.modules[name] = module
-        spec.loader.exec_module(module)
-    _loaded[key] = module
-    return module
+def _run_after_loop(parts) -> list[str]:
+    """``integrate_rk4_specialised`` of a line without slip models: the loop, then the
+    outputs of the rows it saved; and ``compiled_parts``, the two compiled functions it
+    calls with arguments of the types it gives them (the calls written once, below)."""
+    arguments = "y0, t0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df"
+    loop = f"{arguments}, out_t, out_y, out_stuck, out_direction"
+    fill = ("rows, out_t, out_y, out_stuck, out_direction, ri, rp, si, sp, gp, knot_t, knot_v, di, df, "
+            f"out_roller, out_span{'' if parts is not None else ', None'}")
+    return ["", "",
+            '@numba.njit(cache=True, error_model="numpy", nogil=True)',
+            f"def integrate_rk4_specialised({arguments},",
+            "                              out_t, out_y, out_roller, out_span, events, event_count):",
+            '    """The run: the loop (integrate_states) saves the time, the state and the friction',
+            "    modes; outputs.fill_outputs computes the outputs of those rows after it.\"\"\"",
+            "    out_stuck = np.zeros((out_t.shape[0], ri.shape[0]), dtype=np.int64)",
+            "    out_direction = np.zeros((out_t.shape[0], ri.shape[0]))",
+            f"    status, n, element, rows = integrate_states({loop})",
+            f"    fill_outputs({fill})",
+            "    return status, n, element, rows",
+            "", "",
+            f"def compiled_parts({arguments},",
+            "                   out_t, out_y, out_roller, out_span, events, event_count):",
+            '    """(dispatcher, arguments) of each compiled function integrate_rk4_specialised calls,',
+            "    the arguments of the types it calls them with (webline.compile_ahead).\"\"\"",
+            "    out_stuck = np.zeros((1, ri.shape[0]), dtype=np.int64)",
+            "    out_direction = np.zeros((1, ri.shape[0]))",
+            "    rows = 0",
+            f"    return [(integrate_states, ({loop})),",
+            f"            (fill_outputs, ({fill}))]"]

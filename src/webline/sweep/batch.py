@@ -27,7 +27,7 @@ from ..kernel.batch import (  # noqa: F401  (the key-figure columns are this lay
 )
 from ..kernel.integrate import integrate_rk4_general
 from ..kernel.layout import RI_ENERGY, RI_SLIDE, RO_MARGIN, RO_SLIP_VELOCITY, RO_SPEED, SI_TENSION, STATUS_OK
-from ..kernel.specialise import specialised_batch_kernel
+from ..kernel.generated import specialised_batch_kernel
 
 #: The batch loop over the general kernel (:func:`webline.kernel.batch.batch_loop`).
 run_batch_general = batch_loop(integrate_rk4_general, "run_batch_general")
