@@ -147,7 +147,7 @@ def test_which_slip_models_use_the_generated_kernel():
     plain = compile_line(ewl_line(), ewl_startup_scenario())
     source = generate_source(plain.ri, plain.si, plain.gp, plain.di, plain.y0.shape[0])
     loop = source.split("for n in range")[1].split("def run_batch_specialised")[0]  # no parameter loads in it
-    assert "def integrate_rk4_specialised(" in source and "rp[" not in loop and "general_step" not in loop
+    assert "def integrate_states(" in source and "rp[" not in loop and "general_step" not in loop
     slip = compile_line(line, ewl_startup_scenario(slip_model="stick_slip"))
     source = generate_source(slip.ri, slip.si, slip.gp, slip.di, slip.y0.shape[0])
     loop = source.split("for n in range")[1].split("def run_batch_specialised")[0]

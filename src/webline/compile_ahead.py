@@ -89,7 +89,7 @@ def start(kernel, arguments) -> AheadCompile | None:
     from .kernel import generated, loading
 
     parts = generated.kernel_parts(kernel, arguments)
-    if parts is None or loading.readiness(kernel, arguments) != "to compile":
+    if parts is None:
         return None
     (loop, loop_arguments), rest = parts[0], parts[1:]
     if loading.readiness(loop, loop_arguments) != "to compile":

@@ -303,6 +303,7 @@ def _run_rk4(line: Line, scenario: Scenario, solver: RK4, *, max_memory, on_stag
     per_row = run_memory(1, compiled.y0.shape[0], compiled.ri.shape[0], compiled.si.shape[0], K.N_RO, K.N_SO)
     if scenario.dt is not None:  # the size is known already: refuse before the stability estimate loads the engine
         check_run_size(scenario, *step_plan(scenario, scenario.dt), scenario.dt, per_row, max_memory=max_memory)
+    from .kernel.generated import kernel_parts
     from .kernel.integrate import rk4_engine  # numba: imported after the size guards' quick refusals
 
     preparation = Preparation(on_stage)
@@ -343,7 +344,11 @@ def _run_rk4(line: Line, scenario: Scenario, solver: RK4, *, max_memory, on_stag
         generating += wallclock.perf_counter() - started
         if ahead is not None and ahead.kernel is kernel:
             ahead.finish(preparation)
-        preparation.make_ready(kernel, arguments, generating)
+        # a generated kernel in two compiled parts (a line without slip models) is a plain
+        # function calling them: each made ready; any other kernel is one compiled function
+        for dispatcher, part_arguments in kernel_parts(kernel, arguments) or [(kernel, arguments)]:
+            preparation.make_ready(dispatcher, part_arguments, generating)
+            generating = 0.0
     finally:
         if ahead is not None:
             ahead.stop()

@@ -25,19 +25,24 @@ _loaded: dict[tuple, object] = {}
 _MODULE_PREFIX = "webline_generated_rk4_"
 
 
+def _module_of(kernel):
+    """The generated module a kernel (a compiled function, or a plain one) is defined in, or None."""
+    name = getattr(getattr(kernel, "py_func", kernel), "__module__", None) or ""
+    return sys.modules.get(name) if name.startswith(_MODULE_PREFIX) else None
+
+
 def kernel_parts(kernel, arguments) -> list | None:
     """The compiled functions a generated kernel calls, each with arguments of the types
     it gives them (``compiled_parts`` of its module), the loop first; None for any other
     kernel, or a generated one that keeps its outputs in the loop (a line with slip)."""
-    module = sys.modules.get(getattr(getattr(kernel, "py_func", None), "__module__", None) or "")
-    parts = getattr(module, "compiled_parts", None) if module is not None else None
-    return None if parts is None or not module.__name__.startswith(_MODULE_PREFIX) else parts(*arguments)
+    parts = getattr(_module_of(kernel), "compiled_parts", None)
+    return None if parts is None else parts(*arguments)
 
 
 def kernel_source_file(kernel) -> tuple[str, str]:
     """(path, module name) of a generated kernel's source file, for a second process to
     import it from (:func:`import_generated`)."""
-    module = sys.modules[kernel.py_func.__module__]
+    module = _module_of(kernel)
     return module.__file__, module.__name__
 
 
@@ -71,9 +76,12 @@ def _kernel_dir() -> Path:
 
 
 def specialised_kernel(ri, si, gp, di, n_y):
-    """The generated kernel for this line's topology, or None if it is not covered."""
+    """The generated kernel for this line's topology, or None if it is not covered: its
+    compiled ``integrate_rk4_specialised``, or for a line without slip models its plain
+    ``run_rk4``, which calls the two compiled parts (:func:`kernel_parts`) and needs no
+    compile of its own."""
     module = _module(ri, si, gp, di, n_y)
-    return None if module is None else module.integrate_rk4_specialised
+    return None if module is None else getattr(module, "run_rk4", module.integrate_rk4_specialised)
 
 
 def specialised_batch_kernel(ri, si, gp, di, n_y, n_steps):

@@ -192,7 +192,7 @@ def save_state_row(row, t, y, stuck, direction, out_t, out_y, out_stuck, out_dir
         out_direction[row, i] = direction[i]
 
 
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", nogil=True)  # nogil: called by a run's engine thread
 def fill_outputs(rows, out_t, out_y, out_stuck, out_direction, ri, rp, si, sp, gp, knot_t, knot_v, di, df,
                  out_roller, out_span, parts=ALL_PARTS):
     """The per-roller and per-span outputs of rows ``0 .. rows - 1``, from the saved time,

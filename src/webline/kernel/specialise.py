@@ -442,24 +442,28 @@ def generate_source(ri, si, gp, di, n_y) -> str:
 
 
 def _run_after_loop(parts) -> list[str]:
-    """``integrate_rk4_specialised`` of a line without slip models: the loop, then the
-    outputs of the rows it saved; and ``compiled_parts``, the two compiled functions it
-    calls with arguments of the types it gives them (the calls written once, below)."""
+    """``run_rk4`` of a line without slip models: the loop, then the outputs of the rows it
+    saved (compiled as ``integrate_rk4_specialised``); and ``compiled_parts``, the two
+    compiled functions it calls with arguments of the types it gives them (the calls
+    written once, below)."""
     arguments = "y0, t0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df"
     loop = f"{arguments}, out_t, out_y, out_stuck, out_direction"
     fill = ("rows, out_t, out_y, out_stuck, out_direction, ri, rp, si, sp, gp, knot_t, knot_v, di, df, "
             f"out_roller, out_span{'' if parts is not None else ', None'}")
     return ["", "",
-            '@numba.njit(cache=True, error_model="numpy", nogil=True)',
-            f"def integrate_rk4_specialised({arguments},",
-            "                              out_t, out_y, out_roller, out_span, events, event_count):",
+            f"def run_rk4({arguments},",
+            "            out_t, out_y, out_roller, out_span, events, event_count):",
             '    """The run: the loop (integrate_states) saves the time, the state and the friction',
-            "    modes; outputs.fill_outputs computes the outputs of those rows after it.\"\"\"",
+            "    modes; outputs.fill_outputs computes the outputs of those rows after it. Called as it",
+            "    is by a fixed-step run (two compiled calls, nothing more to compile), and compiled",
+            "    below as integrate_rk4_specialised for the sweeps' batch loop.\"\"\"",
             "    out_stuck = np.zeros((out_t.shape[0], ri.shape[0]), dtype=np.int64)",
             "    out_direction = np.zeros((out_t.shape[0], ri.shape[0]))",
             f"    status, n, element, rows = integrate_states({loop})",
             f"    fill_outputs({fill})",
             "    return status, n, element, rows",
+            "", "",
+            'integrate_rk4_specialised = numba.njit(cache=True, error_model="numpy", nogil=True)(run_rk4)',
             "", "",
             f"def compiled_parts({arguments},",
             "                   out_t, out_y, out_roller, out_span, events, event_count):",
