@@ -113,6 +113,31 @@ def summary(result: Result) -> dict[str, Any]:
     }
 
 
+def import_writers(plots: bool = True) -> None:
+    """Import the libraries :func:`write_outputs` uses: pandas and pyarrow's parquet
+    writer, and with ``plots`` matplotlib, its font fallback and :mod:`webline.plots`.
+
+    A command calls it in a thread while the run computes (``webline run``): the engine
+    releases the GIL and a cold run waits for its compile, so the 1 - 1.5 s of imports
+    cost nothing there, and the writing starts at once. Joined before writing. An import
+    that fails here is left for :func:`write_outputs` to report as it would have."""
+    try:
+        import pandas  # noqa: F401
+        import pyarrow.parquet  # noqa: F401  (pandas' parquet engine)
+
+        if plots:
+            from . import plots as _plots  # noqa: F401  (matplotlib's figure and Agg canvas on first use)
+            from .plot_style import fallback_font, matplotlib_config_dir
+
+            matplotlib_config_dir()
+            import matplotlib.backends.backend_agg  # noqa: F401
+            import matplotlib.figure  # noqa: F401
+
+            fallback_font()
+    except Exception:  # noqa: BLE001  (reported by the write itself)
+        return
+
+
 def write_outputs(result: Result, folder: str | Path, *, csv: bool = False, plots: bool = True,
                   overwrite: bool = False, extra=None) -> dict[str, Path]:
     """Write a run's results to ``folder`` (created if needed) as one output set.
@@ -163,5 +188,5 @@ def write_outputs(result: Result, folder: str | Path, *, csv: bool = False, plot
     return {key: staged.files[path.name] for key, path in staged_paths.items() if path.name in staged.files}
 
 
-__all__ = ["SLIP_MODE_NAMES", "SUMMARY_FORMAT", "slip_rollers", "slip_summary", "slipping_rollers", "summary",
-           "write_outputs"]
+__all__ = ["SLIP_MODE_NAMES", "SUMMARY_FORMAT", "import_writers", "slip_rollers", "slip_summary", "slipping_rollers",
+           "summary", "write_outputs"]

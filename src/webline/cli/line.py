@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import threading
 import time
 import warnings
 from pathlib import Path
@@ -247,24 +248,39 @@ def run(
         check_target(output, overwrite=overwrite)  # refuse now, not after the run
         signals.note("nothing written" + (f"; {output} keeps its previous results" if read_manifest(output) else ""))
         started = time.perf_counter()
+        from ..outputs import import_writers
         from ..progress import RunDisplay  # stage and simulated time on stderr (webline.progress)
+
+        # the writers' imports while the engine runs (it releases the GIL; earlier, they would
+        # slow the Python work before it), in a thread that is not a daemon: it ends before
+        # the process does
+        writers = threading.Thread(target=import_writers, args=(plots,), name="webline-import-writers")
+
+        def on_stage(stage: str) -> None:
+            if stage == "running" and writers.ident is None:
+                writers.start()
+            display.on_stage(stage)
 
         with RunDisplay(escape(loaded.scenario.name), loaded.scenario.duration, quiet=quiet) as display:
             try:
                 with warnings.catch_warnings():  # the accuracy warning is printed from the statistics
                     warnings.simplefilter("ignore", StepAccuracyWarning)
                     result = signals.interruptible(simulate, loaded.line.line, loaded.scenario, max_memory=memory,
-                                                   on_stage=display.on_stage, progress=display.progress)
+                                                   on_stage=on_stage, progress=display.progress)
             except LineDefinitionError as error:
                 raise explain(error, loaded) from None
             except SimulationError as error:
                 if error.partial is not None:
                     for warning in error.partial.statistics.warnings:
                         console.print(f"[yellow]warning[/yellow]: {escape(warning)}")
+                    if writers.ident is not None:
+                        writers.join()
                     written = write_outputs(error.partial, output, csv=csv, plots=plots, overwrite=overwrite, extra=extra)
                     fail(f"{file}: {error} (results up to the failure written to {written['table'].parent})")
                 raise
         elapsed = time.perf_counter() - started
+        if writers.ident is not None:
+            writers.join()
         written = write_outputs(result, output, csv=csv, plots=plots, overwrite=overwrite, extra=extra)
         stats = result.statistics
         if stats.compile_time > 0 and not quiet:
