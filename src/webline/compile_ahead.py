@@ -6,10 +6,10 @@ one core of two. For a line without slip models the generated kernel is two comp
 parts (:mod:`webline.kernel.specialise`): its loop, which calls no general code and
 is most of the compile, and the outputs of the saved rows after it
 (:func:`webline.kernel.outputs.fill_outputs`), which call the general right-hand side
-the stability estimate compiles anyway. :func:`started` starts a second Python that
+the stability estimate compiles anyway. :func:`start_for_run` starts a second Python that
 compiles the loop into numba's disk cache while this process compiles the stability
 estimate's right-hand side and the outputs; :meth:`AheadCompile.finish` then waits for
-it, and the kernel loads the loop from the cache.
+it, and the run loads the loop from the cache.
 
 Nothing depends on the second process. If it cannot start, dies, or compiles for other
 types, the cache lacks the loop and this process compiles it as it would have; the
@@ -29,8 +29,9 @@ import time
 
 #: Environment variable: ``0`` compiles every part in this process.
 ENV = "WEBLINE_COMPILE_AHEAD"
-#: Longest wait for the second process [s]: beyond it, this process compiles the loop itself.
-MAX_WAIT = 900.0
+#: Longest wait for the second process [s]: beyond it, this process compiles the loop itself
+#: (a hung process; a loaded machine has been seen to take minutes for a compile).
+MAX_WAIT = 3600.0
 #: How often the second process checks that its parent is alive [s].
 _WATCH_INTERVAL = 0.25
 
@@ -47,8 +48,8 @@ class AheadCompile:
     ----------
     process : subprocess.Popen
         The second Python (:func:`child_main`).
-    kernel : Dispatcher
-        The generated kernel whose loop it compiles.
+    kernel : callable
+        The generated kernel whose loop it compiles (its ``run_rk4``).
     rest : list of (dispatcher, arguments)
         The kernel's other compiled parts, for this process to make ready meanwhile.
     """
@@ -82,8 +83,8 @@ class AheadCompile:
 
 def start(kernel, arguments) -> AheadCompile | None:
     """Start compiling ``kernel``'s loop in a second process, where that saves time: a
-    generated kernel in two parts (:func:`webline.kernel.generated.kernel_parts`), neither
-    it nor its loop in numba's cache yet, and a second core. Else None."""
+    generated kernel in two parts (:func:`webline.kernel.generated.kernel_parts`), its loop
+    not in numba's cache yet, and a second core. Else None."""
     if not wanted():
         return None
     from .kernel import generated, loading
@@ -100,11 +101,16 @@ def start(kernel, arguments) -> AheadCompile | None:
     try:
         process = subprocess.Popen([sys.executable, "-c", "from webline.compile_ahead import child_main; child_main()"],
                                    stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        process.stdin.write(pickle.dumps(request))
-        process.stdin.close()
     except OSError:  # no process to be had (limits, a full disk): compile here
         return None
-    return AheadCompile(process, kernel, rest)
+    ahead = AheadCompile(process, kernel, rest)
+    try:
+        process.stdin.write(pickle.dumps(request))
+        process.stdin.close()
+    except OSError:  # it died at once (a broken pipe): compile here
+        ahead.stop()
+        return None
+    return ahead
 
 
 def start_for_run(compiled, dt: float, n_steps: int, save_every: int) -> tuple[AheadCompile | None, float]:

@@ -116,10 +116,12 @@ def rk4_engine(
     y0, t0, dt, n_steps, save_every, ri, rp, si, sp, gp, knot_t, knot_v, di, df,
     out_t, out_y, out_roller, out_span, events, event_count, substeps=1, substeps_held=1, fine_steps=None,
 ):
-    """The compiled function :func:`integrate_rk4` calls for these arguments, and its
-    arguments: ``kernel(*args)`` is the run (:mod:`webline.kernel.loading` compiles or
-    loads ``kernel`` for them before a timed run). Generates the topology's kernel
-    source where one is used."""
+    """The function :func:`integrate_rk4` calls for these arguments, and its arguments:
+    ``kernel(*args)`` is the run (:mod:`webline.kernel.loading` compiles or loads it for
+    them before a timed run). A compiled function, or for a generated kernel of a line
+    without slip models the plain ``run_rk4`` that calls its two compiled parts (those
+    are what to make ready: :func:`webline.kernel.generated.kernel_parts`). Generates the
+    topology's kernel source where one is used."""
     if substeps > 1:
         if fine_steps is None:
             fine_steps = np.zeros(1, dtype=np.int64)
