@@ -347,14 +347,17 @@ def emit_tension_control(src: Source, e, put, i: int, ri, si, y, dy, t, v, a, ta
         put(k_diameter, f"computed_radius_rate({drive_radius}, {v}, {omega}, {p(K.RP_DIAMETER_INV_TAU)}, "
                         f"{p(K.RP_DIAMETER_HOLD)})")
     e(f"{drive_j} = wound_inertia({drive_radius}, {p(K.RP_WOUND_COEF)}, {p(K.RP_INERTIA)}, {p(K.RP_CORE_RADIUS)})")
+    inverse_radius = f"IRW{i}{tag}"  # 1 / R: the taper's and the torque's (one division)
+    e(f"{inverse_radius} = 1.0 / {drive_radius}")
     e(f"if {p(K.RP_TABLE_N)} > 0.0:")
     e(f"    set_tension = {_table(src, i, drive_radius)}")
     e("else:")
     e(f"    set_tension = taper_tension({p(K.RP_TAPER_TENSION)}, {p(K.RP_TAPER)}, {p(K.RP_CORE_RADIUS)}, "
-      f"{drive_radius})")
+      f"{inverse_radius})")
     sense = "-1.0" if ri[i, K.RI_KIND] == K.KIND_UNWIND else "1.0"
-    e(f"torque_w = winder_torque({sense}, set_tension, {drive_radius}, {drive_j}, {a}, {p(K.RP_VISCOUS)}, "
-      f"{p(K.RP_COULOMB)}, {omega}, {v}, {p(K.RP_RADIUS_RATE)}, {p(K.RP_INERTIA_COMP)}, {p(K.RP_FRICTION_COMP)})")
+    e(f"torque_w = winder_torque({sense}, set_tension, {drive_radius}, {inverse_radius}, {drive_j}, {a}, "
+      f"{p(K.RP_VISCOUS)}, {p(K.RP_COULOMB)}, {omega}, {v}, {p(K.RP_RADIUS_RATE)}, {p(K.RP_INERTIA_COMP)}, "
+      f"{p(K.RP_FRICTION_COMP)})")
     e(f"feedforward = torque_w * {p(K.RP_INV_TORQUE_PER_AMP)}")
     if cell < 0:
         e(f"{current} = min(max(feedforward, -{limit}), {limit})")

@@ -98,12 +98,13 @@ def tension_control_current(i, control, kind, t, v_line, a_line, y, dy, ri, rp, 
                                               rp[i, RP_DIAMETER_HOLD])
     # J(R) at the radius the drive knows, for the inertia compensation
     drive_inertia = wound_inertia(drive_radius, rp[i, RP_WOUND_COEF], rp[i, RP_INERTIA], rp[i, RP_CORE_RADIUS])
+    inverse_radius = 1.0 / drive_radius  # the taper's and the torque's
     if rp[i, RP_TABLE_N] > 0.0:
         tension = _table(i, drive_radius, rp)
     else:
-        tension = taper_tension(rp[i, RP_TAPER_TENSION], rp[i, RP_TAPER], rp[i, RP_CORE_RADIUS], drive_radius)
+        tension = taper_tension(rp[i, RP_TAPER_TENSION], rp[i, RP_TAPER], rp[i, RP_CORE_RADIUS], inverse_radius)
     sense = -1.0 if kind == KIND_UNWIND else 1.0
-    torque = winder_torque(sense, tension, drive_radius, drive_inertia, a_line, rp[i, RP_VISCOUS],
+    torque = winder_torque(sense, tension, drive_radius, inverse_radius, drive_inertia, a_line, rp[i, RP_VISCOUS],
                            rp[i, RP_COULOMB], omega, v_line, rp[i, RP_RADIUS_RATE], rp[i, RP_INERTIA_COMP],
                            rp[i, RP_FRICTION_COMP])
     feedforward = torque * rp[i, RP_INV_TORQUE_PER_AMP]

@@ -74,14 +74,15 @@ def table_tension(x, xs, ys, n):
 
 
 @numba.njit(cache=True, error_model="numpy")
-def taper_tension(tension0, taper, core_radius, radius):
-    """Hyperbolic taper T(R) = T0 (1 - k (1 - R_core / R)) (physics-notes 10)."""
-    return tension0 * (1.0 - taper * (1.0 - core_radius / radius))
+def taper_tension(tension0, taper, core_radius, inverse_radius):
+    """Hyperbolic taper T(R) = T0 (1 - k (1 - R_core / R)) (physics-notes 10), given 1 / R
+    (the winder torque's too: one division for both, the kernel's cost is its divisions)."""
+    return tension0 * (1.0 - taper * (1.0 - core_radius * inverse_radius))
 
 
 @numba.njit(cache=True, error_model="numpy")
-def winder_torque(sense, tension, radius, inertia, line_acceleration, viscous, coulomb, omega, line_speed,
-                  radius_rate_coef, inertia_comp, friction_comp):
+def winder_torque(sense, tension, radius, inverse_radius, inertia, line_acceleration, viscous, coulomb, omega,
+                  line_speed, radius_rate_coef, inertia_comp, friction_comp):
     """Indirect winder torque at the shaft, ``s T R + J(R) domega_ref/dt + B omega +
     M_c sgn(v_line)`` (physics-notes 10; each compensation switchable): the torque that
     holds the web at T while the roll (of inertia J(R), physics-notes 2) turns at
@@ -92,8 +93,7 @@ def winder_torque(sense, tension, radius, inertia, line_acceleration, viscous, c
     part takes its sign from the line-speed reference, as drives do: a sign of the measured
     speed would switch at every zero crossing (chatter at standstill)."""
     torque = sense * tension * radius
-    if inertia_comp != 0.0:
-        inverse_radius = 1.0 / radius  # one division for both terms (the kernel's cost is its divisions)
+    if inertia_comp != 0.0:  # inverse_radius = 1 / R: given, the taper's (taper_tension)
         growth = sense * radius_rate_coef * line_speed * line_speed * (inverse_radius * inverse_radius * inverse_radius)
         torque += inertia * (line_acceleration * inverse_radius - growth)
     if friction_comp != 0.0:
