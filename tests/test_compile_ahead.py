@@ -78,7 +78,6 @@ def test_a_run_refused_before_it_needs_the_loop_stops_the_second_process(monkeyp
     refusal reaches the caller, and the process is ended, not left compiling."""
     sleeper = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(120)"])
     try:
-        monkeypatch.setattr(compile_ahead, "wanted", lambda: True)
         monkeypatch.setattr(compile_ahead, "start_for_run",
                             lambda *args: (compile_ahead.AheadCompile(sleeper, None, []), 0.0))
         scenario = Scenario(profile=SpeedProfile([(0.0, 1.0)]), control=ideal_control(), duration=1.0, dt=0.5,

@@ -183,7 +183,7 @@ def test_the_run_size_limit_is_a_python_keyword_too():
     from webline.examples.ewl import ewl_line, ewl_startup_scenario
 
     line = ewl_line()
-    # 100 steps of 1e-4 s, each saved: 102 rows (the engine's n // every + 2) of 2.5 kB, 257 kB
+    # 100 steps of 1e-4 s, each saved: 102 rows (the engine's n // every + 2) of 2.7 kB, 273 kB
     scenario = dataclasses.replace(ewl_startup_scenario(), duration=0.01, output_interval=1e-4)
     with pytest.raises(LineDefinitionError, match="field .output_interval.: the run would save 102 samples"):
         simulate(line, scenario, max_memory=100_000)

@@ -83,10 +83,8 @@ class AheadCompile:
 
 def start(kernel, arguments) -> AheadCompile | None:
     """Start compiling ``kernel``'s loop in a second process, where that saves time: a
-    generated kernel in two parts (:func:`webline.kernel.generated.kernel_parts`), its loop
-    not in numba's cache yet, and a second core. Else None."""
-    if not wanted():
-        return None
+    generated kernel in two parts (:func:`webline.kernel.generated.kernel_parts`) and its
+    loop not in numba's cache yet. Else None."""
     from .kernel import generated, loading
 
     parts = generated.kernel_parts(kernel, arguments)
@@ -116,8 +114,11 @@ def start(kernel, arguments) -> AheadCompile | None:
 def start_for_run(compiled, dt: float, n_steps: int, save_every: int) -> tuple[AheadCompile | None, float]:
     """:func:`start` for the kernel a fixed-step run of ``n_steps`` steps of ``dt`` will
     call (:func:`webline.kernel.integrate.rk4_engine`, with output arrays of its types),
-    before the stability estimate. Returns the second process (or None) and the seconds
-    spent generating the kernel's source (part of its compile)."""
+    before the stability estimate, unless it is not :func:`wanted`. Returns the second
+    process (or None) and the seconds spent generating the kernel's source (part of its
+    compile)."""
+    if not wanted():
+        return None, 0.0
     import numpy as np
 
     from .kernel import layout as K

@@ -74,8 +74,10 @@ def parse_size(text: str, where: str) -> int:
 
 def run_memory(n_rows: int, n_states: int, n_rollers: int, n_spans: int, roller_outputs: int,
                span_outputs: int) -> int:
-    """Bytes of a run's saved samples: per row the time, the states and every output, float64."""
-    return 8 * n_rows * (1 + n_states + n_rollers * roller_outputs + n_spans * span_outputs)
+    """Bytes of a run's saved samples: per row the time, the states and every output, float64,
+    and each roller's two friction-mode columns (stuck, Coulomb sign: 8 bytes each) that a
+    generated loop saves for :func:`webline.kernel.outputs.fill_outputs`."""
+    return 8 * n_rows * (1 + n_states + n_rollers * (roller_outputs + 2) + n_spans * span_outputs)
 
 
 def check_run_size(scenario, n_steps: int, save_every: int, dt: float, per_row: int, *,

@@ -308,7 +308,7 @@ def _run_rk4(line: Line, scenario: Scenario, solver: RK4, *, max_memory, on_stag
 
     preparation = Preparation(on_stage)
     ahead, generating = None, 0.0
-    if check_stability and scenario.dt is not None and compile_ahead.wanted():
+    if check_stability and scenario.dt is not None:
         # the generated loop compiled in a second process while this one compiles the
         # stability estimate's right-hand side and the outputs (webline.compile_ahead)
         ahead, generating = compile_ahead.start_for_run(compiled, scenario.dt, *step_plan(scenario, scenario.dt))

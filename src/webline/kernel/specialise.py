@@ -19,8 +19,9 @@ same scalar function the general kernel calls (:mod:`webline.kernel.equations`,
 scalar locals instead of values read from arrays; only indexing is resolved at
 generation time, and what remains written here is the RK4 update and the order of the
 calls, the general step's. Anything the generator has no equations for is refused by
-:func:`specialisable` (``GENERATED_*``), so it runs the general kernel. Save points, failures and the per-roller outputs are computed by the general code
-itself (:func:`webline.kernel.outputs.refresh_outputs`, :func:`~webline.kernel.outputs.check_state`),
+:func:`specialisable` (``GENERATED_*``), so it runs the general kernel. Save points,
+failures and the per-roller outputs are computed by the general code itself
+(:func:`webline.kernel.outputs.refresh_outputs`, :func:`~webline.kernel.outputs.check_state`),
 on the same state.
 
 Scope: lines whose rollers adhere or use the ``stick_slip`` / ``dwivedula_pagilla``
